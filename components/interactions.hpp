@@ -1,0 +1,45 @@
+// interactions.hpp: per-pair results of the force systems, struct-of-arrays.
+// Resistance blocks act on (Delta U, Delta Omega) in hydrodynamic units (physics.md 4.5, 5.3);
+// right-hand-side entries are forces/torques on (i, j) as 12-vectors (F_i, T_i, F_j, T_j),
+// split by force origin so that the solve can split the velocity (physics.md 9).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace components {
+
+using Block6 = Eigen::Matrix<double, 6, 6>;
+using PairLoad = Eigen::Matrix<double, 12, Eigen::Dynamic>;
+
+struct Interactions {
+    // Written by lubrication (lubricated pairs and contact dashpots; zero otherwise).
+    std::vector<Block6> block_ii, block_ij, block_jj;  // R^ii, R^ij, R^jj of the pair
+    std::vector<double> zeta, ell;                     // gap functions in use (0 when inactive)
+    PairLoad load_strain;                              // F^E, T^E (lubricated pairs)
+
+    // Written by contacts: springs plus the dashpot's affine part; spring magnitudes for output.
+    PairLoad load_contact;
+    Eigen::Matrix3Xd spring_force_i;                   // -f_n n + f_t, force on i
+    std::vector<double> spring_normal;                 // f_n >= 0
+
+    // Written by repulsion.
+    std::vector<double> repulsion;                     // f_R >= 0 (force on i is -f_R n)
+
+    void resize(std::size_t n)
+    {
+        const auto m = static_cast<Eigen::Index>(n);
+        block_ii.assign(n, Block6::Zero());
+        block_ij.assign(n, Block6::Zero());
+        block_jj.assign(n, Block6::Zero());
+        zeta.assign(n, 0.0);
+        ell.assign(n, 0.0);
+        load_strain.setZero(12, m);
+        load_contact.setZero(12, m);
+        spring_force_i.setZero(3, m);
+        spring_normal.assign(n, 0.0);
+        repulsion.assign(n, 0.0);
+    }
+};
+
+}  // namespace components

@@ -1,0 +1,35 @@
+// linear.hpp: the resistance system R dV = b (physics.md 7) in plain arrays.
+// R is stored as its upper triangle in compressed-column form (rows sorted in each column);
+// the slot map gives each pair and each particle the position of its block in `values`,
+// so assembly writes in parallel without locks.  Layout of block column j (particle j):
+// for each upper neighbour i < j (ascending) six rows 6i..6i+5, then the diagonal rows
+// 6j..6j+b for column 6j+b.  Entry (6i+a, 6j+b) of pair p sits at
+// col_ptr[6j+b] + 6*pair_rank[p] + a; diagonal entry (6j+a, 6j+b), a <= b, at
+// col_ptr[6j+b] + 6*upper_count[j] + a.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace components {
+
+struct Linear {
+    int dofs_per_particle = 6;        // 6 (U, Omega) or 3 (U only, when rotation is elided)
+    std::vector<int> col_ptr, row_index;
+    std::vector<double> values;
+    std::vector<int> pair_rank;       // per pair: rank of i among the upper neighbours of j
+    std::vector<int> upper_count;     // per particle: number of upper neighbours
+    std::uint64_t pattern_version = 0;  // bumped whenever the pattern changes
+
+    // Right-hand sides by origin (columns: strain, contact, repulsion) and their solutions.
+    Eigen::MatrixXd rhs;              // n x 3
+    Eigen::MatrixXd solution;         // n x 3; total velocity = row sum
+
+    // Counters (cumulative over the run).
+    std::uint64_t analyses = 0;
+    std::uint64_t factorisations = 0;
+    std::uint64_t solves = 0;
+};
+
+}  // namespace components

@@ -1,0 +1,22 @@
+// stress.hpp: bulk stress of the last evaluated state, split by force origin (physics.md 9),
+// in hydrodynamic units (F_H / a^2); response functions in units of eta0 (physics.md 10).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace components {
+
+struct ResponseFunctions {
+    double kappa = 0, lambda0 = 0, lambda3 = 0, pressure = 0, angle = 0;  // angle in radians
+    double sigma_d1d3 = 0, sigma_d2d3 = 0;  // vanish on average (checks)
+};
+
+struct Stress {
+    Eigen::Matrix3d hydrodynamic = Eigen::Matrix3d::Zero();  // solvent + strain-driven
+    Eigen::Matrix3d contact = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d repulsive = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d total() const { return hydrodynamic + contact + repulsive; }
+    bool valid = false;   // set when computed for the current state
+};
+
+}  // namespace components

@@ -1,0 +1,13 @@
+add_library(suspflow_engine
+    cell_geometry.cpp
+    configuration.cpp
+    flow_setup.cpp
+    packing.cpp
+    pipeline.cpp
+    scene.cpp
+    scene_parser.cpp
+    units.cpp
+)
+target_include_directories(suspflow_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(suspflow_engine PUBLIC suspflow_components TBB::tbb
+    PRIVATE tomlplusplus::tomlplusplus)

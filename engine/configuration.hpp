@@ -1,0 +1,31 @@
+// configuration.hpp: the plain-text configuration format read and written by the apps.
+// Lines starting with '#' are comments (the generator records its parameters there), then
+// one line "Lx Ly Lz" (x flow, y gradient/compression, z vorticity/neutral), then one line
+// per particle "x y z radius", all in units of the smaller radius a.  A configuration always
+// describes the undeformed, orthogonal cell.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace engine {
+
+struct Configuration {
+    double lx = 0, ly = 0, lz = 0;
+    Eigen::Matrix3Xd position;      // 3 x N
+    Eigen::VectorXd radius;         // N
+    std::vector<std::string> comments;  // without the leading '#'
+
+    std::size_t size() const { return static_cast<std::size_t>(radius.size()); }
+};
+
+// Reads and validates a configuration; throws engine::Error naming the file and line
+// (unreadable file, wrong field count, non-numeric or non-finite values, radius <= 0,
+// fewer than 2 particles, particles outside the box, overlaps deeper than max_overlap * a).
+Configuration read_configuration(const std::string& path, double max_overlap = 0.1);
+
+// Writes atomically (temporary file, flush, rename) with 17 significant digits.
+void write_configuration(const std::string& path, const Configuration& config);
+
+}  // namespace engine

@@ -1,0 +1,24 @@
+#include "engine/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace engine {
+
+double auto_kn(double rate)
+{
+    const double grow = std::pow(std::max(rate / 0.02, 1.0), 2.5);
+    return 1e4 * std::min(grow, 100.0);
+}
+
+double resolved_kn(const Scene& scene)
+{
+    return scene.physics.kn ? *scene.physics.kn : auto_kn(scene.rate);
+}
+
+double resolved_kt(const Scene& scene)
+{
+    return scene.physics.kt ? *scene.physics.kt : 0.5 * resolved_kn(scene);
+}
+
+}  // namespace engine

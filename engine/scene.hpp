@@ -1,0 +1,89 @@
+// scene.hpp: a validated description of one run (design.md 7).  Every value here has been
+// checked by the parser (engine/scene_parser.cpp); defaults are those of physics.md 14.
+// Units: lengths in a, time and strain in 1/gamma_dot_ref (hydrodynamic units, physics.md 1),
+// forces and stiffnesses in F_H unless said otherwise; `rate` is eps_dot / eps_dot0.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace engine {
+
+enum class FlowType { shear, extension };
+enum class LubricationModel { none, normal, tangential };
+enum class Integrator { predictor_corrector, euler };
+enum class RepulsionPrefactor { derjaguin, unit };
+enum class Ordering { automatic, amd, metis };
+
+struct GeneratorSpec {
+    int n = 500;                       // number of particles, >= 2
+    double phi = 0.54;                 // solid volume fraction, (0, 0.74)
+    double size_ratio = 1.0;           // a2/a1 >= 1; 1 is monodisperse
+    double large_volume_fraction = 0.5;  // phi2/phi, in [0, 1] (equal phi1 = phi2 by default)
+    std::array<double, 3> aspect{5, 5, 1};  // Lx:Ly:Lz
+    std::uint64_t seed = 1;
+};
+
+struct ParticlesSpec {
+    std::optional<std::string> config;        // configuration file (plain text, engine/configuration.hpp)
+    std::optional<GeneratorSpec> generator;   // exactly one of config / generator is set
+};
+
+struct PhysicsSpec {
+    LubricationModel lubrication = LubricationModel::tangential;
+    double lub_regularisation = 1e-3;  // delta > 0
+    double lub_max_gap = 0.5;          // h_max > 0
+    double drag = 1.0;                 // c_sd > 0
+    bool repulsion = true;
+    double repulsion_length = 0.02;    // lambda > 0 (a)
+    RepulsionPrefactor repulsion_prefactor = RepulsionPrefactor::derjaguin;
+    bool contacts = true;              // normal springs and dashpots
+    double mu_static = 1.0;            // >= 0; 0 switches friction off
+    double mu_dynamic = 1.0;           // >= 0, <= mu_static
+    std::optional<double> kn;          // F_H; unset = automatic from the rate (auto_kn)
+    std::optional<double> kt;          // F_H; unset = kn / 2
+    double contact_relaxation_time = 1e-3;  // t_c (1/gamma_dot_ref); <= 0 selects zeta_c = 1/delta
+};
+
+struct NumericsSpec {
+    Integrator integrator = Integrator::predictor_corrector;
+    double disp_max = 1e-3;            // max non-affine displacement per step (a), > 0
+    double dt_min = 0.0;               // optional clamps on the adaptive step (strain)
+    double dt_max = 0.0;               // 0 = no clamp
+    std::optional<double> fixed_dt;    // constant step (tests); disables the adaptive rule
+    double skin = 0.4;                 // Verlet skin (a), > 0
+    int threads = 0;                   // 0 = all cores
+    Ordering ordering = Ordering::automatic;
+};
+
+struct OutputSpec {
+    std::string dir = "run";           // run folder
+    double interval = 0.01;            // time-series cadence (strain)
+    double snapshot_interval = 1.0;    // extended XYZ cadence (strain); 0 = none
+    std::optional<double> transient;   // strain discarded before averaging; unset = half the run
+    bool overwrite = false;
+};
+
+struct Scene {
+    std::string source = "<default>";  // file the scene came from (for messages)
+    FlowType flow = FlowType::shear;
+    double rate = 0.02;                // eps_dot / eps_dot0 > 0
+    double strain = 1.0;               // total strain gamma = 2 eps_dot t > 0
+    ParticlesSpec particles;
+    PhysicsSpec physics;
+    NumericsSpec numerics;
+    OutputSpec output;
+};
+
+// Normal stiffness used when the scene leaves kn unset: 1e4 F_H up to rate 0.02, rising as
+// rate^2.5 to 1e5 at 0.05 and capped at 1e6, so overlaps stay below ~5% of a (issue 3 item 9).
+double auto_kn(double rate);
+
+// The resolved stiffnesses of a scene.
+double resolved_kn(const Scene& scene);
+double resolved_kt(const Scene& scene);
+
+}  // namespace engine

@@ -1,0 +1,40 @@
+// world.hpp: engine::World owns every component of one simulation (design.md 1).
+#pragma once
+
+#include "components/cell.hpp"
+#include "components/clock.hpp"
+#include "components/flow.hpp"
+#include "components/integrator_state.hpp"
+#include "components/interactions.hpp"
+#include "components/linear.hpp"
+#include "components/pairs.hpp"
+#include "components/particles.hpp"
+#include "components/stress.hpp"
+
+#include <cstdint>
+
+namespace engine {
+
+struct NeighbourBookkeeping {
+    Eigen::Matrix3Xd position_at_build;   // unwrapped displacement reference
+    double list_cutoff = 0;               // r_c + skin of the largest pair (a)
+    std::uint64_t rebuilds = 0;
+    bool rebuilt_this_step = false;
+};
+
+struct World {
+    components::Particles particles;
+    components::Pairs pairs;
+    components::ParticlePairs particle_pairs;
+    components::Interactions interactions;
+    components::Cell cell;
+    components::Flow flow;
+    components::Linear linear;
+    components::Stress stress;
+    components::Clock clock;
+    components::IntegratorState integrator;
+    NeighbourBookkeeping neighbours;
+    double repulsion_scale = 0;   // F_R(0) / F_H = 1 / rate (physics.md 1)
+};
+
+}  // namespace engine

@@ -1,0 +1,14 @@
+add_library(suspflow_systems
+    contacts.cpp
+    deform.cpp
+    integrate.cpp
+    lubrication.cpp
+    neighbours.cpp
+    pair_update.cpp
+    repulsion.cpp
+    schedule.cpp
+    solve.cpp
+    stress.cpp
+)
+target_include_directories(suspflow_systems PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(suspflow_systems PUBLIC suspflow_engine PRIVATE CHOLMOD::CHOLMOD)
