@@ -19,6 +19,7 @@ find_package(TBB REQUIRED)
 find_package(CHOLMOD REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

@@ -17,7 +17,8 @@ struct IntegratorState {
     Eigen::Matrix3Xd xi_start;           // springs at t
     std::vector<std::uint8_t> contact_start, sliding_start, tracked_start;
     double dt_pending = 0;               // the step chosen by the predictor
-    double max_slip_speed = 0;           // largest contact slip speed of the last pair update
+    double next_stop = 0;                // next output time or end of run (strain): dt is clipped to it
+    bool landed_on_stop = false;         // the last step ended exactly on next_stop
 };
 
 }  // namespace components

@@ -26,20 +26,23 @@ struct Interactions {
     // Written by repulsion.
     std::vector<double> repulsion;                     // f_R >= 0 (force on i is -f_R n)
 
-    void resize(std::size_t n)
+    // Each writer sizes only its own arrays, so the three force systems can run side by side.
+    void resize_resistance(std::size_t n)
     {
-        const auto m = static_cast<Eigen::Index>(n);
         block_ii.assign(n, Block6::Zero());
         block_ij.assign(n, Block6::Zero());
         block_jj.assign(n, Block6::Zero());
         zeta.assign(n, 0.0);
         ell.assign(n, 0.0);
-        load_strain.setZero(12, m);
-        load_contact.setZero(12, m);
-        spring_force_i.setZero(3, m);
-        spring_normal.assign(n, 0.0);
-        repulsion.assign(n, 0.0);
+        load_strain.setZero(12, static_cast<Eigen::Index>(n));
     }
+    void resize_contact(std::size_t n)
+    {
+        load_contact.setZero(12, static_cast<Eigen::Index>(n));
+        spring_force_i.setZero(3, static_cast<Eigen::Index>(n));
+        spring_normal.assign(n, 0.0);
+    }
+    void resize_repulsion(std::size_t n) { repulsion.assign(n, 0.0); }
 };
 
 }  // namespace components

@@ -26,6 +26,7 @@ struct Pairs {
     std::vector<std::uint8_t> contact;   // h <= 0 (section 5.1)
     std::vector<std::uint8_t> sliding;   // Coulomb limit reached in the last pair update
     Eigen::Matrix3Xd xi;                 // tangential spring displacement (a)
+    double max_slip_speed = 0;           // largest contact slip speed of the last spring update
 
     std::size_t size() const { return i.size(); }
 

@@ -17,6 +17,11 @@ struct Stress {
     Eigen::Matrix3d repulsive = Eigen::Matrix3d::Zero();
     Eigen::Matrix3d total() const { return hydrodynamic + contact + repulsive; }
     bool valid = false;   // set when computed for the current state
+
+    // State observables evaluated with the stress (same configuration).
+    int contacts = 0;          // pairs with h <= 0
+    int sliding = 0;           // contacts at the Coulomb limit
+    double max_overlap = 0;    // max(a_i + a_j - r) over pairs (a), >= 0
 };
 
 }  // namespace components

@@ -4,9 +4,12 @@ add_library(suspflow_engine
     flow_setup.cpp
     packing.cpp
     pipeline.cpp
+    run.cpp
+    run_output.cpp
     scene.cpp
     scene_parser.cpp
     units.cpp
+    world_setup.cpp
 )
 target_include_directories(suspflow_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(suspflow_engine PUBLIC suspflow_components TBB::tbb

@@ -2,6 +2,8 @@
 
 #include "engine/error.hpp"
 
+#include <Eigen/LU>  // Matrix3d::inverse and determinant are defined in the LU module
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -72,6 +74,8 @@ void advance_cell(Cell& cell, const components::Flow& flow, double dt)
         const double shear_rate = flow.grad_u(0, 1);
         cell.shift = std::fmod(cell.shift + shear_rate * cell.ly * dt, cell.lx);
         if (cell.shift < 0) cell.shift += cell.lx;
+        // A tiny negative remainder plus lx rounds to lx itself, outside [0, lx).
+        if (cell.shift >= cell.lx) cell.shift -= cell.lx;
         set_basis(cell, le_basis(cell));
         return;
     }

@@ -6,7 +6,7 @@
 #include "components/cell.hpp"
 #include "components/flow.hpp"
 
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 namespace engine {
 

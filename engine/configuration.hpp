@@ -28,4 +28,10 @@ Configuration read_configuration(const std::string& path, double max_overlap = 0
 // Writes atomically (temporary file, flush, rename) with 17 significant digits.
 void write_configuration(const std::string& path, const Configuration& config);
 
+// The deepest surface overlap max(a_i + a_j - r) over all pairs, minimum image in the
+// orthogonal periodic box, in units of a.  Positive: the deepest overlap; negative: no pair
+// overlaps and the value is minus the smallest surface gap, counting only gaps below 1 a
+// (-1 when no two surfaces are that close).  Cell list, O(N).
+double max_surface_overlap(const Configuration& config);
+
 }  // namespace engine

@@ -4,11 +4,26 @@
 #include "engine/configuration.hpp"
 #include "engine/scene.hpp"
 
+#include <array>
+
 namespace engine {
 
 // Box from N, phi, the size ratio and the aspect (physics.md 12).  Throws engine::Error when
 // the thinnest box edge is below twice `interaction_range` (suggesting a thicker aspect).
 // Deterministic for a given seed; max overlap below 1e-3 a for phi up to 0.60 or more.
 Configuration generate_packing(const GeneratorSpec& spec, double interaction_range);
+
+// Species numbers from the volume fractions (physics.md 12): N1 small spheres of radius 1 and
+// N2 = N - N1 large ones of radius size_ratio, N1 = round(N b^3 (1-x) / (b^3 (1-x) + x)) with
+// b = size_ratio and x = large_volume_fraction; monodisperse (b = 1) is N1 = N.  Throws
+// engine::Error for an invalid spec or when no small sphere would remain.
+struct SpeciesCounts {
+    int small = 0;  // N1, radius 1 (= a)
+    int large = 0;  // N2, radius size_ratio
+};
+SpeciesCounts species_counts(const GeneratorSpec& spec);
+
+// Box edges {Lx, Ly, Lz} in a: Lx:Ly:Lz = aspect, Lx Ly Lz = V_p / phi (physics.md 12).
+std::array<double, 3> packing_box(const GeneratorSpec& spec);
 
 }  // namespace engine

@@ -1,1 +1,420 @@
-// placeholder: being written
+#include "systems/neighbours.hpp"
+
+#include "engine/cell_geometry.hpp"
+#include "engine/error.hpp"
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <optional>
+#include <string>
+#include <vector>
+
+// Why the rebuild test is correct in a deforming cell.  The naive test "some particle moved
+// more than skin/2" is not enough here: a lattice vector B m changes in time by (F - I) B m,
+// so the separation from i to a distant image of j changes even when neither particle moves
+// in the lab frame.  Instead let F be the affine map of the imposed flow since the build
+// (x -> F x, lattice origin fixed); it carries the build lattice onto the current one.  Write
+// x_i(t) = F x_i(b) + delta_i modulo the current lattice (delta_i: non-affine displacement).
+// Every image separation of (i, j) at t is then F (an image separation at b) + delta_j -
+// delta_i, so an unlisted pair (all images >= r_c + skin at b) is still beyond r_c while
+//     2 max|delta| <= sigma_min(F) (r_c + skin) - r_c     (largest r_c, the worst case),
+// sigma_min the smallest singular value of F.  With F = I this is max|delta| <= skin/2.
+// Listed pairs need no test: the geometry system re-takes their minimum image every step.
+
+namespace systems {
+
+using components::Cell;
+using components::CellKind;
+
+double tracking_range(double ai, double aj, double h_max)
+{
+    const double beta = aj / ai;
+    if (beta > 0.5 && beta < 2.0) return (2.0 + h_max) * 0.5 * (ai + aj);
+    return ai + aj + h_max * std::min(ai, aj);
+}
+
+engine::Access Neighbours::access()
+{
+    using engine::Field;
+    return {{Field::position, Field::radius, Field::cell},
+            {Field::pair_list, Field::pair_geometry, Field::pair_state}};
+}
+
+namespace {
+
+constexpr std::size_t chunk_size = 256;   // particles per search task (fixed: output order)
+
+struct Candidate {
+    std::int32_t j;
+    double distance;
+    Eigen::Vector3d r, shift;
+};
+
+// The cell's lattice in a reduced basis: in-plane vectors Lagrange-Gauss reduced (nearly
+// orthogonal whatever the strain), L3 unchanged.  Binning in it keeps bins as fat as the
+// lattice allows, also in a Kraynik-Reinelt cell just before its remap.
+struct ReducedLattice {
+    Eigen::Matrix3d basis, inverse;
+    Eigen::Vector3d height;   // distance between opposite faces, per fractional axis
+};
+
+ReducedLattice reduce(const Cell& cell)
+{
+    Eigen::Vector3d u = cell.basis.col(0), v = cell.basis.col(1);
+    const Eigen::Vector3d w = cell.basis.col(2);
+    if (v.squaredNorm() < u.squaredNorm()) std::swap(u, v);
+    for (int iteration = 0; iteration < 200; ++iteration) {
+        v -= std::round(u.dot(v) / u.squaredNorm()) * u;
+        if (v.squaredNorm() >= u.squaredNorm()) break;
+        std::swap(u, v);
+    }
+    ReducedLattice lattice;
+    lattice.basis.col(0) = u;
+    lattice.basis.col(1) = v;
+    lattice.basis.col(2) = w;
+    lattice.inverse = lattice.basis.inverse();
+    const double volume = std::abs(lattice.basis.determinant());
+    lattice.height = Eigen::Vector3d(volume / v.cross(w).norm(), volume / w.cross(u).norm(),
+                                     volume / u.cross(v).norm());
+    return lattice;
+}
+
+// Largest list cutoff for which every pair in range has one image in range, the minimum
+// image of engine::minimum_image is exact, and rounding reduced fractional differences finds
+// that image (the prefilter below): half the smallest reduced height (which is below half
+// the shortest lattice vector); Lees-Edwards' rounding along y then x also needs Lx, Ly.
+double cutoff_limit(const Cell& cell, const ReducedLattice& lattice)
+{
+    double limit = lattice.height.minCoeff();
+    if (cell.kind == CellKind::lees_edwards) limit = std::min({limit, cell.lx, cell.ly});
+    return 0.5 * limit;
+}
+
+// The affine map F since the build (see the top of the file), chosen among the maps that
+// carry the build lattice onto the current one; nullopt when the cells are not related.
+std::optional<Eigen::Matrix3d> affine_map_since(const Cell& build, const Cell& now)
+{
+    if (build.kind != now.kind || build.lx != now.lx || build.ly != now.ly || build.lz != now.lz)
+        return std::nullopt;
+    Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
+    if (now.kind == CellKind::lees_edwards) {
+        // The shift is known modulo Lx; the shortest representative is the physical strain
+        // for any realistic interval between builds (a longer one only costs a rebuild).
+        double d = now.shift - build.shift;
+        d -= now.lx * std::round(d / now.lx);
+        f(0, 1) = d / now.ly;
+    } else {
+        const double eps = now.eps_since_remap - build.eps_since_remap +
+                           static_cast<double>(now.remaps - build.remaps) * engine::kr_period_strain;
+        f(0, 0) = std::exp(eps);
+        f(1, 1) = std::exp(-eps);
+    }
+    return f;
+}
+
+double list_cutoff_for(const components::Particles& particles, double skin, double h_max)
+{
+    if (particles.size() == 0) return skin;
+    const double a_max = particles.radius.maxCoeff();
+    // tracking_range(ai, aj) <= tracking_range(a_max, a_max) in both branches.
+    return tracking_range(a_max, a_max, h_max) + skin;
+}
+
+std::uint64_t pair_key(std::int32_t i, std::int32_t j)
+{
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) << 32) |
+           static_cast<std::uint32_t>(j);
+}
+
+// Contact history of the old list copied onto the same keys (i, j) of the new one.
+void carry_history(const components::Pairs& old_pairs, components::Pairs& pairs)
+{
+    const std::size_t m_old = old_pairs.size();
+    if (m_old == 0 || old_pairs.contact.size() != m_old || old_pairs.sliding.size() != m_old ||
+        static_cast<std::size_t>(old_pairs.xi.cols()) != m_old)
+        return;
+    std::vector<std::uint64_t> keys(m_old);
+    for (std::size_t k = 0; k < m_old; ++k) keys[k] = pair_key(old_pairs.i[k], old_pairs.j[k]);
+    std::vector<std::size_t> order(m_old);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    // Our own lists are sorted already; anything else is sorted by key here.
+    if (!std::is_sorted(keys.begin(), keys.end())) {
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+        std::vector<std::uint64_t> sorted(m_old);
+        for (std::size_t k = 0; k < m_old; ++k) sorted[k] = keys[order[k]];
+        keys.swap(sorted);
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), 1024), [&](const auto& range) {
+        for (std::size_t p = range.begin(); p != range.end(); ++p) {
+            const std::uint64_t key = pair_key(pairs.i[p], pairs.j[p]);
+            const auto it = std::lower_bound(keys.begin(), keys.end(), key);
+            if (it == keys.end() || *it != key) continue;
+            const std::size_t k = order[static_cast<std::size_t>(it - keys.begin())];
+            pairs.contact[p] = old_pairs.contact[k];
+            pairs.sliding[p] = old_pairs.sliding[k];
+            pairs.xi.col(static_cast<Eigen::Index>(p)) = old_pairs.xi.col(static_cast<Eigen::Index>(k));
+        }
+    });
+}
+
+// For each particle its pairs in ascending pair index.  With pairs sorted by (i, j) the pairs
+// where p is j (from smaller i) all precede those where p is i.
+void build_particle_pairs(std::size_t n, const components::Pairs& pairs,
+                          const std::vector<std::size_t>& first_as_i, components::ParticlePairs& out)
+{
+    const std::size_t m = pairs.size();
+    std::vector<std::int32_t> count_as_j(n, 0);
+    for (std::size_t p = 0; p < m; ++p) ++count_as_j[static_cast<std::size_t>(pairs.j[p])];
+    out.start.assign(n + 1, 0);
+    for (std::size_t q = 0; q < n; ++q) {
+        const auto as_i = static_cast<std::int32_t>(first_as_i[q + 1] - first_as_i[q]);
+        out.start[q + 1] = out.start[q] + count_as_j[q] + as_i;
+    }
+    out.pair.assign(2 * m, 0);
+    out.second.assign(2 * m, 0);
+
+    // Second members in pair order (serial, one pass) ...
+    std::vector<std::int32_t> cursor(out.start.begin(), out.start.end() - 1);
+    for (std::size_t p = 0; p < m; ++p) {
+        const auto q = static_cast<std::size_t>(pairs.j[p]);
+        const auto slot = static_cast<std::size_t>(cursor[q]++);
+        out.pair[slot] = static_cast<std::int32_t>(p);
+        out.second[slot] = 1;
+    }
+
+    // ... then first members, a contiguous block per particle.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const auto& range) {
+        for (std::size_t q = range.begin(); q != range.end(); ++q) {
+            auto slot = static_cast<std::size_t>(out.start[q] + count_as_j[q]);
+            for (std::size_t p = first_as_i[q]; p != first_as_i[q + 1]; ++p, ++slot)
+                out.pair[slot] = static_cast<std::int32_t>(p);
+        }
+    });
+}
+
+}  // namespace
+
+void Neighbours::operator()(engine::World& world)
+{
+    if (needs_rebuild(world))
+        rebuild(world);
+    else
+        world.neighbours.rebuilt_this_step = false;
+}
+
+bool Neighbours::needs_rebuild(const engine::World& world) const
+{
+    const auto& book = world.neighbours;
+    const auto& particles = world.particles;
+    const std::size_t n = particles.size();
+
+    // Never built by us for this world, or built for other sizes, radii or parameters.
+    if (book.list_cutoff == 0 || world.pairs.size() == 0) return true;
+    if (last_build.world != &world || last_build.rebuilds != book.rebuilds) return true;
+    if (static_cast<std::size_t>(book.position_at_build.cols()) != n ||
+        static_cast<std::size_t>(particles.position.cols()) != n ||
+        world.particle_pairs.start.size() != n + 1)
+        return true;
+    if (book.list_cutoff != list_cutoff_for(particles, skin, lub_max_gap)) return true;
+
+    // Allowed non-affine displacement: the skin shrunk by the affine stretch since the build.
+    const auto f = affine_map_since(last_build.cell, world.cell);
+    if (!f) return true;
+    const double sigma_min = Eigen::JacobiSVD<Eigen::Matrix3d>(*f).singularValues().minCoeff();
+    const double r_c_max = book.list_cutoff - skin;
+    const double allowed = 0.5 * (sigma_min * book.list_cutoff - r_c_max);
+    if (!(allowed > 0)) return true;
+
+    // Largest non-affine displacement, through the minimum image (positions are wrapped).
+    const Eigen::Matrix3d map = *f;
+    const double max_sq = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, n, 2048), 0.0,
+        [&](const auto& range, double acc) {
+            for (std::size_t q = range.begin(); q != range.end(); ++q) {
+                const auto c = static_cast<Eigen::Index>(q);
+                const Eigen::Vector3d d = particles.position.col(c) - map * book.position_at_build.col(c);
+                acc = std::max(acc, engine::minimum_image(world.cell, d).r.squaredNorm());
+            }
+            return acc;
+        },
+        [](double a, double b) { return std::max(a, b); });
+    return !(max_sq <= allowed * allowed);
+}
+
+void Neighbours::rebuild(engine::World& world)
+{
+    const auto& particles = world.particles;
+    const auto& position = particles.position;
+    const auto& radius = particles.radius;
+    const Cell& cell = world.cell;
+    const std::size_t n = particles.size();
+    const double h_max = lub_max_gap;
+    const double cutoff = list_cutoff_for(particles, skin, h_max);
+
+    // Checks: finite positions, a cutoff the cell can hold.
+    if (static_cast<std::size_t>(position.cols()) != n)
+        throw engine::Error("neighbours: " + std::to_string(position.cols()) + " positions for " +
+                            std::to_string(n) + " radii");
+    for (std::size_t q = 0; q < n; ++q)
+        if (!position.col(static_cast<Eigen::Index>(q)).allFinite())
+            throw engine::Error("neighbours: particle " + std::to_string(q) +
+                                " has a non-finite position");
+    const ReducedLattice lattice = reduce(cell);
+    const double limit = cutoff_limit(cell, lattice);
+    if (n > 0 && !(cutoff < limit))
+        throw engine::Error("neighbours: r_c + skin = " + std::to_string(cutoff) +
+                            " of the largest pair is not below half the smallest cell height " +
+                            std::to_string(limit) + " (a); enlarge the cell or reduce the skin");
+
+    // Bins along the reduced axes, each at least one cutoff thick, so a pair in range sits in
+    // neighbouring bins (periodically); capped near 2N bins for dilute systems.
+    std::array<int, 3> bins{};
+    for (int k = 0; k < 3; ++k)
+        bins[k] = std::max(1, static_cast<int>(std::floor(lattice.height[k] / (cutoff * (1 + 1e-12)))));
+    const double bin_cap = std::max(27.0, 2.0 * static_cast<double>(n));
+    while (double(bins[0]) * bins[1] * bins[2] > bin_cap) {
+        int& largest = *std::max_element(bins.begin(), bins.end());
+        largest = std::max(1, largest / 2);
+    }
+    const std::size_t bin_count = static_cast<std::size_t>(bins[0]) * bins[1] * bins[2];
+
+    // Reduced fractional coordinates, wrapped to [0, 1), and the bin of each particle.
+    Eigen::Matrix3Xd frac(3, static_cast<Eigen::Index>(n));
+    std::vector<std::uint32_t> bin_of(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2048), [&](const auto& range) {
+        for (std::size_t q = range.begin(); q != range.end(); ++q) {
+            const auto c = static_cast<Eigen::Index>(q);
+            Eigen::Vector3d g = lattice.inverse * position.col(c);
+            std::array<int, 3> b{};
+            for (int k = 0; k < 3; ++k) {
+                g[k] -= std::floor(g[k]);
+                if (g[k] >= 1.0) g[k] -= 1.0;
+                b[k] = std::min(bins[k] - 1, static_cast<int>(g[k] * bins[k]));
+            }
+            frac.col(c) = g;
+            bin_of[q] = static_cast<std::uint32_t>((b[0] * bins[1] + b[1]) * bins[2] + b[2]);
+        }
+    });
+
+    // Counting sort into bins, ascending particle index within a bin.
+    std::vector<std::uint32_t> bin_start(bin_count + 1, 0);
+    for (std::size_t q = 0; q < n; ++q) ++bin_start[bin_of[q] + 1];
+    std::partial_sum(bin_start.begin(), bin_start.end(), bin_start.begin());
+    std::vector<std::int32_t> member(n);
+    Eigen::Matrix3Xd member_frac(3, static_cast<Eigen::Index>(n));
+    {
+        std::vector<std::uint32_t> cursor(bin_start.begin(), bin_start.end() - 1);
+        for (std::size_t q = 0; q < n; ++q) {
+            const std::uint32_t slot = cursor[bin_of[q]]++;
+            member[slot] = static_cast<std::int32_t>(q);
+            member_frac.col(slot) = frac.col(static_cast<Eigen::Index>(q));
+        }
+    }
+
+    // Stencil offsets per axis, without repeats when an axis has one or two bins.
+    std::array<std::vector<int>, 3> offsets;
+    for (int k = 0; k < 3; ++k)
+        offsets[k] = bins[k] == 1 ? std::vector<int>{0}
+                   : bins[k] == 2 ? std::vector<int>{0, 1}
+                                  : std::vector<int>{-1, 0, 1};
+
+    // Search: every particle i collects its partners j > i, sorted by j.  A cheap prefilter
+    // (rounded reduced fractional difference, exact below cutoff_limit) spares most minimum
+    // images; the kept geometry is engine::minimum_image's, as in the geometry system.
+    const std::size_t chunks = (n + chunk_size - 1) / chunk_size;
+    std::vector<std::vector<Candidate>> found(chunks);
+    std::vector<std::size_t> count(n + 1, 0);
+    const double prefilter_sq = std::pow(cutoff * (1 + 1e-8), 2);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
+        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+            auto& out = found[c];
+            const std::size_t end = std::min(n, (c + 1) * chunk_size);
+            for (std::size_t q = c * chunk_size; q != end; ++q) {
+                const auto i = static_cast<std::int32_t>(q);
+                const Eigen::Vector3d gi = frac.col(i);
+                const Eigen::Vector3d xi = position.col(i);
+                const double ai = radius[i];
+                const std::size_t first = out.size();
+                const std::uint32_t b = bin_of[q];
+                const int b2 = static_cast<int>(b % bins[2]);
+                const int b1 = static_cast<int>((b / bins[2]) % bins[1]);
+                const int b0 = static_cast<int>(b / (bins[2] * bins[1]));
+                for (int o0 : offsets[0])
+                    for (int o1 : offsets[1])
+                        for (int o2 : offsets[2]) {
+                            const int n0 = (b0 + o0 + bins[0]) % bins[0];
+                            const int n1 = (b1 + o1 + bins[1]) % bins[1];
+                            const int n2 = (b2 + o2 + bins[2]) % bins[2];
+                            const auto nb = static_cast<std::size_t>((n0 * bins[1] + n1) * bins[2] + n2);
+                            for (std::uint32_t s = bin_start[nb]; s != bin_start[nb + 1]; ++s) {
+                                const std::int32_t j = member[s];
+                                if (j <= i) continue;
+                                Eigen::Vector3d dg = member_frac.col(s) - gi;
+                                for (int k = 0; k < 3; ++k) dg[k] -= std::floor(dg[k] + 0.5);
+                                if ((lattice.basis * dg).squaredNorm() >= prefilter_sq) continue;
+                                const auto image = engine::minimum_image(cell, position.col(j) - xi);
+                                const double distance = image.r.norm();
+                                if (distance < tracking_range(ai, radius[j], h_max) + skin)
+                                    out.push_back({j, distance, image.r, image.shift});
+                            }
+                        }
+                std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+                          [](const Candidate& x, const Candidate& y) { return x.j < y.j; });
+                count[q + 1] = out.size() - first;
+            }
+        }
+    });
+    std::partial_sum(count.begin(), count.end(), count.begin());   // first pair of each i
+    const std::size_t m = count[n];
+
+    // The new list in (i, j) order with the build geometry; history carried by key.
+    components::Pairs old_pairs;
+    std::swap(old_pairs, world.pairs);
+    auto& pairs = world.pairs;
+    pairs.resize(m);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
+        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+            std::size_t p = count[c * chunk_size];
+            std::size_t q = c * chunk_size;
+            for (const Candidate& cand : found[c]) {
+                while (count[q + 1] <= p) ++q;   // owner i of slot p
+                const auto col = static_cast<Eigen::Index>(p);
+                const double ai = radius[static_cast<Eigen::Index>(q)], aj = radius[cand.j];
+                pairs.i[p] = static_cast<std::int32_t>(q);
+                pairs.j[p] = cand.j;
+                pairs.r.col(col) = cand.r;
+                pairs.shift.col(col) = cand.shift;
+                // Coincident centres have no direction; leave the normal zero.
+                if (cand.distance > 0) pairs.normal.col(col) = cand.r / cand.distance;
+                pairs.distance[p] = cand.distance;
+                pairs.gap[p] = cand.distance / (0.5 * (ai + aj)) - 2.0;
+                pairs.tracked[p] = cand.distance < tracking_range(ai, aj, h_max) ? 1 : 0;
+                ++p;
+            }
+        }
+    });
+    carry_history(old_pairs, pairs);
+    build_particle_pairs(n, pairs, count, world.particle_pairs);
+
+    // Bookkeeping for the rebuild test and for the solver's symbolic analysis.
+    auto& book = world.neighbours;
+    book.position_at_build = position;
+    book.list_cutoff = cutoff;
+    book.rebuilds += 1;
+    book.rebuilt_this_step = true;
+    world.linear.pattern_version += 1;
+    last_build.world = &world;
+    last_build.rebuilds = book.rebuilds;
+    last_build.cell = cell;
+}
+
+}  // namespace systems

@@ -1,1 +1,131 @@
-// placeholder: being written
+#include "systems/pair_update.hpp"
+
+#include "engine/cell_geometry.hpp"
+#include "systems/shared/pair_range.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace systems {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+// Slip velocity of j's surface relative to i's at the contact (physics.md 5.2), from the
+// relative translational velocity U_j* - U_i and total angular velocities.
+Vec3 slip_velocity(const Vec3& n, const Vec3& du_rel, const Vec3& omega_i, const Vec3& omega_j,
+                   double ai, double aj)
+{
+    const Vec3 v = du_rel - (ai * omega_i + aj * omega_j).cross(n);
+    return v - n.dot(v) * n;
+}
+
+}  // namespace
+
+void PairUpdate::operator()(engine::World& world) const
+{
+    auto& pairs = world.pairs;
+    const auto& particles = world.particles;
+    const auto& start = world.integrator;
+    const auto& flow = world.flow;
+    const auto& cell = world.cell;
+    const double dt = start.dt_pending;
+    const std::size_t n_pairs = pairs.size();
+
+    const double max_slip = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, n_pairs, 256), 0.0,
+        [&](const tbb::blocked_range<std::size_t>& range, double local_max) {
+            for (std::size_t p = range.begin(); p != range.end(); ++p) {
+                const auto i = pairs.i[p], j = pairs.j[p];
+                const auto c = static_cast<Eigen::Index>(p);
+                const double ai = particles.radius[i], aj = particles.radius[j];
+
+                // 1. Spring advance with the stage's slip velocity.
+                bool was_contact = false;
+                Vec3 xi = Vec3::Zero();
+                if (stage == PairStage::predictor || stage == PairStage::euler) {
+                    was_contact = start.contact_start[p] != 0;
+                    if (was_contact && law.friction) {
+                        const Vec3 n = start.pair_normal_start.col(c);
+                        const Vec3 du = flow.grad_u * start.pair_r_start.col(c) +
+                                        start.velocity_pred.col(j) - start.velocity_pred.col(i);
+                        const Vec3 v = slip_velocity(n, du, flow.omega_inf + start.omega_pred.col(i),
+                                                     flow.omega_inf + start.omega_pred.col(j), ai, aj);
+                        local_max = std::max(local_max, v.norm());
+                        xi = start.xi_start.col(c) + v * dt;
+                    }
+                } else if (stage == PairStage::corrector) {
+                    was_contact = pairs.contact[p] != 0;
+                    if (was_contact && law.friction) {
+                        // Averaged velocities; the image velocity averages L s(t) and L s(t+dt),
+                        // i.e. the relative affine velocity is L (r(X) + r(X')) / 2.
+                        const Vec3 n = pairs.normal.col(c);
+                        const Vec3 du = 0.5 * flow.grad_u * (start.pair_r_start.col(c) + pairs.r.col(c)) +
+                                        0.5 * (start.velocity_pred.col(j) + particles.velocity_na.col(j)) -
+                                        0.5 * (start.velocity_pred.col(i) + particles.velocity_na.col(i));
+                        const Vec3 oi = flow.omega_inf + 0.5 * (start.omega_pred.col(i) + particles.omega_na.col(i));
+                        const Vec3 oj = flow.omega_inf + 0.5 * (start.omega_pred.col(j) + particles.omega_na.col(j));
+                        const Vec3 v = slip_velocity(n, du, oi, oj, ai, aj);
+                        local_max = std::max(local_max, v.norm());
+                        const Vec3 base = start.contact_start[p] ? Vec3(start.xi_start.col(c)) : Vec3::Zero();
+                        xi = base + v * dt;
+                    }
+                } else {
+                    was_contact = pairs.contact[p] != 0;
+                    xi = pairs.xi.col(c);
+                }
+
+                // 2. Geometry at the current positions.
+                const auto image = engine::minimum_image(cell, particles.position.col(j) - particles.position.col(i));
+                const double dist = image.r.norm();
+                const Vec3 n = image.r / dist;
+                const double abar = 0.5 * (ai + aj);
+                const double h = dist / abar - 2.0;
+                pairs.r.col(c) = image.r;
+                pairs.shift.col(c) = image.shift;
+                pairs.normal.col(c) = n;
+                pairs.distance[p] = dist;
+                pairs.gap[p] = h;
+
+                // 3. Tracked and contact flags; the predictor finds no new pairs.
+                bool tracked = dist < tracking_range(ai, aj, lub_max_gap);
+                if (stage == PairStage::predictor) tracked = tracked && start.tracked_start[p];
+                const bool contact = law.contacts && tracked && h <= 0.0;
+                pairs.tracked[p] = tracked;
+
+                // 4. Spring: new contacts start at zero; continuing ones are projected on the
+                //    new tangent plane, then the Coulomb law rescales a sliding spring.
+                std::uint8_t sliding = 0;
+                if (!contact || !law.friction) {
+                    xi.setZero();
+                } else if (!was_contact) {
+                    xi.setZero();
+                } else if (stage == PairStage::refresh) {
+                    sliding = pairs.sliding[p];
+                } else {
+                    xi -= xi.dot(n) * n;
+                    const double fn = law.kn * abar * abar * (-h);
+                    const double ft = law.kt * abar * xi.norm();
+                    const bool was_sliding = start.sliding_start[p] != 0;
+                    const double limit = (was_sliding ? law.mu_dynamic : law.mu_static) * fn;
+                    if (ft > limit) {
+                        sliding = 1;
+                        xi *= (ft > 0 ? law.mu_dynamic * fn / ft : 0.0);
+                    }
+                }
+                pairs.contact[p] = contact;
+                pairs.sliding[p] = sliding;
+                pairs.xi.col(c) = xi;
+            }
+            return local_max;
+        },
+        [](double a, double b) { return std::max(a, b); });
+    if (stage != PairStage::refresh) pairs.max_slip_speed = max_slip;
+}
+
+}  // namespace systems

@@ -1,1 +1,42 @@
-// placeholder: being written
+#include "systems/repulsion.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+namespace systems {
+
+double RepulsionLaw::force(double ai, double aj, double g) const
+{
+    const double pre = prefactor == engine::RepulsionPrefactor::derjaguin ? ai * aj / (ai + aj) : 1.0;
+    return scale * pre * (g > 0 ? std::exp(-g / length) : 1.0);
+}
+
+double RepulsionLaw::potential(double ai, double aj, double g) const
+{
+    // Integral of f over r from r to infinity (cut-off ignored); linear continuation in overlap.
+    const double pre = prefactor == engine::RepulsionPrefactor::derjaguin ? ai * aj / (ai + aj) : 1.0;
+    return g > 0 ? scale * pre * length * std::exp(-g / length) : scale * pre * (length - g);
+}
+
+void Repulsion::operator()(engine::World& world) const
+{
+    const auto& pairs = world.pairs;
+    const auto& radius = world.particles.radius;
+    auto& out = world.interactions;
+    const std::size_t n = pairs.size();
+    if (out.repulsion.size() != n) out.resize_repulsion(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t p = range.begin(); p != range.end(); ++p) {
+            if (!pairs.tracked[p]) {
+                out.repulsion[p] = 0;
+                continue;
+            }
+            const double ai = radius[pairs.i[p]], aj = radius[pairs.j[p]];
+            out.repulsion[p] = law.force(ai, aj, pairs.distance[p] - ai - aj);
+        }
+    });
+}
+
+}  // namespace systems

@@ -1,1 +1,203 @@
-// placeholder: being written
+#include "systems/schedule.hpp"
+
+#include "engine/pipeline.hpp"
+#include "systems/contacts.hpp"
+#include "systems/deform.hpp"
+#include "systems/integrate.hpp"
+#include "systems/lubrication.hpp"
+#include "systems/neighbours.hpp"
+#include "systems/pair_update.hpp"
+#include "systems/repulsion.hpp"
+#include "systems/solve.hpp"
+#include "systems/stress.hpp"
+
+#include <vector>
+
+namespace systems {
+
+namespace {
+
+using engine::Pipeline;
+using NodeId = Pipeline::NodeId;
+
+class Program final : public engine::StepProgram {
+public:
+    Program(const engine::Scene& scene, engine::World& world, bool serial) : world_(world)
+    {
+        const auto& ph = scene.physics;
+        const double kn = engine::resolved_kn(scene);
+        law_.contacts = ph.contacts;
+        law_.friction = ph.contacts && ph.mu_static > 0;
+        law_.kn = kn;
+        law_.kt = engine::resolved_kt(scene);
+        law_.mu_static = ph.mu_static;
+        law_.mu_dynamic = ph.mu_dynamic;
+
+        neighbours_.skin = scene.numerics.skin;
+        neighbours_.lub_max_gap = ph.lub_max_gap;
+        lubrication_.law = make_lubrication_law(ph, kn);
+        contacts_.law = law_;
+        contacts_.dashpot = lubrication_.law;
+        repulsion_.law.scale = 1.0 / scene.rate;
+        repulsion_.law.length = ph.repulsion_length;
+        repulsion_.law.prefactor = ph.repulsion_prefactor;
+        world.repulsion_scale = repulsion_.law.scale;
+        with_repulsion_ = ph.repulsion;
+        with_contacts_ = ph.contacts;
+
+        SolveOptions so;
+        so.drag = ph.drag;
+        // With squeeze-only lubrication and no friction no torque couples to anything.
+        so.rotations = ph.lubrication == engine::LubricationModel::tangential || law_.friction;
+        so.ordering = scene.numerics.ordering;
+        solve_ = Solve(so);
+
+        stress_.volume = world.cell.volume();
+        stress_.enabled = &stress_requested_;
+        control_.disp_max = scene.numerics.disp_max;
+        control_.dt_min = scene.numerics.dt_min;
+        control_.dt_max = scene.numerics.dt_max;
+        control_.fixed_dt = scene.numerics.fixed_dt;
+        euler_ = scene.numerics.integrator == engine::Integrator::euler;
+
+        for (Pipeline* p : {&init_, &eval_, &step_}) p->set_serial(serial);
+        build_init();
+        build_eval();
+        euler_ ? build_euler_step() : build_pc_step();
+        for (Pipeline* p : {&init_, &eval_, &step_}) p->check_access();
+    }
+
+    void initialise(engine::World&) override { init_.run(); }
+    void evaluate(engine::World&) override { eval_.run(); }
+    void step(engine::World&) override
+    {
+        step_.run();
+        stress_requested_ = false;
+    }
+    void request_stress(bool on) override { stress_requested_ = on; }
+    std::string schedule_dot() const override { return step_.to_dot(); }
+
+private:
+    engine::World& world_;
+    ContactLaw law_;
+    Neighbours neighbours_;
+    Lubrication lubrication_;
+    Contacts contacts_;
+    Repulsion repulsion_;
+    Solve solve_;
+    Stress stress_;
+    StepControl control_;
+    bool with_repulsion_ = true, with_contacts_ = true, euler_ = false;
+    bool stress_requested_ = false;
+    Pipeline init_, eval_, step_;
+
+    PairUpdate pair_update(PairStage stage) const { return PairUpdate{stage, neighbours_.lub_max_gap, law_}; }
+
+    // Lubrication, contacts and repulsion side by side after `before`; returns their ids.
+    std::vector<NodeId> add_forces(Pipeline& p, NodeId before)
+    {
+        std::vector<NodeId> ids;
+        ids.push_back(p.add_system(lubrication_, world_));
+        if (with_contacts_) ids.push_back(p.add_system(contacts_, world_));
+        if (with_repulsion_) ids.push_back(p.add_system(repulsion_, world_));
+        for (NodeId id : ids) p.after(before, id);
+        return ids;
+    }
+
+    NodeId add_stage(Pipeline& p, PairStage stage)
+    {
+        PairUpdate update = pair_update(stage);
+        return p.add(std::string(PairUpdate::name) + "_" + stage_name(stage), PairUpdate::access(),
+                     [update, this] { update(world_); });
+    }
+
+    static const char* stage_name(PairStage s)
+    {
+        switch (s) {
+        case PairStage::refresh: return "refresh";
+        case PairStage::predictor: return "predictor";
+        case PairStage::corrector: return "corrector";
+        case PairStage::euler: return "euler";
+        }
+        return "?";
+    }
+
+    // Neighbour search, then (after a rebuild) a geometry refresh of the new list.
+    NodeId add_neighbours(Pipeline& p, NodeId before, bool always_refresh)
+    {
+        const NodeId nb = p.add_system(neighbours_, world_);
+        if (before >= 0) p.after(before, nb);
+        PairUpdate refresh = pair_update(PairStage::refresh);
+        const NodeId rf = p.add("pair_update_refresh", PairUpdate::access(), [refresh, always_refresh, this] {
+            if (always_refresh || world_.neighbours.rebuilt_this_step) refresh(world_);
+        });
+        p.after(nb, rf);
+        return rf;
+    }
+
+    void build_init()
+    {
+        const NodeId rf = add_neighbours(init_, -1, true);
+        add_forces(init_, rf);
+    }
+
+    void build_eval()
+    {
+        const NodeId solve = eval_.add("solve", Solve::access(), [this] { solve_(world_); });
+        Stress always = stress_;
+        always.enabled = nullptr;
+        const NodeId stress = eval_.add("stress", Stress::access(), [always, this] { always(world_); });
+        eval_.after(solve, stress);
+    }
+
+    // Predictor-corrector (physics.md 8.3).
+    void build_pc_step()
+    {
+        Pipeline& p = step_;
+        const NodeId solve_pred = p.add("solve_predictor", Solve::access(), [this] { solve_(world_); });
+        const NodeId stress = p.add_system(stress_, world_);
+        const NodeId start = p.add("step_start", StepStart::access(), [this] { StepStart{control_}(world_); });
+        p.after(solve_pred, {stress, start});
+        const NodeId deform = p.add("deform", Deform::access(), [this] { Deform{}(world_); });
+        const NodeId move_pred = p.add("predictor_move", PredictorMove::access(), [this] { PredictorMove{}(world_); });
+        p.after(start, {deform, move_pred});
+        const NodeId update_pred = add_stage(p, PairStage::predictor);
+        p.after({deform, move_pred, stress}, update_pred);
+        const auto forces_pred = add_forces(p, update_pred);
+        const NodeId solve_corr = p.add("solve_corrector", Solve::access(), [this] { solve_(world_); });
+        for (NodeId f : forces_pred) p.after(f, solve_corr);
+        const NodeId move_corr = p.add("corrector_move", CorrectorMove::access(), [this] { CorrectorMove{}(world_); });
+        p.after(solve_corr, move_corr);
+        const NodeId update_corr = add_stage(p, PairStage::corrector);
+        p.after(move_corr, update_corr);
+        const NodeId refresh = add_neighbours(p, update_corr, false);
+        add_forces(p, refresh);
+    }
+
+    // Explicit Euler (physics.md 8.4).
+    void build_euler_step()
+    {
+        Pipeline& p = step_;
+        const NodeId solve = p.add("solve", Solve::access(), [this] { solve_(world_); });
+        const NodeId stress = p.add_system(stress_, world_);
+        const NodeId start = p.add("step_start", StepStart::access(), [this] { StepStart{control_}(world_); });
+        p.after(solve, {stress, start});
+        const NodeId deform = p.add("deform", Deform::access(), [this] { Deform{}(world_); });
+        p.after(start, deform);
+        const NodeId move = p.add("euler_move", EulerMove::access(), [this] { EulerMove{}(world_); });
+        p.after(deform, move);
+        const NodeId update = add_stage(p, PairStage::euler);
+        p.after({move, stress}, update);
+        const NodeId refresh = add_neighbours(p, update, false);
+        add_forces(p, refresh);
+    }
+};
+
+}  // namespace
+
+std::unique_ptr<engine::StepProgram> make_program(const engine::Scene& scene, engine::World& world, bool serial)
+{
+    return std::make_unique<Program>(scene, world, serial);
+}
+
+}  // namespace systems

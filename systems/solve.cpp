@@ -1,1 +1,265 @@
-// placeholder: being written
+#include "systems/solve.hpp"
+
+#include "engine/error.hpp"
+
+#include <cholmod.h>
+#include <dlfcn.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <numeric>
+#include <string>
+
+namespace systems {
+
+struct Solve::Cholmod {
+    cholmod_common common{};
+    cholmod_factor* factor = nullptr;
+    Cholmod() { cholmod_start(&common); }
+    ~Cholmod()
+    {
+        if (factor) cholmod_free_factor(&factor, &common);
+        cholmod_finish(&common);
+    }
+};
+
+Solve::Solve(SolveOptions options) : options_(options), cholmod_(std::make_unique<Cholmod>())
+{
+    auto& c = cholmod_->common;
+    c.supernodal = CHOLMOD_SUPERNODAL;
+    c.final_ll = 1;
+    if (options_.ordering == engine::Ordering::amd) {
+        c.nmethods = 1;
+        c.method[0].ordering = CHOLMOD_AMD;
+        c.postorder = 1;
+    } else if (options_.ordering == engine::Ordering::metis) {
+        c.nmethods = 1;
+        c.method[0].ordering = CHOLMOD_METIS;
+        c.postorder = 1;
+    }
+}
+
+Solve::~Solve() = default;
+Solve::Solve(Solve&&) noexcept = default;
+Solve& Solve::operator=(Solve&&) noexcept = default;
+
+namespace {
+
+cholmod_sparse view_sparse(components::Linear& linear)
+{
+    const auto n = static_cast<std::size_t>(linear.col_ptr.size() - 1);
+    cholmod_sparse a{};
+    a.nrow = n;
+    a.ncol = n;
+    a.nzmax = linear.values.size();
+    a.p = linear.col_ptr.data();
+    a.i = linear.row_index.data();
+    a.x = linear.values.data();
+    a.stype = 1;   // upper triangle stored
+    a.itype = CHOLMOD_INT;
+    a.xtype = CHOLMOD_REAL;
+    a.dtype = CHOLMOD_DOUBLE;
+    a.sorted = 1;
+    a.packed = 1;
+    return a;
+}
+
+}  // namespace
+
+void Solve::build_pattern(engine::World& world)
+{
+    const auto& pairs = world.pairs;
+    auto& lin = world.linear;
+    const int d = options_.rotations ? 6 : 3;
+    const std::size_t n = world.particles.size();
+    lin.dofs_per_particle = d;
+
+    // Pairs by column particle j, ordered by i.
+    lin.upper_count.assign(n, 0);
+    for (std::size_t p = 0; p < pairs.size(); ++p) lin.upper_count[static_cast<std::size_t>(pairs.j[p])]++;
+    column_pairs_start_.assign(n + 1, 0);
+    for (std::size_t k = 0; k < n; ++k) column_pairs_start_[k + 1] = column_pairs_start_[k] + lin.upper_count[k];
+    column_pairs_.assign(pairs.size(), 0);
+    std::vector<std::int32_t> fill(column_pairs_start_.begin(), column_pairs_start_.end() - 1);
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+        column_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pairs.j[p])]++)] = static_cast<std::int32_t>(p);
+    lin.pair_rank.assign(pairs.size(), 0);
+    for (std::size_t k = 0; k < n; ++k) {
+        auto first = column_pairs_.begin() + column_pairs_start_[k], last = column_pairs_.begin() + column_pairs_start_[k + 1];
+        std::sort(first, last, [&](std::int32_t a, std::int32_t b) { return pairs.i[static_cast<std::size_t>(a)] < pairs.i[static_cast<std::size_t>(b)]; });
+        int rank = 0;
+        for (auto it = first; it != last; ++it) lin.pair_rank[static_cast<std::size_t>(*it)] = rank++;
+    }
+
+    // Column pointers and row indices.
+    const std::size_t dofs = n * static_cast<std::size_t>(d);
+    lin.col_ptr.assign(dofs + 1, 0);
+    for (std::size_t k = 0; k < n; ++k)
+        for (int b = 0; b < d; ++b) {
+            const std::size_t col = k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b);
+            lin.col_ptr[col + 1] = lin.col_ptr[col] + d * lin.upper_count[k] + b + 1;
+        }
+    lin.row_index.assign(static_cast<std::size_t>(lin.col_ptr.back()), 0);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
+        for (int b = 0; b < d; ++b) {
+            int pos = lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)];
+            for (int q = column_pairs_start_[k]; q < column_pairs_start_[k + 1]; ++q) {
+                const int i = pairs.i[static_cast<std::size_t>(column_pairs_[static_cast<std::size_t>(q)])];
+                for (int a = 0; a < d; ++a) lin.row_index[static_cast<std::size_t>(pos++)] = d * i + a;
+            }
+            for (int a = 0; a <= b; ++a) lin.row_index[static_cast<std::size_t>(pos++)] = d * static_cast<int>(k) + a;
+        }
+    });
+    lin.values.assign(lin.row_index.size(), 0.0);
+    lin.rhs.setZero(static_cast<Eigen::Index>(dofs), 3);
+    lin.solution.setZero(static_cast<Eigen::Index>(dofs), 3);
+
+    // Symbolic analysis (ordering, elimination tree, supernodes) for this pattern.
+    auto& cm = *cholmod_;
+    if (cm.factor) cholmod_free_factor(&cm.factor, &cm.common);
+    cholmod_sparse a = view_sparse(lin);
+    cm.factor = cholmod_analyze(&a, &cm.common);
+    if (!cm.factor || cm.common.status < CHOLMOD_OK)
+        throw engine::Error("solve: CHOLMOD symbolic analysis failed (status " + std::to_string(cm.common.status) + ")");
+    lin.analyses += 1;
+    built_version_ = lin.pattern_version;
+}
+
+void Solve::assemble(engine::World& world)
+{
+    if (built_version_ != world.linear.pattern_version || world.linear.pair_rank.size() != world.pairs.size())
+        build_pattern(world);
+    const auto& pairs = world.pairs;
+    const auto& inter = world.interactions;
+    const auto& radius = world.particles.radius;
+    const auto& pp = world.particle_pairs;
+    auto& lin = world.linear;
+    const int d = lin.dofs_per_particle;
+    const std::size_t n = world.particles.size();
+    const double drag = options_.drag;
+    // Systems a scene does not need are not built: their loads are then absent (zero).
+    const bool has_contact = static_cast<std::size_t>(inter.load_contact.cols()) == pairs.size();
+    const bool has_repulsion = inter.repulsion.size() == pairs.size();
+
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+            // Off-diagonal blocks of column k: R^{ij} of each pair (i, k).
+            for (int q = column_pairs_start_[k]; q < column_pairs_start_[k + 1]; ++q) {
+                const auto p = static_cast<std::size_t>(column_pairs_[static_cast<std::size_t>(q)]);
+                const auto& blk = inter.block_ij[p];
+                const int rank = lin.pair_rank[p];
+                for (int b = 0; b < d; ++b) {
+                    double* col = lin.values.data() + lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] + d * rank;
+                    for (int a = 0; a < d; ++a) col[a] = blk(a, b);
+                }
+            }
+
+            // Diagonal block: drag plus R^{ii} / R^{jj} of every pair of k, in pair order;
+            // right-hand sides gathered the same way.
+            components::Block6 diag = components::Block6::Zero();
+            const double ak = radius[static_cast<Eigen::Index>(k)];
+            for (int a = 0; a < 3; ++a) {
+                diag(a, a) = drag * ak;
+                diag(a + 3, a + 3) = drag * 4.0 / 3.0 * ak * ak * ak;
+            }
+            Eigen::Matrix<double, 6, 3> load = Eigen::Matrix<double, 6, 3>::Zero();
+            for (int q = pp.start[k]; q < pp.start[k + 1]; ++q) {
+                const auto p = static_cast<std::size_t>(pp.pair[static_cast<std::size_t>(q)]);
+                const auto c = static_cast<Eigen::Index>(p);
+                const bool second = pp.second[static_cast<std::size_t>(q)] != 0;
+                diag += second ? inter.block_jj[p] : inter.block_ii[p];
+                const int off = second ? 6 : 0;
+                load.col(0) += inter.load_strain.col(c).segment<6>(off);
+                if (has_contact) load.col(1) += inter.load_contact.col(c).segment<6>(off);
+                if (has_repulsion)
+                    load.col(2).head<3>() -= (second ? -inter.repulsion[p] : inter.repulsion[p]) * pairs.normal.col(c);
+            }
+            for (int b = 0; b < d; ++b) {
+                double* col = lin.values.data() + lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] + d * lin.upper_count[k];
+                for (int a = 0; a <= b; ++a) col[a] = diag(a, b);
+            }
+            lin.rhs.block(static_cast<Eigen::Index>(k) * d, 0, d, 3) = load.topRows(d);
+        }
+    });
+}
+
+void Solve::operator()(engine::World& world)
+{
+    assemble(world);
+    auto& lin = world.linear;
+    auto& cm = *cholmod_;
+    cholmod_sparse a = view_sparse(lin);
+    cholmod_factorize(&a, cm.factor, &cm.common);
+    lin.factorisations += 1;
+    if (cm.common.status == CHOLMOD_NOT_POSDEF || cm.common.status < CHOLMOD_OK) {
+        const long minor = static_cast<long>(cm.factor->minor);
+        throw engine::Error("solve: the resistance matrix is not positive definite (CHOLMOD status " +
+                            std::to_string(cm.common.status) + ", failed at dof " + std::to_string(minor) +
+                            ", particle " + std::to_string(minor / lin.dofs_per_particle) +
+                            ") at step " + std::to_string(world.clock.step) + ", strain " +
+                            std::to_string(world.clock.time) + "; the assembly is wrong");
+    }
+
+    cholmod_dense b{};
+    b.nrow = static_cast<std::size_t>(lin.rhs.rows());
+    b.ncol = 3;
+    b.nzmax = b.nrow * 3;
+    b.d = b.nrow;
+    b.x = lin.rhs.data();
+    b.xtype = CHOLMOD_REAL;
+    b.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* x = cholmod_solve(CHOLMOD_A, cm.factor, &b, &cm.common);
+    if (!x) throw engine::Error("solve: CHOLMOD triangular solve failed");
+    std::copy_n(static_cast<const double*>(x->x), b.nzmax, lin.solution.data());
+    cholmod_free_dense(&x, &cm.common);
+    lin.solves += 1;
+
+    // Total non-affine velocities.
+    const int d = lin.dofs_per_particle;
+    auto& particles = world.particles;
+    const auto n = static_cast<Eigen::Index>(particles.size());
+    for (Eigen::Index k = 0; k < n; ++k) {
+        const Eigen::VectorXd v = lin.solution.block(k * d, 0, d, 3).rowwise().sum();
+        particles.velocity_na.col(k) = v.head<3>();
+        particles.omega_na.col(k) = d == 6 ? Eigen::Vector3d(v.tail<3>()) : Eigen::Vector3d::Zero();
+    }
+}
+
+Eigen::VectorXd symmetric_multiply(const components::Linear& lin, const Eigen::VectorXd& x)
+{
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(x.size());
+    const auto n = static_cast<int>(lin.col_ptr.size() - 1);
+    for (int c = 0; c < n; ++c)
+        for (int k = lin.col_ptr[static_cast<std::size_t>(c)]; k < lin.col_ptr[static_cast<std::size_t>(c) + 1]; ++k) {
+            const int r = lin.row_index[static_cast<std::size_t>(k)];
+            const double v = lin.values[static_cast<std::size_t>(k)];
+            y[r] += v * x[c];
+            if (r != c) y[c] += v * x[r];
+        }
+    return y;
+}
+
+Eigen::MatrixXd dense_matrix(const components::Linear& lin)
+{
+    const auto n = static_cast<Eigen::Index>(lin.col_ptr.size() - 1);
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
+    for (Eigen::Index c = 0; c < n; ++c)
+        for (int k = lin.col_ptr[static_cast<std::size_t>(c)]; k < lin.col_ptr[static_cast<std::size_t>(c) + 1]; ++k) {
+            const int r = lin.row_index[static_cast<std::size_t>(k)];
+            m(r, c) = lin.values[static_cast<std::size_t>(k)];
+            m(c, r) = lin.values[static_cast<std::size_t>(k)];
+        }
+    return m;
+}
+
+bool set_blas_threads(int threads)
+{
+    using SetThreads = void (*)(int);
+    auto fn = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    if (!fn) return false;
+    fn(threads);
+    return true;
+}
+
+}  // namespace systems

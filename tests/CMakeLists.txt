@@ -3,10 +3,11 @@ include(GoogleTest)
 # One gtest binary per layer keeps link time low; tests mirror the source tree.
 function(suspflow_test_binary name)
     add_executable(${name} ${ARGN})
-    target_link_libraries(${name} PRIVATE suspflow_systems GTest::gtest GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE suspflow_systems GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
     target_compile_definitions(${name} PRIVATE
         SUSPFLOW_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/reference"
         SUSPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
@@ -21,4 +22,8 @@ suspflow_test_binary(engine_tests
 
 suspflow_test_binary(systems_tests
     systems/neighbours_test.cpp
+    systems/reference_steps_test.cpp
+    systems/reference_t0_test.cpp
+    systems/repulsion_law_test.cpp
+    systems/resistance_functions_test.cpp
 )

@@ -1,0 +1,24 @@
+// program.hpp: what engine::Run needs from the step graph that systems/schedule builds
+// (engine never includes systems).  Protocol: initialise() once at t = 0 (pairs, contacts,
+// coefficients), then step() repeatedly; evaluate() solves at the current state and computes
+// the stress (used at t = 0 and at the end); request_stress() makes the next step's predictor
+// solve also compute the stress (an output time was reached exactly).
+#pragma once
+
+#include "engine/world.hpp"
+
+#include <string>
+
+namespace engine {
+
+class StepProgram {
+public:
+    virtual ~StepProgram() = default;
+    virtual void initialise(World& world) = 0;
+    virtual void evaluate(World& world) = 0;
+    virtual void step(World& world) = 0;
+    virtual void request_stress(bool on) = 0;
+    virtual std::string schedule_dot() const = 0;
+};
+
+}  // namespace engine

@@ -1,0 +1,189 @@
+#include "engine/run_output.hpp"
+
+#include "engine/error.hpp"
+#include "engine/scene_parser.hpp"
+#include "engine/units.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace engine {
+
+namespace fs = std::filesystem;
+
+Sample make_sample(const World& world, const Scene& scene, double dt_in_use)
+{
+    Sample s;
+    s.strain = world.clock.time;
+    const auto& st = world.stress;
+    const Eigen::Matrix3d total = st.total();
+    s.total = response_functions(stress_in_eta0_epsdot(total), world.flow);
+    s.hydro = response_functions(stress_in_eta0_epsdot(st.hydrodynamic), world.flow);
+    s.contact = response_functions(stress_in_eta0_epsdot(st.contact), world.flow);
+    s.repulsive = response_functions(stress_in_eta0_epsdot(st.repulsive), world.flow);
+    if (scene.flow == FlowType::shear) {
+        const auto f = shear_functions(s.total);
+        s.viscosity = f.viscosity;
+        s.n1 = f.n1;
+        s.n2 = f.n2;
+    } else {
+        s.viscosity = extensional_viscosity(s.total);
+    }
+    const double n = static_cast<double>(world.particles.size());
+    s.contacts_per_particle = 2.0 * st.contacts / n;
+    s.sliding_fraction = st.contacts > 0 ? static_cast<double>(st.sliding) / st.contacts : 0.0;
+    s.max_overlap = st.max_overlap;
+    s.dt = dt_in_use;
+    s.sigma_repulsive_units = stress_in_repulsive_units(total, scene.rate);
+    return s;
+}
+
+MeanSem block_average(const std::vector<double>& v)
+{
+    MeanSem r;
+    if (v.empty()) return {std::nan(""), std::nan("")};
+    double sum = 0;
+    for (double x : v) sum += x;
+    r.mean = sum / static_cast<double>(v.size());
+    const std::size_t blocks = std::min<std::size_t>(10, v.size());
+    if (blocks < 2) {
+        r.sem = std::nan("");
+        return r;
+    }
+    std::vector<double> means(blocks, 0.0);
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const std::size_t lo = b * v.size() / blocks, hi = (b + 1) * v.size() / blocks;
+        for (std::size_t k = lo; k < hi; ++k) means[b] += v[k];
+        means[b] /= static_cast<double>(hi - lo);
+    }
+    double var = 0;
+    for (double m : means) var += (m - r.mean) * (m - r.mean);
+    var /= static_cast<double>(blocks - 1);
+    r.sem = std::sqrt(var / static_cast<double>(blocks));
+    return r;
+}
+
+void prepare_run_folder(const std::string& dir, bool overwrite)
+{
+    std::error_code ec;
+    if (fs::exists(dir, ec) && !fs::is_empty(dir, ec) && !overwrite)
+        throw Error("run folder " + dir + " exists and is not empty; choose another --out or pass --overwrite");
+    fs::create_directories(dir, ec);
+    if (ec) throw Error("cannot create run folder " + dir + ": " + ec.message());
+}
+
+void write_file_atomically(const std::string& path, const std::string& text)
+{
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::trunc);
+        if (!out) throw Error("cannot write " + tmp);
+        out << text;
+        out.flush();
+        if (!out) throw Error("write to " + tmp + " failed");
+    }
+    fs::rename(tmp, path);
+}
+
+RunOutput::RunOutput(const Scene& scene, const std::string& dir) : scene_(scene), dir_(dir)
+{
+    write_file_atomically(dir + "/scene.toml", scene_to_toml(scene));
+    series_.open(dir + "/timeseries.tsv", std::ios::trunc);
+    if (!series_) throw Error("cannot write " + dir + "/timeseries.tsv");
+    const bool shear = scene.flow == FlowType::shear;
+    series_ << "# suspflow time series; flow " << (shear ? "shear" : "extension") << ", rate eps_dot/eps_dot0 = "
+            << scene.rate << "\n# units: strain = 2 eps_dot t; kappa, lambda0, lambda3, eta in eta0; p, N1, N2 in eta0 eps_dot;"
+            << " angle in degrees; Z contacts per particle; max_overlap in a; dt in strain\n";
+    series_ << "strain\tkappa\tlambda0\tlambda3\tangle_deg\tp\t"
+            << (shear ? "eta\tN1\tN2" : "eta_E") << "\tkappa_hydro\tkappa_contact\tkappa_repulsive\tp_contact\tp_repulsive\tZ\tsliding_fraction\tmax_overlap\tdt\n";
+    if (scene.output.snapshot_interval > 0) snapshots_.open(dir + "/snapshots.xyz", std::ios::trunc);
+}
+
+void RunOutput::write_sample(const Sample& s)
+{
+    samples_.push_back(s);
+    std::ostringstream line;
+    line << std::setprecision(10);
+    line << s.strain << '\t' << s.total.kappa << '\t' << s.total.lambda0 << '\t' << s.total.lambda3 << '\t'
+         << s.total.angle * 180.0 / pi << '\t' << s.total.pressure << '\t' << s.viscosity;
+    if (scene_.flow == FlowType::shear) line << '\t' << s.n1 << '\t' << s.n2;
+    line << '\t' << s.hydro.kappa << '\t' << s.contact.kappa << '\t' << s.repulsive.kappa << '\t' << s.contact.pressure
+         << '\t' << s.repulsive.pressure << '\t' << s.contacts_per_particle << '\t' << s.sliding_fraction << '\t'
+         << s.max_overlap << '\t' << s.dt << '\n';
+    // One write and a flush per row, so readers never see a partial line except a torn last one.
+    series_ << line.str();
+    series_.flush();
+}
+
+void RunOutput::write_snapshot(const World& world)
+{
+    if (!snapshots_) return;
+    const auto& b = world.cell.basis;
+    std::ostringstream out;
+    out << std::setprecision(12) << world.particles.size() << "\nLattice=\"";
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) out << b(r, c) << (c == 2 && r == 2 ? "" : " ");
+    out << "\" Origin=\"0 0 0\" Properties=species:S:1:pos:R:3:radius:R:1 strain=" << world.clock.time << "\n";
+    for (std::size_t k = 0; k < world.particles.size(); ++k) {
+        const auto c = static_cast<Eigen::Index>(k);
+        const auto& x = world.particles.position;
+        out << (world.particles.species[k] ? "B " : "A ") << x(0, c) << ' ' << x(1, c) << ' ' << x(2, c) << ' '
+            << world.particles.radius[c] << '\n';
+    }
+    snapshots_ << out.str();
+    snapshots_.flush();
+}
+
+void RunOutput::write_summary(double transient, long steps, double wall_seconds, const World& world)
+{
+    std::vector<const Sample*> window;
+    for (const auto& s : samples_)
+        if (s.strain >= transient - 1e-12) window.push_back(&s);
+    auto stat = [&](auto get) {
+        std::vector<double> v;
+        for (const Sample* s : window) v.push_back(get(*s));
+        return block_average(v);
+    };
+    std::ostringstream j;
+    j << std::setprecision(12);
+    auto entry = [&](const char* name, MeanSem m) {
+        auto num = [](double x) { return std::isfinite(x) ? (std::ostringstream() << std::setprecision(12) << x).str() : std::string("null"); };
+        j << "  \"" << name << "\": {\"mean\": " << num(m.mean) << ", \"sem\": " << num(m.sem) << "},\n";
+    };
+    const bool shear = scene_.flow == FlowType::shear;
+    j << "{\n  \"flow\": \"" << (shear ? "shear" : "extension") << "\",\n  \"rate\": " << scene_.rate << ",\n";
+    j << "  \"n_particles\": " << world.particles.size() << ",\n";
+    j << "  \"units\": \"kappa, lambda0, lambda3, eta in eta0; pressure, N1, N2 in eta0 eps_dot; angle in degrees; overlap in a\",\n";
+    entry("kappa", stat([](const Sample& s) { return s.total.kappa; }));
+    entry("lambda0", stat([](const Sample& s) { return s.total.lambda0; }));
+    entry("lambda3", stat([](const Sample& s) { return s.total.lambda3; }));
+    entry("angle", stat([](const Sample& s) { return s.total.angle * 180.0 / pi; }));
+    entry("pressure", stat([](const Sample& s) { return s.total.pressure; }));
+    entry(shear ? "eta" : "eta_E", stat([](const Sample& s) { return s.viscosity; }));
+    if (shear) {
+        entry("N1", stat([](const Sample& s) { return s.n1; }));
+        entry("N2", stat([](const Sample& s) { return s.n2; }));
+    }
+    entry("kappa_hydro", stat([](const Sample& s) { return s.hydro.kappa; }));
+    entry("kappa_contact", stat([](const Sample& s) { return s.contact.kappa; }));
+    entry("kappa_repulsive", stat([](const Sample& s) { return s.repulsive.kappa; }));
+    entry("contacts_per_particle", stat([](const Sample& s) { return s.contacts_per_particle; }));
+    entry("sliding_fraction", stat([](const Sample& s) { return s.sliding_fraction; }));
+    entry("max_overlap", stat([](const Sample& s) { return s.max_overlap; }));
+    double worst = 0;
+    for (const auto& s : samples_) worst = std::max(worst, s.max_overlap);
+    j << "  \"max_overlap_whole_run\": " << worst << ",\n";
+    j << "  \"averaging_window\": [" << transient << ", " << world.clock.time << "],\n";
+    j << "  \"samples_averaged\": " << window.size() << ",\n";
+    j << "  \"strain\": " << world.clock.time << ",\n  \"steps\": " << steps << ",\n";
+    j << "  \"wall_seconds\": " << wall_seconds << ",\n";
+    j << "  \"factorisations\": " << world.linear.factorisations << ",\n  \"analyses\": " << world.linear.analyses << ",\n";
+    j << "  \"neighbour_rebuilds\": " << world.neighbours.rebuilds << ",\n";
+    j << "  \"version\": \"suspflow 0.1.0\"\n}\n";
+    write_file_atomically(dir_ + "/summary.json", j.str());
+}
+
+}  // namespace engine

@@ -1,0 +1,59 @@
+// run_output.hpp: the files of one run folder (design.md 7): the time series (one row per
+// output time, header with names and units), extended XYZ snapshots with the deformed
+// lattice, the resolved scene, and summary.json (time averages with block-average standard
+// errors after the transient).  Files that must be complete are written to a temporary name
+// and renamed.
+#pragma once
+
+#include "components/stress.hpp"
+#include "engine/scene.hpp"
+#include "engine/world.hpp"
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace engine {
+
+// One output row, in reported units (physics.md 1, 10).
+struct Sample {
+    double strain = 0;
+    components::ResponseFunctions total, hydro, contact, repulsive;  // eta0 / eta0 eps_dot
+    double viscosity = 0, n1 = 0, n2 = 0;   // shear: eta/eta0, N1, N2 /(eta0 eps_dot); extension: eta_E in viscosity
+    double contacts_per_particle = 0, sliding_fraction = 0, max_overlap = 0, dt = 0;
+    Eigen::Matrix3d sigma_repulsive_units = Eigen::Matrix3d::Zero();  // total stress in F_R(0)/a^2
+};
+
+Sample make_sample(const World& world, const Scene& scene, double dt_in_use);
+
+struct MeanSem {
+    double mean = 0, sem = 0;
+};
+
+// Mean and standard error from block averages over contiguous blocks (up to 10 blocks).
+MeanSem block_average(const std::vector<double>& values);
+
+// Throws engine::Error if `dir` exists, is not empty and overwrite is false.
+void prepare_run_folder(const std::string& dir, bool overwrite);
+
+class RunOutput {
+public:
+    RunOutput(const Scene& scene, const std::string& dir);
+    void write_sample(const Sample& s);
+    void write_snapshot(const World& world);
+    // summary.json: averages of the samples with strain >= transient.
+    void write_summary(double transient, long steps, double wall_seconds, const World& world);
+    const std::vector<Sample>& samples() const { return samples_; }
+    const std::string& dir() const { return dir_; }
+
+private:
+    const Scene& scene_;
+    std::string dir_;
+    std::ofstream series_, snapshots_;
+    std::vector<Sample> samples_;
+};
+
+// Writes `text` to path atomically (temporary file, flush, rename).
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace engine

@@ -1,0 +1,20 @@
+// world_setup.hpp: a World at t = 0 from a scene and a configuration: particles, the cell of
+// the scene's flow (a configuration describes the undeformed orthogonal cell; for extension it
+// is mapped onto the tilted Kraynik-Reinelt lattice by fractional coordinates), the flow.
+#pragma once
+
+#include "engine/configuration.hpp"
+#include "engine/scene.hpp"
+#include "engine/world.hpp"
+
+namespace engine {
+
+void setup_world(World& world, const Scene& scene, const Configuration& config);
+
+// The configuration of a scene: read from particles.config or generated.
+Configuration scene_configuration(const Scene& scene);
+
+// The largest interaction range of a scene's particles plus the Verlet skin (a).
+double scene_interaction_range(const Scene& scene, double largest_radius);
+
+}  // namespace engine

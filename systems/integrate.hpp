@@ -1,0 +1,67 @@
+// integrate.hpp: the moves of the time integrators (physics.md 8).
+// StepStart (8.3 steps 1-2, 8.4): keep the state at t, choose dt from disp_max (8.1), clipped
+//   to the next output/end time and to the next Kraynik-Reinelt remap.
+// PredictorMove (step 3): X' = X + U^- dt.   CorrectorMove (step 6): X + (U^- + U^+) dt / 2,
+// remap when due, wrap.   EulerMove (8.4): X + U dt, remap, wrap.
+#pragma once
+
+#include "engine/access.hpp"
+#include "engine/scene.hpp"
+#include "engine/world.hpp"
+
+#include <optional>
+#include <string_view>
+
+namespace systems {
+
+struct StepControl {
+    double disp_max = 1e-3;
+    double dt_min = 0, dt_max = 0;     // 0 = no clamp
+    std::optional<double> fixed_dt;
+};
+
+// The adaptive step of 8.1 before clipping (velocities of the predictor solve).
+double adaptive_dt(const engine::World& world, const StepControl& control);
+
+struct StepStart {
+    static constexpr std::string_view name = "step_start";
+    static engine::Access access()
+    {
+        using F = engine::Field;
+        return {{F::position, F::velocity, F::pair_geometry, F::pair_state, F::cell, F::clock}, {F::integrator_state}};
+    }
+    StepControl control;
+    void operator()(engine::World& world) const;
+};
+
+struct PredictorMove {
+    static constexpr std::string_view name = "predictor_move";
+    static engine::Access access()
+    {
+        using F = engine::Field;
+        return {{F::integrator_state}, {F::position}};
+    }
+    void operator()(engine::World& world) const;
+};
+
+struct CorrectorMove {
+    static constexpr std::string_view name = "corrector_move";
+    static engine::Access access()
+    {
+        using F = engine::Field;
+        return {{F::integrator_state, F::velocity}, {F::position, F::cell}};
+    }
+    void operator()(engine::World& world) const;
+};
+
+struct EulerMove {
+    static constexpr std::string_view name = "euler_move";
+    static engine::Access access()
+    {
+        using F = engine::Field;
+        return {{F::integrator_state}, {F::position, F::cell}};
+    }
+    void operator()(engine::World& world) const;
+};
+
+}  // namespace systems

@@ -1,0 +1,44 @@
+// pair_update.hpp: pair geometry and contact life cycle (physics.md 5.1, 5.2, 8.3 steps 4, 7).
+// For each listed pair: advance the tangential spring with the slip velocity of the stage,
+// recompute the minimum-image geometry at the current positions, decide tracked/contact,
+// project the spring on the new tangent plane and apply the Coulomb law.
+// Reads positions, radii, cell, velocities, integrator state; writes pair geometry and state.
+#pragma once
+
+#include "engine/access.hpp"
+#include "engine/world.hpp"
+
+#include <string_view>
+
+namespace systems {
+
+struct ContactLaw {
+    bool contacts = true;     // springs/dashpots exist at all
+    bool friction = true;     // tangential spring exists (mu > 0)
+    double kn = 1e4, kt = 5e3;
+    double mu_static = 1, mu_dynamic = 1;
+};
+
+enum class PairStage {
+    refresh,      // geometry only; new contacts start with xi = 0 (t = 0 and after a rebuild)
+    predictor,    // step 4: xi' = xi(t) + v_slip(V-; n(X)) dt; pairs tracked at t only
+    corrector,    // step 7: xi = xi(t) + v_slip(Vbar; n(X')) dt for contacts present after step 4
+    euler,        // 8.4: xi = xi(t) + v_slip(V; n(X)) dt
+};
+
+struct PairUpdate {
+    static constexpr std::string_view name = "pair_update";
+    static engine::Access access()
+    {
+        using F = engine::Field;
+        return {{F::position, F::radius, F::cell, F::velocity, F::integrator_state, F::clock, F::pair_list},
+                {F::pair_geometry, F::pair_state}};
+    }
+    PairStage stage = PairStage::refresh;
+    double lub_max_gap = 0.5;
+    ContactLaw law;
+
+    void operator()(engine::World& world) const;
+};
+
+}  // namespace systems

@@ -1,0 +1,36 @@
+// repulsion.hpp: short-range exponential repulsion (physics.md 6) on every tracked pair:
+// f_R = F_R(0) a_i a_j/(a_i + a_j) exp(-g/lambda) for g > 0, held at its contact value for g <= 0.
+// Reads pair geometry/state and radii; writes the repulsive force magnitudes.
+#pragma once
+
+#include "engine/access.hpp"
+#include "engine/scene.hpp"
+#include "engine/world.hpp"
+
+#include <string_view>
+
+namespace systems {
+
+struct RepulsionLaw {
+    double scale = 50;      // F_R(0) / F_H = 1 / rate
+    double length = 0.02;   // lambda (a)
+    engine::RepulsionPrefactor prefactor = engine::RepulsionPrefactor::derjaguin;
+
+    // Magnitude for radii ai, aj and surface gap g (a).
+    double force(double ai, double aj, double g) const;
+    // Potential U(g) with f_R = -dU/dr (the force on j along +n is f_R).
+    double potential(double ai, double aj, double g) const;
+};
+
+struct Repulsion {
+    static constexpr std::string_view name = "repulsion";
+    static engine::Access access()
+    {
+        using F = engine::Field;
+        return {{F::pair_geometry, F::pair_state, F::radius}, {F::repulsion_load}};
+    }
+    RepulsionLaw law;
+    void operator()(engine::World& world) const;
+};
+
+}  // namespace systems

@@ -1,0 +1,67 @@
+// solve.hpp: assemble and solve R dV = b (physics.md 4.8, 7) with CHOLMOD.
+// Protocol: (1) when the pair list changed (pattern_version), build the upper-triangular
+// compressed-column pattern and its slot map, and run the symbolic analysis once;
+// (2) every call, write the values in parallel through the slot map (drag + per-pair blocks,
+// diagonal blocks gathered per particle in fixed pair order), (3) refactorise numerically,
+// (4) solve for the three right-hand sides (strain, contact, repulsion) at once.
+// Reads pair list, resistance, loads, radii; writes the linear system and the velocities.
+#pragma once
+
+#include "engine/access.hpp"
+#include "engine/scene.hpp"
+#include "engine/world.hpp"
+
+#include <memory>
+#include <string_view>
+
+namespace systems {
+
+struct SolveOptions {
+    double drag = 1.0;                 // c_sd
+    bool rotations = true;             // false: 3 dofs per particle (no torque couples)
+    engine::Ordering ordering = engine::Ordering::automatic;
+};
+
+class Solve {
+public:
+    static constexpr std::string_view name = "solve";
+    static engine::Access access()
+    {
+        using F = engine::Field;
+        return {{F::pair_list, F::pair_state, F::resistance, F::contact_load, F::repulsion_load, F::radius},
+                {F::linear_system, F::velocity}};
+    }
+
+    explicit Solve(SolveOptions options = {});
+    ~Solve();
+    Solve(Solve&&) noexcept;
+    Solve& operator=(Solve&&) noexcept;
+
+    void operator()(engine::World& world);
+
+    // Assemble values and right-hand sides only (tests, benchmarks).
+    void assemble(engine::World& world);
+
+    const SolveOptions& options() const { return options_; }
+
+private:
+    struct Cholmod;
+    SolveOptions options_;
+    std::unique_ptr<Cholmod> cholmod_;
+    std::uint64_t built_version_ = ~std::uint64_t{0};
+    std::vector<std::int32_t> column_pairs_start_, column_pairs_;  // per particle j: pairs (i, j), i ascending
+
+    void build_pattern(engine::World& world);
+};
+
+// y = R x for the stored upper triangle (symmetric product); for residual checks.
+Eigen::VectorXd symmetric_multiply(const components::Linear& linear, const Eigen::VectorXd& x);
+
+// The dense symmetric matrix of the stored upper triangle (tests, small N only).
+Eigen::MatrixXd dense_matrix(const components::Linear& linear);
+
+// Limit OpenBLAS (CHOLMOD's BLAS) to `threads` threads if OpenBLAS is the loaded BLAS;
+// returns false when it is not.  TBB owns the cores; one BLAS thread avoids oversubscription.
+bool set_blas_threads(int threads);
+
+}  // namespace systems

@@ -1,0 +1,29 @@
+// stress.hpp: bulk stress split by force origin (physics.md 9), in F_H / a^2:
+// hydrodynamic = solvent 2D/(6 pi) + strain stresslets + stresslets of the strain-driven velocities;
+// repulsive = sum sym(r F^R_i) + stresslets of repulsion-driven velocities;
+// contact = sum sym(r F^C_i) (springs + dashpot with total velocities) + stresslets of contact-driven velocities.
+// Reads pair geometry/state, resistance, loads, the split solution; writes the stress.
+#pragma once
+
+#include "engine/access.hpp"
+#include "engine/world.hpp"
+
+#include <string_view>
+
+namespace systems {
+
+struct Stress {
+    static constexpr std::string_view name = "stress";
+    static engine::Access access()
+    {
+        using F = engine::Field;
+        return {{F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
+                 F::linear_system, F::radius},
+                {F::stress}};
+    }
+    double volume = 1;   // cell volume (a^3); constant for both flows
+    bool* enabled = nullptr;   // evaluate only when *enabled (output steps); null = always
+    void operator()(engine::World& world) const;
+};
+
+}  // namespace systems

@@ -1,0 +1,63 @@
+// reference_world.hpp: test helpers to build a World and its program from a configuration
+// file of tests/reference and a scene, and to compare tensors with a relative tolerance.
+#pragma once
+
+#include "engine/configuration.hpp"
+#include "engine/scene.hpp"
+#include "engine/world.hpp"
+#include "engine/world_setup.hpp"
+#include "systems/schedule.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <memory>
+#include <string>
+
+namespace test_support {
+
+inline std::string reference_path(const std::string& name)
+{
+    return std::string(SUSPFLOW_REFERENCE_DIR) + "/" + name;
+}
+
+inline nlohmann::json load_json(const std::string& name)
+{
+    std::ifstream in(reference_path(name));
+    return nlohmann::json::parse(in);
+}
+
+inline Eigen::Matrix3d tensor(const nlohmann::json& j)
+{
+    Eigen::Matrix3d m;
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) m(a, b) = j.at(static_cast<std::size_t>(a)).at(static_cast<std::size_t>(b)).get<double>();
+    return m;
+}
+
+// The scene of the reference files: kn = 1e4, kt = 5e3, t_c = 1e-3 (hydrodynamic units), mu = 1.
+inline engine::Scene reference_scene(engine::FlowType flow, double rate)
+{
+    engine::Scene s;
+    s.flow = flow;
+    s.rate = rate;
+    s.physics.kn = 1e4;
+    s.physics.kt = 5e3;
+    return s;
+}
+
+struct Simulation {
+    engine::World world;
+    std::unique_ptr<engine::StepProgram> program;
+};
+
+inline std::unique_ptr<Simulation> make_simulation(const engine::Scene& scene, const engine::Configuration& config)
+{
+    auto sim = std::make_unique<Simulation>();
+    engine::setup_world(sim->world, scene, config);
+    sim->program = systems::make_program(scene, sim->world);
+    sim->program->initialise(sim->world);
+    return sim;
+}
+
+}  // namespace test_support
