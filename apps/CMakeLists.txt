@@ -1,2 +1,10 @@
 add_executable(suspflow-init suspflow_init.cpp)
 target_link_libraries(suspflow-init PRIVATE suspflow_engine CLI11::CLI11)
+
+add_library(suspflow_run_app STATIC run_app.cpp)
+target_link_libraries(suspflow_run_app PUBLIC suspflow_systems CLI11::CLI11)
+
+add_executable(suspflow-shear suspflow_shear.cpp)
+target_link_libraries(suspflow-shear PRIVATE suspflow_run_app)
+add_executable(suspflow-extension suspflow_extension.cpp)
+target_link_libraries(suspflow-extension PRIVATE suspflow_run_app)

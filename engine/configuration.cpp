@@ -57,6 +57,12 @@ std::string quote_token(std::string_view s)
     return out + "\"";
 }
 
+// "file:line", built only when a message needs it (not once per line of a large file).
+std::string at(const std::string& path, std::size_t line)
+{
+    return path + ":" + std::to_string(line);
+}
+
 // Reads a file line by line with a bound on the line length, so that a binary file without
 // newlines is rejected instead of being slurped into memory.
 class LineReader {
@@ -66,7 +72,7 @@ public:
     std::size_t line_number() const { return line_; }
 
     // False at the end of the file; throws on an over-long line.
-    bool next(std::string& line, const std::string& where)
+    bool next(std::string& line, const std::string& path)
     {
         line.clear();
         for (;;) {
@@ -88,7 +94,7 @@ public:
             line.append(begin, take);
             pos_ += take;
             if (line.size() > max_line_length)
-                throw Error(where + ":" + std::to_string(line_ + 1) + ": line longer than " +
+                throw Error(at(path, line_ + 1) + ": line longer than " +
                             std::to_string(max_line_length) +
                             " characters; expected a text configuration file");
             if (nl) {
@@ -123,7 +129,8 @@ std::size_t split(std::string_view line, std::array<std::string_view, 5>& tokens
 }
 
 // Parses one field with full checking; `field` names it in the message.
-double parse_field(std::string_view token, std::string_view field, const std::string& where)
+double parse_field(std::string_view token, std::string_view field, const std::string& path,
+                   std::size_t line)
 {
     std::string_view digits = token;
     // from_chars refuses an explicit '+', which strtod and humans accept.
@@ -131,30 +138,31 @@ double parse_field(std::string_view token, std::string_view field, const std::st
         digits.remove_prefix(1);
     double value = 0;
     const auto res = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-    const std::string head = where + ": " + std::string(field) + " = ";
+    const bool complete = res.ptr == digits.data() + digits.size();
+    if (res.ec == std::errc() && complete && std::isfinite(value)) return value;
+
+    const std::string head = at(path, line) + ": " + std::string(field) + " = ";
     if (res.ec == std::errc::invalid_argument)
         throw Error(head + quote_token(token) + " is not a number; expected a finite decimal number");
     if (res.ec == std::errc::result_out_of_range)
         throw Error(head + quote_token(token) +
                     " is out of the range of a double; expected a finite decimal number");
-    if (res.ptr != digits.data() + digits.size())
+    if (!complete)
         throw Error(head + quote_token(token) + " is not a number (trailing " +
                     quote_token(std::string_view(res.ptr, digits.data() + digits.size() - res.ptr)) +
                     "); expected a finite decimal number");
-    if (!std::isfinite(value))
-        throw Error(head + std::string(token) + " is not finite; expected a finite decimal number");
-    return value;
+    throw Error(head + std::string(token) + " is not finite; expected a finite decimal number");
 }
 
 // Rejects control bytes anywhere (binary junk); tabs are blanks.
-void check_printable(std::string_view line, const std::string& where)
+void check_printable(std::string_view line, const std::string& path, std::size_t line_number)
 {
     for (std::size_t k = 0; k < line.size(); ++k) {
         const auto c = static_cast<unsigned char>(line[k]);
         if ((c < 0x20 && c != '\t') || c == 0x7f) {
             char hex[8];
             std::snprintf(hex, sizeof hex, "0x%02x", c);
-            throw Error(where + ": non-printable byte " + hex + " at column " +
+            throw Error(at(path, line_number) + ": non-printable byte " + hex + " at column " +
                         std::to_string(k + 1) + "; expected a text configuration file");
         }
     }
@@ -273,10 +281,11 @@ Configuration read_configuration(const std::string& path, double max_overlap)
     static constexpr std::array<const char*, 4> particle_names{"x", "y", "z", "radius"};
 
     while (reader.next(line, path)) {
-        const std::string where = path + ":" + std::to_string(reader.line_number());
+        const std::size_t line_number = reader.line_number();
+        auto where = [&] { return at(path, line_number); };
         // Windows line ends are harmless; strip them before the control-byte check.
         if (!line.empty() && line.back() == '\r') line.pop_back();
-        check_printable(line, where);
+        check_printable(line, path, line_number);
 
         const std::size_t first = line.find_first_not_of(" \t");
         if (first == std::string::npos) continue;
@@ -290,12 +299,12 @@ Configuration read_configuration(const std::string& path, double max_overlap)
         const std::size_t count = split(line, tokens);
         if (!have_box) {
             if (count != 3)
-                throw Error(where + ": expected 3 numbers \"Lx Ly Lz\" (the box line, first after "
+                throw Error(where() + ": expected 3 numbers \"Lx Ly Lz\" (the box line, first after "
                                     "the comments), got " + std::to_string(count));
             for (int d = 0; d < 3; ++d) {
-                box[d] = parse_field(tokens[d], box_names[d], where);
+                box[d] = parse_field(tokens[d], box_names[d], path, line_number);
                 if (!(box[d] > 0))
-                    throw Error(where + ": " + box_names[d] + " = " + std::string(tokens[d]) +
+                    throw Error(where() + ": " + box_names[d] + " = " + std::string(tokens[d]) +
                                 " is out of range; expected " + box_names[d] + " > 0");
             }
             have_box = true;
@@ -303,26 +312,26 @@ Configuration read_configuration(const std::string& path, double max_overlap)
         }
 
         if (line_of.size() == max_particles)
-            throw Error(where + ": more than " + std::to_string(max_particles) +
+            throw Error(where() + ": more than " + std::to_string(max_particles) +
                         " particle lines; expected at most 10^7 particles");
         if (count != 4)
-            throw Error(where + ": expected 4 numbers \"x y z radius\", got " + std::to_string(count));
+            throw Error(where() + ": expected 4 numbers \"x y z radius\", got " + std::to_string(count));
         const std::size_t index = line_of.size();
         std::array<double, 4> v{};
-        for (int k = 0; k < 4; ++k) v[k] = parse_field(tokens[k], particle_names[k], where);
+        for (int k = 0; k < 4; ++k) v[k] = parse_field(tokens[k], particle_names[k], path, line_number);
         if (!(v[3] > 0))
-            throw Error(where + ": radius = " + std::string(tokens[3]) +
+            throw Error(where() + ": radius = " + std::string(tokens[3]) +
                         " is out of range; expected radius > 0");
         for (int d = 0; d < 3; ++d) {
             const double tol = box_tolerance * box[d];
             if (!(v[d] >= -tol && v[d] < box[d] + tol))
-                throw Error(where + ": particle " + std::to_string(index) + ": " +
+                throw Error(where() + ": particle " + std::to_string(index) + ": " +
                             particle_names[d] + " = " + std::string(tokens[d]) +
                             " is outside the box; expected 0 <= " + particle_names[d] + " < " +
                             box_names[d] + " = " + number(box[d]));
         }
         values.insert(values.end(), v.begin(), v.end());
-        line_of.push_back(reader.line_number());
+        line_of.push_back(line_number);
     }
 
     if (!have_box)

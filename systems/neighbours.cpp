@@ -34,13 +34,6 @@ namespace systems {
 using components::Cell;
 using components::CellKind;
 
-double tracking_range(double ai, double aj, double h_max)
-{
-    const double beta = aj / ai;
-    if (beta > 0.5 && beta < 2.0) return (2.0 + h_max) * 0.5 * (ai + aj);
-    return ai + aj + h_max * std::min(ai, aj);
-}
-
 engine::Access Neighbours::access()
 {
     using engine::Field;

@@ -5,15 +5,12 @@
 
 #include "engine/access.hpp"
 #include "engine/world.hpp"
+#include "systems/shared/pair_range.hpp"   // tracking_range(ai, aj, h_max), r_c of physics.md 4.2
 
 #include <cstdint>
 #include <string_view>
 
 namespace systems {
-
-// Tracking range r_c of a pair (physics.md 4.2), radii and result in units of a:
-// (2 + h_max) abar for size ratios 1/2 < beta < 2, else a_i + a_j + h_max min(a_i, a_j).
-double tracking_range(double ai, double aj, double h_max);
 
 // What the last rebuild by this instance saw; needs_rebuild() needs the cell of the build
 // to separate the affine deformation since then from the particles' own motion.

@@ -21,6 +21,7 @@ suspflow_test_binary(engine_tests
 )
 
 suspflow_test_binary(systems_tests
+    systems/affine_motion_test.cpp
     systems/neighbours_test.cpp
     systems/reference_steps_test.cpp
     systems/reference_t0_test.cpp

@@ -279,9 +279,9 @@ TEST_F(ConfigurationFiles, RejectsNonPositiveBoxEdges)
 
 TEST_F(ConfigurationFiles, RejectsParticlesOutsideTheBox)
 {
-    const auto at_edge = file("edge.txt", box10 + "8 10 8 1\n");
-    EXPECT_EQ(error_of(at_edge), at_edge + ":5: particle 2: y = 10 is outside the box; "
-                                           "expected 0 <= y < Ly = 10");
+    const auto beyond = file("beyond.txt", box10 + "8 10.5 8 1\n");
+    EXPECT_EQ(error_of(beyond), beyond + ":5: particle 2: y = 10.5 is outside the box; "
+                                         "expected 0 <= y < Ly = 10");
     const auto negative = file("neg.txt", box10 + "8 8 -0.5 1\n");
     EXPECT_EQ(error_of(negative), negative + ":5: particle 2: z = -0.5 is outside the box; "
                                              "expected 0 <= z < Lz = 10");

@@ -9,6 +9,7 @@
 #include <oneapi/tbb/global_control.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -17,9 +18,11 @@
 
 namespace {
 
-engine::GeneratorSpec spec(int n, double phi, double beta, std::uint64_t seed = 1)
+engine::GeneratorSpec spec(int n, double phi, double beta, std::uint64_t seed = 1,
+                           std::array<double, 3> aspect = {5, 5, 1})
 {
     engine::GeneratorSpec s;
+    s.aspect = aspect;
     s.n = n;
     s.phi = phi;
     s.size_ratio = beta;
@@ -119,14 +122,14 @@ TEST(Packing, BoxesMatchThePhysicsExamples)
 
 TEST(Packing, MonodisperseReachesPhi060WithoutOverlaps)
 {
-    const auto s = spec(500, 0.60, 1.0, 3);
+    const auto s = spec(500, 0.60, 1.0, 3, {5, 5, 2});
     const auto c = engine::generate_packing(s, 2.9);
     expect_valid_packing(c, s);
 }
 
 TEST(Packing, BidisperseReachesPhi060WithoutOverlaps)
 {
-    const auto s = spec(500, 0.60, 1.4, 4);
+    const auto s = spec(500, 0.60, 1.4, 4, {5, 5, 2});
     const auto c = engine::generate_packing(s, 3.9);
     expect_valid_packing(c, s);
     EXPECT_EQ(engine::species_counts(s).small, 366);
@@ -158,9 +161,9 @@ TEST(Packing, CommentsRecordTheParameters)
 
 TEST(Packing, SameSeedGivesTheSamePackingAndSeedsDiffer)
 {
-    const auto a = engine::generate_packing(spec(300, 0.58, 1.4, 11), 0);
-    const auto b = engine::generate_packing(spec(300, 0.58, 1.4, 11), 0);
-    const auto c = engine::generate_packing(spec(300, 0.58, 1.4, 12), 0);
+    const auto a = engine::generate_packing(spec(300, 0.58, 1.4, 11, {5, 5, 2}), 0);
+    const auto b = engine::generate_packing(spec(300, 0.58, 1.4, 11, {5, 5, 2}), 0);
+    const auto c = engine::generate_packing(spec(300, 0.58, 1.4, 12, {5, 5, 2}), 0);
     EXPECT_TRUE(bitwise_equal(a, b));
     EXPECT_EQ(a.comments, b.comments);
     EXPECT_FALSE(bitwise_equal(a, c));
@@ -237,7 +240,7 @@ TEST(Packing, InvalidSpecsAndJammedTargetsAreRefused)
 
 TEST(Packing, ReadsBackThroughTheConfigurationFile)
 {
-    const auto s = spec(500, 0.60, 1.4, 21);
+    const auto s = spec(500, 0.60, 1.4, 21, {5, 5, 2});
     const auto c = engine::generate_packing(s, 3.9);
     const auto path = std::filesystem::temp_directory_path() /
                       ("suspflow_packing_test_" + std::to_string(::getpid()) + ".txt");

@@ -1,0 +1,123 @@
+#include "apps/run_app.hpp"
+
+#include "engine/error.hpp"
+#include "engine/run.hpp"
+#include "engine/run_output.hpp"
+#include "engine/scene_parser.hpp"
+#include "engine/world_setup.hpp"
+#include "systems/schedule.hpp"
+#include "systems/solve.hpp"
+
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace apps {
+
+namespace {
+
+std::string toml_string(const std::string& s)
+{
+    std::string out = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\') out += '\\';
+        out += c;
+    }
+    return out + "\"";
+}
+
+template <class T>
+std::string number(T v)
+{
+    std::ostringstream s;
+    s.precision(17);
+    s << v;
+    return s.str();
+}
+
+}  // namespace
+
+int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char** argv)
+{
+    const char* flow_name = flow == engine::FlowType::shear ? "shear" : "extension";
+    CLI::App cli{std::string("suspflow: dense suspension rheology in ") + flow_name +
+                 " (Seto, Giusteri & Martiniello model). Without a scene file the embedded default scene runs."};
+    std::string scene_file;
+    std::optional<double> rate, strain;
+    std::optional<std::string> config, out;
+    std::optional<long long> seed;
+    std::optional<int> threads;
+    std::vector<std::string> sets;
+    bool overwrite = false, print_schedule = false;
+    cli.add_option("scene", scene_file, "TOML scene file (default: the embedded default scene)");
+    cli.add_option("--rate", rate, "imposed rate eps_dot/eps_dot0 (> 0)");
+    cli.add_option("--strain", strain, "total strain 2 eps_dot t (> 0)");
+    cli.add_option("--config", config, "initial configuration file (replaces the generator)");
+    cli.add_option("--seed", seed, "generator seed");
+    cli.add_option("--threads", threads, "worker threads (0 = all cores)");
+    cli.add_option("--out", out, "run folder");
+    cli.add_option("--set", sets, "override any scene key: --set physics.mu=0.5 (repeatable)");
+    cli.add_flag("--overwrite", overwrite, "allow writing into a non-empty run folder");
+    cli.add_flag("--print-schedule", print_schedule, "print the step graph (Graphviz dot) and exit");
+    try {
+        cli.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return cli.exit(e);
+    }
+
+    // Command-line options become overrides of the scene, applied before validation.
+    std::vector<std::string> overrides = sets;
+    overrides.push_back(std::string("run.flow=") + toml_string(flow_name));
+    if (rate) overrides.push_back("run.rate=" + number(*rate));
+    if (strain) overrides.push_back("run.strain=" + number(*strain));
+    if (config) overrides.push_back("particles.config=" + toml_string(*config));
+    if (seed) overrides.push_back("particles.generator.seed=" + number(*seed));
+    if (threads) overrides.push_back("numerics.threads=" + number(*threads));
+    if (out) overrides.push_back("output.dir=" + toml_string(*out));
+    if (overwrite) overrides.push_back("output.overwrite=true");
+
+    engine::Scene scene;
+    try {
+        scene = scene_file.empty() ? engine::parse_scene_text(engine::default_scene_text(), "<default scene>", overrides)
+                                   : engine::parse_scene_file(scene_file, overrides);
+    } catch (const engine::Error& e) {
+        std::cerr << program_name << ": " << e.what() << '\n';
+        return 2;
+    }
+
+    try {
+        const int n_threads = scene.numerics.threads > 0 ? scene.numerics.threads : tbb::info::default_concurrency();
+        tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n_threads));
+        systems::set_blas_threads(1);   // TBB owns the cores
+
+        const engine::Configuration config_data = engine::scene_configuration(scene);
+        engine::World world;
+        engine::setup_world(world, scene, config_data);
+        auto program = systems::make_program(scene, world);
+        if (print_schedule) {
+            std::cout << program->schedule_dot();
+            return 0;
+        }
+        engine::prepare_run_folder(scene.output.dir, scene.output.overwrite);
+        std::cerr << program_name << ": " << flow_name << ", N = " << world.particles.size() << ", rate "
+                  << scene.rate << ", strain " << scene.strain << ", kn " << engine::resolved_kn(scene) << ", "
+                  << n_threads << " threads -> " << scene.output.dir << '\n';
+        const auto result = engine::run(scene, world, *program, std::cerr);
+        std::printf("%s: kappa/eta0 = %.4g +- %.2g (strain %.3g, %ld steps, %.1f s) -> %s/summary.json\n", flow_name,
+                    result.kappa_mean, result.kappa_sem, world.clock.time, result.steps, result.wall_seconds,
+                    scene.output.dir.c_str());
+        return 0;
+    } catch (const engine::Error& e) {
+        std::cerr << program_name << ": " << e.what() << '\n';
+        return 3;
+    }
+}
+
+}  // namespace apps
