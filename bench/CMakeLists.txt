@@ -7,3 +7,4 @@ function(suspflow_bench name)
 endfunction()
 
 suspflow_bench(neighbours_bench neighbours_bench.cpp)
+suspflow_bench(step_bench step_bench.cpp)

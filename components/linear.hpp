@@ -30,6 +30,7 @@ struct Linear {
     std::uint64_t analyses = 0;
     std::uint64_t factorisations = 0;
     std::uint64_t solves = 0;
+    double seconds_assemble = 0, seconds_analyse = 0, seconds_factorise = 0, seconds_solve = 0;
 };
 
 }  // namespace components

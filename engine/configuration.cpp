@@ -14,7 +14,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -113,7 +112,8 @@ private:
     bool pending_ = false;  // bytes of an unterminated last line have been read
 };
 
-// Splits on blanks (space, tab); at most `limit + 1` tokens are kept, enough to count extras.
+// Splits on blanks (space, tab) and returns the count; only the first five tokens are kept
+// (four fields plus one is enough to report extras).
 std::size_t split(std::string_view line, std::array<std::string_view, 5>& tokens)
 {
     std::size_t count = 0, k = 0;
@@ -166,6 +166,19 @@ void check_printable(std::string_view line, const std::string& path, std::size_t
                         std::to_string(k + 1) + "; expected a text configuration file");
         }
     }
+}
+
+enum class LineKind { blank, comment, data };
+
+// Strips a trailing '\r' (Windows line ends are harmless), rejects control bytes, and says
+// what the line is: blank, a comment (first non-blank character '#') or data.
+LineKind classify(std::string& line, const std::string& path, std::size_t line_number)
+{
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    check_printable(line, path, line_number);
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos) return LineKind::blank;
+    return line[first] == '#' ? LineKind::comment : LineKind::data;
 }
 
 // Visits every unordered pair i < j whose minimum-image distance is below `range` (and
@@ -266,31 +279,49 @@ Configuration read_configuration(const std::string& path, double max_overlap)
         throw Error(path + ": max_overlap = " + number(max_overlap) +
                     " is out of range; expected a finite max_overlap >= 0");
 
-    LineReader reader(path);
-    if (!reader.is_open())
-        throw Error(path + ": cannot open for reading (" + std::strerror(errno) + ")");
-
-    Configuration config;
-    bool have_box = false;
-    std::vector<double> values;         // x y z radius per particle
-    std::vector<std::size_t> line_of;   // file line of each particle, for messages
+    // Pass 1: the structure (text only, line lengths) and the number of data lines, so that
+    // a huge file is refused before anything is stored and the arrays are sized once.
     std::string line;
+    std::size_t data_lines = 0;
+    {
+        LineReader reader(path);
+        if (!reader.is_open())
+            throw Error(path + ": cannot open for reading (" + std::strerror(errno) + ")");
+        while (reader.next(line, path)) {
+            if (classify(line, path, reader.line_number()) != LineKind::data) continue;
+            if (++data_lines > max_particles + 1)
+                throw Error(at(path, reader.line_number()) + ": more than " +
+                            std::to_string(max_particles) +
+                            " particle lines; expected at most 10^7 particles");
+        }
+    }
+    if (data_lines == 0)
+        throw Error(path + ": no box line \"Lx Ly Lz\"; the file holds only comments and blank lines");
+
+    // Pass 2: the values.  Particle lines are usually consecutive, so their line numbers (for
+    // messages) are kept as the few points where the run of consecutive lines breaks.
+    const std::size_t n = data_lines - 1;
+    Configuration config;
+    config.position.resize(3, static_cast<Eigen::Index>(n));
+    config.radius.resize(static_cast<Eigen::Index>(n));
+    std::vector<std::pair<std::size_t, std::size_t>> runs;  // (first particle, its line)
+    bool have_box = false;
+    std::size_t index = 0;
     std::array<std::string_view, 5> tokens;
     std::array<double, 3> box{};
     static constexpr std::array<const char*, 3> box_names{"Lx", "Ly", "Lz"};
     static constexpr std::array<const char*, 4> particle_names{"x", "y", "z", "radius"};
 
+    LineReader reader(path);
+    if (!reader.is_open())
+        throw Error(path + ": cannot open for reading (" + std::strerror(errno) + ")");
     while (reader.next(line, path)) {
         const std::size_t line_number = reader.line_number();
         auto where = [&] { return at(path, line_number); };
-        // Windows line ends are harmless; strip them before the control-byte check.
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        check_printable(line, path, line_number);
-
-        const std::size_t first = line.find_first_not_of(" \t");
-        if (first == std::string::npos) continue;
-        if (line[first] == '#') {
-            std::string text = line.substr(first + 1);
+        const LineKind kind = classify(line, path, line_number);
+        if (kind == LineKind::blank) continue;
+        if (kind == LineKind::comment) {
+            std::string text = line.substr(line.find('#') + 1);
             if (!text.empty() && text.front() == ' ') text.erase(0, 1);
             config.comments.push_back(std::move(text));
             continue;
@@ -311,12 +342,9 @@ Configuration read_configuration(const std::string& path, double max_overlap)
             continue;
         }
 
-        if (line_of.size() == max_particles)
-            throw Error(where() + ": more than " + std::to_string(max_particles) +
-                        " particle lines; expected at most 10^7 particles");
+        if (index == n) throw Error(where() + ": the file changed while it was being read");
         if (count != 4)
             throw Error(where() + ": expected 4 numbers \"x y z radius\", got " + std::to_string(count));
-        const std::size_t index = line_of.size();
         std::array<double, 4> v{};
         for (int k = 0; k < 4; ++k) v[k] = parse_field(tokens[k], particle_names[k], path, line_number);
         if (!(v[3] > 0))
@@ -330,36 +358,34 @@ Configuration read_configuration(const std::string& path, double max_overlap)
                             " is outside the box; expected 0 <= " + particle_names[d] + " < " +
                             box_names[d] + " = " + number(box[d]));
         }
-        values.insert(values.end(), v.begin(), v.end());
-        line_of.push_back(line_number);
+        const auto c = static_cast<Eigen::Index>(index);
+        config.position.col(c) << v[0], v[1], v[2];
+        config.radius(c) = v[3];
+        if (runs.empty() || runs.back().second + (index - runs.back().first) != line_number)
+            runs.emplace_back(index, line_number);
+        ++index;
     }
-
-    if (!have_box)
-        throw Error(path + ": no box line \"Lx Ly Lz\"; the file holds only comments and blank lines");
-    const std::size_t n = line_of.size();
+    if (index != n) throw Error(path + ": the file changed while it was being read");
     if (n < 2)
         throw Error(path + ": " + std::to_string(n) + (n == 1 ? " particle" : " particles") +
                     "; expected at least 2");
-
     config.lx = box[0];
     config.ly = box[1];
     config.lz = box[2];
-    config.position.resize(3, static_cast<Eigen::Index>(n));
-    config.radius.resize(static_cast<Eigen::Index>(n));
-    for (std::size_t i = 0; i < n; ++i) {
-        const auto c = static_cast<Eigen::Index>(i);
-        for (int d = 0; d < 3; ++d) config.position(d, c) = values[4 * i + d];
-        config.radius(c) = values[4 * i + 3];
-    }
-    values = {};
+    auto line_of = [&](std::size_t i) {
+        const auto it = std::upper_bound(runs.begin(), runs.end(), i,
+                                         [](std::size_t k, const auto& run) { return k < run.first; });
+        return std::prev(it)->second + (i - std::prev(it)->first);
+    };
 
     // Lengths are in units of the smaller radius, so the smallest radius must be 1.
     Eigen::Index i_min = 0, i_max = 0;
     const double a_min = config.radius.minCoeff(&i_min);
     const double a_max = config.radius.maxCoeff(&i_max);
     if (std::abs(a_min - 1.0) > radius_tolerance)
-        throw Error(path + ":" + std::to_string(line_of[i_min]) + ": the smallest radius is " +
-                    number(a_min) + " (particle " + std::to_string(i_min) +
+        throw Error(at(path, line_of(static_cast<std::size_t>(i_min))) +
+                    ": the smallest radius is " + number(a_min) + " (particle " +
+                    std::to_string(i_min) +
                     "); expected 1, since lengths are in units of the smaller radius a");
 
     // A particle must not overlap its own periodic image.
@@ -368,8 +394,8 @@ Configuration read_configuration(const std::string& path, double max_overlap)
             throw Error(path + ": " + box_names[d] + " = " + number(box[d]) +
                         " is smaller than the largest diameter " + number(2.0 * a_max) +
                         " (particle " + std::to_string(i_max) + ", line " +
-                        std::to_string(line_of[i_max]) + "); expected " + box_names[d] +
-                        " >= 2 * max radius");
+                        std::to_string(line_of(static_cast<std::size_t>(i_max))) +
+                        "); expected " + box_names[d] + " >= 2 * max radius");
 
     // Overlaps, relative to the smaller radius of each pair; report the worst pair.
     double worst = -1;
@@ -391,8 +417,8 @@ Configuration read_configuration(const std::string& path, double max_overlap)
     });
     if (too_deep > 0) {
         std::ostringstream msg;
-        msg << path << ": particles " << worst_i << " (line " << line_of[worst_i] << ") and "
-            << worst_j << " (line " << line_of[worst_j] << ") overlap by " << number(worst_overlap)
+        msg << path << ": particles " << worst_i << " (line " << line_of(worst_i) << ") and "
+            << worst_j << " (line " << line_of(worst_j) << ") overlap by " << number(worst_overlap)
             << " a = " << number(worst) << " x the smaller radius; expected at most max_overlap = "
             << number(max_overlap) << " x the smaller radius (" << too_deep
             << (too_deep == 1 ? " pair exceeds it)" : " pairs exceed it)");

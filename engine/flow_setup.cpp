@@ -45,10 +45,10 @@ components::Flow decompose_flow(const Eigen::Matrix3d& grad_u)
     Eigen::Vector3d d1 = eig.eigenvectors().col(2);
     Eigen::Vector3d d2 = eig.eigenvectors().col(0);
     double beta3 = d1.dot(grad_u * d2) / eps_dot;
-    if (beta3 < 0 || (std::abs(beta3) < 1e-14 && d1.cross(d2).z() < 0)) {
-        d2 = -d2;
-        beta3 = d1.dot(grad_u * d2) / eps_dot;
-    }
+    // beta3 = 0 up to round-off: choose d2 so that d3 = +z (physics.md 2); else beta3 >= 0.
+    const bool pure_extension = std::abs(beta3) < 1e-12;
+    if (pure_extension ? d1.cross(d2).z() < 0 : beta3 < 0) d2 = -d2;
+    beta3 = pure_extension ? 0.0 : d1.dot(grad_u * d2) / eps_dot;
     components::Flow f = make_planar_flow(d1, d2, eps_dot, beta3);
     f.grad_u = grad_u;
     f.strain_rate = d;

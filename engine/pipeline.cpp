@@ -5,6 +5,7 @@
 #include <tbb/flow_graph.h>
 
 #include <algorithm>
+#include <chrono>
 #include <sstream>
 
 namespace engine {
@@ -125,9 +126,9 @@ void Pipeline::build_graph()
 {
     graph_ = std::make_unique<Graph>();
     for (Node& node : nodes_) {
-        auto* body = &node.body;
+        Node* target = &node;
         graph_->nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
-            graph_->graph, [body](const tbb::flow::continue_msg&) { (*body)(); }));
+            graph_->graph, [this, target](const tbb::flow::continue_msg&) { run_node(*target); }));
     }
     for (std::size_t k = 0; k < nodes_.size(); ++k) {
         if (nodes_[k].predecessors.empty()) tbb::flow::make_edge(graph_->start, *graph_->nodes[k]);
@@ -139,7 +140,7 @@ void Pipeline::build_graph()
 void Pipeline::run()
 {
     if (serial_) {
-        for (NodeId k : topological_order()) nodes_[static_cast<std::size_t>(k)].body();
+        for (NodeId k : topological_order()) run_node(nodes_[static_cast<std::size_t>(k)]);
         return;
     }
     if (!graph_) build_graph();
@@ -150,6 +151,31 @@ void Pipeline::run()
         graph_->graph.reset();
         throw;
     }
+}
+
+void Pipeline::run_node(Node& node)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    node.body();
+    node.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::vector<std::pair<std::string, double>> Pipeline::timings() const
+{
+    std::vector<std::pair<std::string, double>> out;
+    for (const Node& n : nodes_) {
+        auto it = std::find_if(out.begin(), out.end(), [&](const auto& e) { return e.first == n.name; });
+        if (it == out.end())
+            out.emplace_back(n.name, n.seconds);
+        else
+            it->second += n.seconds;
+    }
+    return out;
+}
+
+void Pipeline::reset_timings()
+{
+    for (Node& n : nodes_) n.seconds = 0;
 }
 
 std::string Pipeline::to_dot() const

@@ -42,6 +42,10 @@ public:
     void run();
 
     std::string to_dot() const;
+
+    // Wall seconds spent in each node since construction (or reset_timings), by node name.
+    std::vector<std::pair<std::string, double>> timings() const;
+    void reset_timings();
     std::size_t size() const { return nodes_.size(); }
 
 private:
@@ -51,7 +55,9 @@ private:
         std::function<void()> body;
         std::vector<NodeId> successors;
         std::vector<NodeId> predecessors;
+        double seconds = 0;
     };
+    void run_node(Node& node);
     std::vector<NodeId> topological_order() const;
     void build_graph();
 

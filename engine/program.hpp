@@ -8,6 +8,8 @@
 #include "engine/world.hpp"
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace engine {
 
@@ -19,6 +21,8 @@ public:
     virtual void step(World& world) = 0;
     virtual void request_stress(bool on) = 0;
     virtual std::string schedule_dot() const = 0;
+    // Seconds per system (node name) spent in step() since construction.
+    virtual std::vector<std::pair<std::string, double>> step_timings() const = 0;
 };
 
 }  // namespace engine

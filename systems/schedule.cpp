@@ -76,6 +76,7 @@ public:
     }
     void request_stress(bool on) override { stress_requested_ = on; }
     std::string schedule_dot() const override { return step_.to_dot(); }
+    std::vector<std::pair<std::string, double>> step_timings() const override { return step_.timings(); }
 
 private:
     engine::World& world_;

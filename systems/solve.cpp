@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 #include <string>
 
@@ -45,6 +46,11 @@ Solve::Solve(Solve&&) noexcept = default;
 Solve& Solve::operator=(Solve&&) noexcept = default;
 
 namespace {
+
+double since(std::chrono::steady_clock::time_point t0)
+{
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 cholmod_sparse view_sparse(components::Linear& linear)
 {
@@ -119,7 +125,9 @@ void Solve::build_pattern(engine::World& world)
     auto& cm = *cholmod_;
     if (cm.factor) cholmod_free_factor(&cm.factor, &cm.common);
     cholmod_sparse a = view_sparse(lin);
+    const auto t0 = std::chrono::steady_clock::now();
     cm.factor = cholmod_analyze(&a, &cm.common);
+    lin.seconds_analyse += since(t0);
     if (!cm.factor || cm.common.status < CHOLMOD_OK)
         throw engine::Error("solve: CHOLMOD symbolic analysis failed (status " + std::to_string(cm.common.status) + ")");
     lin.analyses += 1;
@@ -186,11 +194,15 @@ void Solve::assemble(engine::World& world)
 
 void Solve::operator()(engine::World& world)
 {
+    auto t0 = std::chrono::steady_clock::now();
     assemble(world);
     auto& lin = world.linear;
+    lin.seconds_assemble += since(t0) ;
     auto& cm = *cholmod_;
     cholmod_sparse a = view_sparse(lin);
+    t0 = std::chrono::steady_clock::now();
     cholmod_factorize(&a, cm.factor, &cm.common);
+    lin.seconds_factorise += since(t0);
     lin.factorisations += 1;
     if (cm.common.status == CHOLMOD_NOT_POSDEF || cm.common.status < CHOLMOD_OK) {
         const long minor = static_cast<long>(cm.factor->minor);
@@ -209,11 +221,13 @@ void Solve::operator()(engine::World& world)
     b.x = lin.rhs.data();
     b.xtype = CHOLMOD_REAL;
     b.dtype = CHOLMOD_DOUBLE;
+    t0 = std::chrono::steady_clock::now();
     cholmod_dense* x = cholmod_solve(CHOLMOD_A, cm.factor, &b, &cm.common);
     if (!x) throw engine::Error("solve: CHOLMOD triangular solve failed");
     std::copy_n(static_cast<const double*>(x->x), b.nzmax, lin.solution.data());
     cholmod_free_dense(&x, &cm.common);
     lin.solves += 1;
+    lin.seconds_solve += since(t0);
 
     // Total non-affine velocities.
     const int d = lin.dofs_per_particle;
