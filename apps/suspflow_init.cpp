@@ -106,6 +106,9 @@ int main(int argc, char** argv)
                                 " is out of range; expected 0 (all cores) or more");
         if (std::filesystem::exists(out) && !overwrite)
             throw engine::Error(out + " exists; pass --overwrite to replace it");
+        const auto dir = std::filesystem::path(out).parent_path();
+        if (!dir.empty() && !std::filesystem::is_directory(dir))
+            throw engine::Error(out + ": folder " + dir.string() + " does not exist");
 
         std::unique_ptr<tbb::global_control> limit;
         if (threads > 0)

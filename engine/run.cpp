@@ -111,8 +111,10 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
     r.wall_seconds = seconds_since(t0);
     out.write_summary(transient, r.steps, r.wall_seconds, world);
     std::vector<double> kappas;
-    for (const auto& s : out.samples())
+    for (const auto& s : out.samples()) {
         if (s.strain >= transient - 1e-12) kappas.push_back(s.total.kappa);
+        r.max_overlap = std::max(r.max_overlap, s.max_overlap);
+    }
     const auto k = block_average(kappas);
     r.kappa_mean = k.mean;
     r.kappa_sem = k.sem;

@@ -15,6 +15,7 @@ struct RunResult {
     long steps = 0;
     double wall_seconds = 0;
     double kappa_mean = 0, kappa_sem = 0;
+    double max_overlap = 0;   // largest contact overlap over all samples (a)
 };
 
 // Runs the scene's strain on `world` with `program`, writing into scene.output.dir.

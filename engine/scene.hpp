@@ -19,7 +19,7 @@ enum class RepulsionPrefactor { derjaguin, unit };
 enum class Ordering { automatic, amd, metis };
 
 struct GeneratorSpec {
-    int n = 500;                       // number of particles, >= 2
+    int n = 2000;                      // number of particles, >= 2 (physics.md 14)
     double phi = 0.54;                 // solid volume fraction, (0, 0.74)
     double size_ratio = 1.0;           // a2/a1 >= 1; 1 is monodisperse
     double large_volume_fraction = 0.5;  // phi2/phi, in [0, 1] (equal phi1 = phi2 by default)

@@ -43,13 +43,9 @@ engine::Access Neighbours::access()
 
 namespace {
 
-constexpr std::size_t chunk_size = 256;   // particles per search task (fixed: output order)
+using Scratch = NeighbourScratch;
 
-struct Candidate {
-    std::int32_t j;
-    double distance;
-    Eigen::Vector3d r, shift;
-};
+constexpr std::size_t particles_per_task = 256;   // search tasks: fixed bin ranges of about this many
 
 // The cell's lattice in a reduced basis: in-plane vectors Lagrange-Gauss reduced (nearly
 // orthogonal whatever the strain), L3 unchanged.  Binning in it keeps bins as fat as the
@@ -127,59 +123,75 @@ std::uint64_t pair_key(std::int32_t i, std::int32_t j)
            static_cast<std::uint32_t>(j);
 }
 
-// Contact history of the old list copied onto the same keys (i, j) of the new one.
-void carry_history(const components::Pairs& old_pairs, components::Pairs& pairs)
+// Keep what the carry-over needs from the old list, sorted by key (ours is sorted already).
+void save_history(const components::Pairs& old_pairs, Scratch& sc)
 {
-    const std::size_t m_old = old_pairs.size();
-    if (m_old == 0 || old_pairs.contact.size() != m_old || old_pairs.sliding.size() != m_old ||
-        static_cast<std::size_t>(old_pairs.xi.cols()) != m_old)
+    const std::size_t m = old_pairs.size();
+    sc.old_key.clear();
+    const bool complete = old_pairs.j.size() == m && old_pairs.contact.size() == m &&
+                          old_pairs.sliding.size() == m && static_cast<std::size_t>(old_pairs.xi.cols()) == m;
+    if (!complete) return;
+    sc.old_key.resize(m);
+    sc.old_contact.resize(m);
+    sc.old_sliding.resize(m);
+    sc.old_xi.resize(m);
+    for (std::size_t k = 0; k < m; ++k) sc.old_key[k] = pair_key(old_pairs.i[k], old_pairs.j[k]);
+    if (std::is_sorted(sc.old_key.begin(), sc.old_key.end())) {
+        std::copy(old_pairs.contact.begin(), old_pairs.contact.end(), sc.old_contact.begin());
+        std::copy(old_pairs.sliding.begin(), old_pairs.sliding.end(), sc.old_sliding.begin());
+        for (std::size_t k = 0; k < m; ++k) sc.old_xi[k] = old_pairs.xi.col(static_cast<Eigen::Index>(k));
         return;
-    std::vector<std::uint64_t> keys(m_old);
-    for (std::size_t k = 0; k < m_old; ++k) keys[k] = pair_key(old_pairs.i[k], old_pairs.j[k]);
-    std::vector<std::size_t> order(m_old);
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    // Our own lists are sorted already; anything else is sorted by key here.
-    if (!std::is_sorted(keys.begin(), keys.end())) {
-        std::stable_sort(order.begin(), order.end(),
-                         [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
-        std::vector<std::uint64_t> sorted(m_old);
-        for (std::size_t k = 0; k < m_old; ++k) sorted[k] = keys[order[k]];
-        keys.swap(sorted);
     }
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), 1024), [&](const auto& range) {
-        for (std::size_t p = range.begin(); p != range.end(); ++p) {
-            const std::uint64_t key = pair_key(pairs.i[p], pairs.j[p]);
-            const auto it = std::lower_bound(keys.begin(), keys.end(), key);
-            if (it == keys.end() || *it != key) continue;
-            const std::size_t k = order[static_cast<std::size_t>(it - keys.begin())];
-            pairs.contact[p] = old_pairs.contact[k];
-            pairs.sliding[p] = old_pairs.sliding[k];
-            pairs.xi.col(static_cast<Eigen::Index>(p)) = old_pairs.xi.col(static_cast<Eigen::Index>(k));
+    std::vector<std::size_t> order(m);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return sc.old_key[x] < sc.old_key[y]; });
+    std::vector<std::uint64_t> keys(m);
+    for (std::size_t k = 0; k < m; ++k) {
+        const std::size_t o = order[k];
+        keys[k] = sc.old_key[o];
+        sc.old_contact[k] = old_pairs.contact[o];
+        sc.old_sliding[k] = old_pairs.sliding[o];
+        sc.old_xi[k] = old_pairs.xi.col(static_cast<Eigen::Index>(o));
+    }
+    sc.old_key.swap(keys);
+}
+
+// Contact history onto the same keys (i, j) of the new list: one merge of two sorted lists.
+void carry_history(const Scratch& sc, components::Pairs& pairs)
+{
+    const std::size_t m_old = sc.old_key.size();
+    std::size_t k = 0;
+    for (std::size_t p = 0; p < pairs.size() && k < m_old; ++p) {
+        const std::uint64_t key = pair_key(pairs.i[p], pairs.j[p]);
+        while (k < m_old && sc.old_key[k] < key) ++k;
+        if (k < m_old && sc.old_key[k] == key) {
+            pairs.contact[p] = sc.old_contact[k];
+            pairs.sliding[p] = sc.old_sliding[k];
+            pairs.xi.col(static_cast<Eigen::Index>(p)) = sc.old_xi[k];
         }
-    });
+    }
 }
 
 // For each particle its pairs in ascending pair index.  With pairs sorted by (i, j) the pairs
-// where p is j (from smaller i) all precede those where p is i.
-void build_particle_pairs(std::size_t n, const components::Pairs& pairs,
-                          const std::vector<std::size_t>& first_as_i, components::ParticlePairs& out)
+// where q is j (from smaller i) all precede those where q is i.
+void build_particle_pairs(std::size_t n, const components::Pairs& pairs, Scratch& sc,
+                          components::ParticlePairs& out)
 {
     const std::size_t m = pairs.size();
-    std::vector<std::int32_t> count_as_j(n, 0);
-    for (std::size_t p = 0; p < m; ++p) ++count_as_j[static_cast<std::size_t>(pairs.j[p])];
+    const auto& first = sc.first;
+    sc.count_as_j.assign(n, 0);
+    for (std::size_t p = 0; p < m; ++p) ++sc.count_as_j[static_cast<std::size_t>(pairs.j[p])];
     out.start.assign(n + 1, 0);
-    for (std::size_t q = 0; q < n; ++q) {
-        const auto as_i = static_cast<std::int32_t>(first_as_i[q + 1] - first_as_i[q]);
-        out.start[q + 1] = out.start[q] + count_as_j[q] + as_i;
-    }
-    out.pair.assign(2 * m, 0);
+    for (std::size_t q = 0; q < n; ++q)
+        out.start[q + 1] = out.start[q] + sc.count_as_j[q] + static_cast<std::int32_t>(first[q + 1] - first[q]);
+    out.pair.resize(2 * m);
     out.second.assign(2 * m, 0);
 
     // Second members in pair order (serial, one pass) ...
-    std::vector<std::int32_t> cursor(out.start.begin(), out.start.end() - 1);
+    sc.cursor.assign(out.start.begin(), out.start.end() - 1);
     for (std::size_t p = 0; p < m; ++p) {
-        const auto q = static_cast<std::size_t>(pairs.j[p]);
-        const auto slot = static_cast<std::size_t>(cursor[q]++);
+        const auto slot = static_cast<std::size_t>(sc.cursor[static_cast<std::size_t>(pairs.j[p])]++);
         out.pair[slot] = static_cast<std::int32_t>(p);
         out.second[slot] = 1;
     }
@@ -187,8 +199,8 @@ void build_particle_pairs(std::size_t n, const components::Pairs& pairs,
     // ... then first members, a contiguous block per particle.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const auto& range) {
         for (std::size_t q = range.begin(); q != range.end(); ++q) {
-            auto slot = static_cast<std::size_t>(out.start[q] + count_as_j[q]);
-            for (std::size_t p = first_as_i[q]; p != first_as_i[q + 1]; ++p, ++slot)
+            auto slot = static_cast<std::size_t>(out.start[q] + sc.count_as_j[q]);
+            for (std::size_t p = first[q]; p != first[q + 1]; ++p, ++slot)
                 out.pair[slot] = static_cast<std::int32_t>(p);
         }
     });
@@ -281,36 +293,39 @@ void Neighbours::rebuild(engine::World& world)
     const std::size_t bin_count = static_cast<std::size_t>(bins[0]) * bins[1] * bins[2];
 
     // Reduced fractional coordinates, wrapped to [0, 1), and the bin of each particle.
-    Eigen::Matrix3Xd frac(3, static_cast<Eigen::Index>(n));
-    std::vector<std::uint32_t> bin_of(n);
+    Scratch& sc = scratch;
+    std::vector<Eigen::Vector3d> frac(n);
+    sc.bin_of.resize(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2048), [&](const auto& range) {
         for (std::size_t q = range.begin(); q != range.end(); ++q) {
-            const auto c = static_cast<Eigen::Index>(q);
-            Eigen::Vector3d g = lattice.inverse * position.col(c);
+            Eigen::Vector3d g = lattice.inverse * position.col(static_cast<Eigen::Index>(q));
             std::array<int, 3> b{};
             for (int k = 0; k < 3; ++k) {
                 g[k] -= std::floor(g[k]);
                 if (g[k] >= 1.0) g[k] -= 1.0;
                 b[k] = std::min(bins[k] - 1, static_cast<int>(g[k] * bins[k]));
             }
-            frac.col(c) = g;
-            bin_of[q] = static_cast<std::uint32_t>((b[0] * bins[1] + b[1]) * bins[2] + b[2]);
+            frac[q] = g;
+            sc.bin_of[q] = static_cast<std::uint32_t>((b[0] * bins[1] + b[1]) * bins[2] + b[2]);
         }
     });
 
-    // Counting sort into bins, ascending particle index within a bin.
-    std::vector<std::uint32_t> bin_start(bin_count + 1, 0);
-    for (std::size_t q = 0; q < n; ++q) ++bin_start[bin_of[q] + 1];
-    std::partial_sum(bin_start.begin(), bin_start.end(), bin_start.begin());
-    std::vector<std::int32_t> member(n);
-    Eigen::Matrix3Xd member_frac(3, static_cast<Eigen::Index>(n));
-    {
-        std::vector<std::uint32_t> cursor(bin_start.begin(), bin_start.end() - 1);
-        for (std::size_t q = 0; q < n; ++q) {
-            const std::uint32_t slot = cursor[bin_of[q]]++;
-            member[slot] = static_cast<std::int32_t>(q);
-            member_frac.col(slot) = frac.col(static_cast<Eigen::Index>(q));
-        }
+    // Counting sort into bins (ascending index within a bin), with the data the search reads
+    // copied in bin order so that a stencil touches contiguous memory.
+    sc.bin_start.assign(bin_count + 1, 0);
+    for (std::size_t q = 0; q < n; ++q) ++sc.bin_start[sc.bin_of[q] + 1];
+    std::partial_sum(sc.bin_start.begin(), sc.bin_start.end(), sc.bin_start.begin());
+    sc.member.resize(n);
+    sc.member_frac.resize(n);
+    sc.member_pos.resize(n);
+    sc.member_radius.resize(n);
+    sc.cursor.assign(sc.bin_start.begin(), sc.bin_start.end() - 1);
+    for (std::size_t q = 0; q < n; ++q) {
+        const auto slot = static_cast<std::size_t>(sc.cursor[sc.bin_of[q]]++);
+        sc.member[slot] = static_cast<std::uint32_t>(q);
+        sc.member_frac[slot] = frac[q];
+        sc.member_pos[slot] = position.col(static_cast<Eigen::Index>(q));
+        sc.member_radius[slot] = radius[static_cast<Eigen::Index>(q)];
     }
 
     // Stencil offsets per axis, without repeats when an axis has one or two bins.
@@ -320,83 +335,90 @@ void Neighbours::rebuild(engine::World& world)
                    : bins[k] == 2 ? std::vector<int>{0, 1}
                                   : std::vector<int>{-1, 0, 1};
 
-    // Search: every particle i collects its partners j > i, sorted by j.  A cheap prefilter
-    // (rounded reduced fractional difference, exact below cutoff_limit) spares most minimum
-    // images; the kept geometry is engine::minimum_image's, as in the geometry system.
-    const std::size_t chunks = (n + chunk_size - 1) / chunk_size;
-    std::vector<std::vector<Candidate>> found(chunks);
-    std::vector<std::size_t> count(n + 1, 0);
+    // Search, bin range by bin range (fixed ranges; spatial order keeps the stencil in cache):
+    // every particle i collects its partners j > i, sorted by j.  A cheap prefilter (folded
+    // reduced fractional difference, exact below cutoff_limit) spares most minimum images;
+    // the kept geometry is engine::minimum_image's, as in the pair-update system.
+    const std::size_t bins_per_task = std::max<std::size_t>(
+        1, bin_count * particles_per_task / std::max<std::size_t>(n, 1));
+    const std::size_t tasks = (bin_count + bins_per_task - 1) / bins_per_task;
+    sc.found.resize(tasks);
+    sc.source_chunk.resize(n);
+    sc.source_begin.resize(n);
+    sc.first.assign(n + 1, 0);
     const double prefilter_sq = std::pow(cutoff * (1 + 1e-8), 2);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
-        for (std::size_t c = range.begin(); c != range.end(); ++c) {
-            auto& out = found[c];
-            const std::size_t end = std::min(n, (c + 1) * chunk_size);
-            for (std::size_t q = c * chunk_size; q != end; ++q) {
-                const auto i = static_cast<std::int32_t>(q);
-                const Eigen::Vector3d gi = frac.col(i);
-                const Eigen::Vector3d xi = position.col(i);
-                const double ai = radius[i];
-                const std::size_t first = out.size();
-                const std::uint32_t b = bin_of[q];
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), [&](const auto& range) {
+        for (std::size_t t = range.begin(); t != range.end(); ++t) {
+            auto& out = sc.found[t];
+            out.clear();
+            const std::size_t bin_end = std::min(bin_count, (t + 1) * bins_per_task);
+            for (std::size_t b = t * bins_per_task; b != bin_end; ++b) {
                 const int b2 = static_cast<int>(b % bins[2]);
                 const int b1 = static_cast<int>((b / bins[2]) % bins[1]);
-                const int b0 = static_cast<int>(b / (bins[2] * bins[1]));
-                for (int o0 : offsets[0])
-                    for (int o1 : offsets[1])
-                        for (int o2 : offsets[2]) {
-                            const int n0 = (b0 + o0 + bins[0]) % bins[0];
-                            const int n1 = (b1 + o1 + bins[1]) % bins[1];
-                            const int n2 = (b2 + o2 + bins[2]) % bins[2];
-                            const auto nb = static_cast<std::size_t>((n0 * bins[1] + n1) * bins[2] + n2);
-                            for (std::uint32_t s = bin_start[nb]; s != bin_start[nb + 1]; ++s) {
-                                const std::int32_t j = member[s];
-                                if (j <= i) continue;
-                                Eigen::Vector3d dg = member_frac.col(s) - gi;
-                                for (int k = 0; k < 3; ++k) dg[k] -= std::floor(dg[k] + 0.5);
-                                if ((lattice.basis * dg).squaredNorm() >= prefilter_sq) continue;
-                                const auto image = engine::minimum_image(cell, position.col(j) - xi);
-                                const double distance = image.r.norm();
-                                if (distance < tracking_range(ai, radius[j], h_max) + skin)
-                                    out.push_back({j, distance, image.r, image.shift});
+                const int b0 = static_cast<int>(b / (static_cast<std::size_t>(bins[2]) * bins[1]));
+                for (std::uint32_t si = sc.bin_start[b]; si != sc.bin_start[b + 1]; ++si) {
+                    const std::uint32_t i = sc.member[si];
+                    const Eigen::Vector3d gi = sc.member_frac[si], xi = sc.member_pos[si];
+                    const double ai = sc.member_radius[si];
+                    const std::size_t begin = out.size();
+                    for (int o0 : offsets[0])
+                        for (int o1 : offsets[1])
+                            for (int o2 : offsets[2]) {
+                                const int n0 = (b0 + o0 + bins[0]) % bins[0];
+                                const int n1 = (b1 + o1 + bins[1]) % bins[1];
+                                const int n2 = (b2 + o2 + bins[2]) % bins[2];
+                                const auto nb = static_cast<std::size_t>((n0 * bins[1] + n1) * bins[2] + n2);
+                                for (std::uint32_t s = sc.bin_start[nb]; s != sc.bin_start[nb + 1]; ++s) {
+                                    if (sc.member[s] <= i) continue;
+                                    // Both in [0, 1): fold the difference into [-1/2, 1/2].
+                                    Eigen::Vector3d dg = sc.member_frac[s] - gi;
+                                    for (int k = 0; k < 3; ++k)
+                                        dg[k] += dg[k] > 0.5 ? -1.0 : dg[k] < -0.5 ? 1.0 : 0.0;
+                                    if ((lattice.basis * dg).squaredNorm() >= prefilter_sq) continue;
+                                    const auto image = engine::minimum_image(cell, sc.member_pos[s] - xi);
+                                    if (image.r.norm() < tracking_range(ai, sc.member_radius[s], h_max) + skin)
+                                        out.push_back({static_cast<std::int32_t>(sc.member[s]), image.r});
+                                }
                             }
-                        }
-                std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
-                          [](const Candidate& x, const Candidate& y) { return x.j < y.j; });
-                count[q + 1] = out.size() - first;
+                    std::sort(out.begin() + static_cast<std::ptrdiff_t>(begin), out.end(),
+                              [](const Scratch::Candidate& x, const Scratch::Candidate& y) { return x.j < y.j; });
+                    sc.source_chunk[i] = static_cast<std::uint32_t>(t);
+                    sc.source_begin[i] = static_cast<std::uint32_t>(begin);
+                    sc.first[i + 1] = out.size() - begin;
+                }
             }
         }
     });
-    std::partial_sum(count.begin(), count.end(), count.begin());   // first pair of each i
-    const std::size_t m = count[n];
+    std::partial_sum(sc.first.begin(), sc.first.end(), sc.first.begin());   // first pair of each i
+    const std::size_t m = sc.first[n];
 
-    // The new list in (i, j) order with the build geometry; history carried by key.
-    components::Pairs old_pairs;
-    std::swap(old_pairs, world.pairs);
+    // The new list in (i, j) order with the build geometry (shift = r - d bit for bit as in
+    // engine::minimum_image); history carried by key.
+    save_history(world.pairs, sc);
     auto& pairs = world.pairs;
     pairs.resize(m);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
-        for (std::size_t c = range.begin(); c != range.end(); ++c) {
-            std::size_t p = count[c * chunk_size];
-            std::size_t q = c * chunk_size;
-            for (const Candidate& cand : found[c]) {
-                while (count[q + 1] <= p) ++q;   // owner i of slot p
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const auto& range) {
+        for (std::size_t q = range.begin(); q != range.end(); ++q) {
+            const auto iq = static_cast<Eigen::Index>(q);
+            const Scratch::Candidate* cand = sc.found[sc.source_chunk[q]].data() + sc.source_begin[q];
+            for (std::size_t p = sc.first[q]; p != sc.first[q + 1]; ++p, ++cand) {
                 const auto col = static_cast<Eigen::Index>(p);
-                const double ai = radius[static_cast<Eigen::Index>(q)], aj = radius[cand.j];
+                const double ai = radius[iq], aj = radius[cand->j];
+                const double distance = cand->r.norm();
                 pairs.i[p] = static_cast<std::int32_t>(q);
-                pairs.j[p] = cand.j;
-                pairs.r.col(col) = cand.r;
-                pairs.shift.col(col) = cand.shift;
+                pairs.j[p] = cand->j;
+                pairs.r.col(col) = cand->r;
+                pairs.shift.col(col) = cand->r - (position.col(cand->j) - position.col(iq));
                 // Coincident centres have no direction; leave the normal zero.
-                if (cand.distance > 0) pairs.normal.col(col) = cand.r / cand.distance;
-                pairs.distance[p] = cand.distance;
-                pairs.gap[p] = cand.distance / (0.5 * (ai + aj)) - 2.0;
-                pairs.tracked[p] = cand.distance < tracking_range(ai, aj, h_max) ? 1 : 0;
-                ++p;
+                if (distance > 0) pairs.normal.col(col) = cand->r / distance;
+                pairs.distance[p] = distance;
+                pairs.gap[p] = distance / (0.5 * (ai + aj)) - 2.0;
+                pairs.tracked[p] = distance < tracking_range(ai, aj, h_max) ? 1 : 0;
             }
         }
     });
-    carry_history(old_pairs, pairs);
-    build_particle_pairs(n, pairs, count, world.particle_pairs);
+    carry_history(sc, pairs);
+    build_particle_pairs(n, pairs, sc, world.particle_pairs);
 
     // Bookkeeping for the rebuild test and for the solver's symbolic analysis.
     auto& book = world.neighbours;

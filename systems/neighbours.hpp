@@ -7,8 +7,10 @@
 #include "engine/world.hpp"
 #include "systems/shared/pair_range.hpp"   // tracking_range(ai, aj, h_max), r_c of physics.md 4.2
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string_view>
+#include <vector>
 
 namespace systems {
 
@@ -18,6 +20,24 @@ struct NeighbourBuildRecord {
     const engine::World* world = nullptr;  // identity only: the world this list was built for
     std::uint64_t rebuilds = 0;            // world.neighbours.rebuilds right after the build
     components::Cell cell;                 // the cell at the build
+};
+
+// Buffers of the rebuild, kept between rebuilds only for their capacity (no state: a rebuild
+// overwrites all it reads).  Large fresh allocations cost page faults at every rebuild.
+struct NeighbourScratch {
+    struct Candidate {
+        std::int32_t j;
+        Eigen::Vector3d r;
+    };
+    std::vector<std::uint32_t> bin_of, bin_start, member, source_chunk, source_begin;
+    std::vector<Eigen::Vector3d> member_frac, member_pos;
+    std::vector<double> member_radius;
+    std::vector<std::vector<Candidate>> found;
+    std::vector<std::size_t> first;   // first pair of each particle, N + 1
+    std::vector<std::uint64_t> old_key;
+    std::vector<std::uint8_t> old_contact, old_sliding;
+    std::vector<Eigen::Vector3d> old_xi;
+    std::vector<std::int32_t> count_as_j, cursor;
 };
 
 // The list holds every pair (i < j) whose minimum-image separation is below r_c + skin,
@@ -31,6 +51,7 @@ struct Neighbours {
     double skin = 0.4;         // Verlet skin (a)
     double lub_max_gap = 0.5;  // h_max of the tracking range
     NeighbourBuildRecord last_build{};  // written by rebuild(), read by needs_rebuild()
+    NeighbourScratch scratch{};
 
     // Rebuild when needed; sets world.neighbours.rebuilt_this_step either way.
     void operator()(engine::World& world);

@@ -34,7 +34,8 @@ Solve::Solve(SolveOptions options) : options_(options), cholmod_(std::make_uniqu
         c.nmethods = 1;
         c.method[0].ordering = CHOLMOD_AMD;
         c.postorder = 1;
-    } else if (options_.ordering == engine::Ordering::metis) {
+    } else {
+        // METIS measured fastest for these matrices at N = 500 and beyond (docs/performance.md).
         c.nmethods = 1;
         c.method[0].ordering = CHOLMOD_METIS;
         c.postorder = 1;

@@ -22,9 +22,21 @@ suspflow_test_binary(engine_tests
 
 suspflow_test_binary(systems_tests
     systems/affine_motion_test.cpp
+    systems/contacts_test.cpp
+    systems/determinism_test.cpp
+    systems/energy_balance_test.cpp
+    systems/isolated_sphere_test.cpp
     systems/neighbours_test.cpp
+    systems/solve_test.cpp
     systems/reference_steps_test.cpp
     systems/reference_t0_test.cpp
+    systems/smoke_run_test.cpp
     systems/repulsion_law_test.cpp
     systems/resistance_functions_test.cpp
 )
+
+# The paper's physics, measured (issue 3 item 9): ten N = 500 runs of strain 10 (hours on
+# 2 cores). Label `long`: run with `ctest -L long`.
+add_test(NAME paper_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/paper_table.sh)
+set_tests_properties(paper_table PROPERTIES LABELS long TIMEOUT 0
+    ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};OUT=${PROJECT_BINARY_DIR}/runs/paper")

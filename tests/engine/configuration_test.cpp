@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -104,6 +105,43 @@ TEST(Configuration, ReadsTheReferenceWithContactsAndRejectsItBelowItsOverlap)
         EXPECT_NE(msg.find("overlap by 0.0080"), std::string::npos) << msg;
         EXPECT_NE(msg.find("max_overlap = 0.005"), std::string::npos) << msg;
     }
+}
+
+// The cell-list search against all pairs, in boxes with fewer than three cells along z.
+TEST(Configuration, MaxSurfaceOverlapMatchesAllPairs)
+{
+    auto all_pairs = [](const engine::Configuration& c) {
+        const double box[3] = {c.lx, c.ly, c.lz};
+        double worst = -1;
+        for (Eigen::Index i = 0; i < c.position.cols(); ++i)
+            for (Eigen::Index j = i + 1; j < c.position.cols(); ++j) {
+                double r2 = 0;
+                for (int d = 0; d < 3; ++d) {
+                    double dx = c.position(d, j) - c.position(d, i);
+                    dx -= box[d] * std::round(dx / box[d]);
+                    r2 += dx * dx;
+                }
+                worst = std::max(worst, c.radius(i) + c.radius(j) - std::sqrt(r2));
+            }
+        return worst;
+    };
+    for (const char* name : {"/conf_N500_phi054.txt", "/conf_N500_contacts.txt"}) {
+        const auto c = engine::read_configuration(reference_dir + name);
+        EXPECT_EQ(engine::max_surface_overlap(c), all_pairs(c)) << name;
+    }
+
+    // Overlap across the z faces of a box only one cell thick.
+    engine::Configuration thin;
+    thin.lx = 30;
+    thin.ly = 30;
+    thin.lz = 2.5;
+    thin.position.resize(3, 3);
+    thin.position.col(0) << 1, 1, 0.1;
+    thin.position.col(1) << 1.5, 1, 2.3;
+    thin.position.col(2) << 20, 20, 1;
+    thin.radius = Eigen::VectorXd::Ones(3);
+    EXPECT_NEAR(engine::max_surface_overlap(thin), all_pairs(thin), 1e-15);
+    EXPECT_NEAR(engine::max_surface_overlap(thin), 2 - std::sqrt(0.25 + 0.09), 1e-12);
 }
 
 TEST_F(ConfigurationFiles, RoundTripIsBitwise)

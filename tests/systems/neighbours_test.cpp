@@ -212,7 +212,9 @@ TEST(Neighbours, ListIsSortedAndIndexedPerParticle)
     ASSERT_GT(m, 0u);
     for (std::size_t p = 0; p < m; ++p) {
         ASSERT_LT(pairs.i[p], pairs.j[p]);
-        if (p > 0) ASSERT_LT(key(pairs.i[p - 1], pairs.j[p - 1]), key(pairs.i[p], pairs.j[p]));
+        if (p > 0) {
+            ASSERT_LT(key(pairs.i[p - 1], pairs.j[p - 1]), key(pairs.i[p], pairs.j[p]));
+        }
     }
     ASSERT_EQ(pp.start.size(), n + 1);
     ASSERT_EQ(pp.start[n], static_cast<std::int32_t>(2 * m));
@@ -220,7 +222,9 @@ TEST(Neighbours, ListIsSortedAndIndexedPerParticle)
     for (std::size_t q = 0; q < n; ++q)
         for (std::int32_t s = pp.start[q]; s < pp.start[q + 1]; ++s) {
             const auto p = static_cast<std::size_t>(pp.pair[s]);
-            if (s > pp.start[q]) ASSERT_LT(pp.pair[s - 1], pp.pair[s]);
+            if (s > pp.start[q]) {
+                ASSERT_LT(pp.pair[s - 1], pp.pair[s]);
+            }
             ASSERT_EQ(pp.second[s] ? pairs.j[p] : pairs.i[p], static_cast<std::int32_t>(q));
             seen[p] += pp.second[s] ? 2 : 1;
         }
@@ -361,9 +365,14 @@ TEST(Neighbours, ListHoldsEveryPairWithinTrackingRangeUntilTheNextRebuild)
                         << " missing";
             }
             EXPECT_EQ(w.cell.remaps, kind == CellKind::kraynik_reinelt ? 1 : 0);
-            // Rebuilds are occasional, and needed even for particles at rest (lattice stretch).
-            EXPECT_LT(w.neighbours.rebuilds, static_cast<std::uint64_t>(steps / 3));
+            // Following the flow, only the noise and the stretch of the skin trigger rebuilds;
+            // at rest in the lab frame the whole affine field is non-affine motion.
+            if (affine) {
+                EXPECT_LT(w.neighbours.rebuilds, static_cast<std::uint64_t>(steps / 3));
+            }
             EXPECT_GE(w.neighbours.rebuilds, 3u);
-            RecordProperty("rebuilds", static_cast<int>(w.neighbours.rebuilds));
+            RecordProperty(std::string("rebuilds_") + (kind == CellKind::lees_edwards ? "shear" : "extension") +
+                               (affine ? "_affine" : "_at_rest"),
+                           static_cast<int>(w.neighbours.rebuilds));
         }
 }

@@ -1,0 +1,31 @@
+#!/bin/sh
+# paper_table.sh: the runs of issue 3 item 9 (the paper's physics, measured) and their table.
+# Monodisperse phi = 0.54, mu = 1, rates 0.005 0.01 0.02 0.05, both flows; bidisperse a2/a1 = 1.4
+# at 0.005 and 0.05 (shear and extension). Environment knobs (defaults = the issue's protocol):
+#   N=500 STRAIN=10 JOBS=2 OUT=runs/paper EXTRA="--set numerics.disp_max=2e-3" BUILD=build
+set -eu
+cd "$(dirname "$0")/.."
+N="${N:-500}"; STRAIN="${STRAIN:-10}"; JOBS="${JOBS:-2}"; OUT="${OUT:-runs/paper}"; EXTRA="${EXTRA:-}"
+BUILD="${BUILD:-build}"
+export OPENBLAS_NUM_THREADS=1
+mkdir -p "$OUT"
+jobs_file="$OUT/jobs.txt"
+: > "$jobs_file"
+for flow in shear extension; do
+    for rate in 0.005 0.01 0.02 0.05; do
+        echo "$flow 1.0 $rate" >> "$jobs_file"
+    done
+    for rate in 0.005 0.05; do
+        echo "$flow 1.4 $rate" >> "$jobs_file"
+    done
+done
+# Each run: one thread (runs are independent; JOBS of them side by side).
+xargs -P "$JOBS" -L 1 sh -c '
+    flow=$0; ratio=$1; rate=$2
+    dir="'"$OUT"'/${flow}_ratio${ratio}_rate${rate}"
+    "'"$BUILD"'"/apps/suspflow-$flow --rate "$rate" --strain "'"$STRAIN"'" --threads 1 --out "$dir" --overwrite \
+        --set particles.generator.n='"$N"' --set particles.generator.phi=0.54 \
+        --set particles.generator.size_ratio="$ratio" --set particles.generator.aspect=[5,5,2] \
+        --set output.snapshot_interval=0 '"$EXTRA"' > "$dir.log" 2>&1 || echo "FAILED: $dir (see $dir.log)"
+' < "$jobs_file"
+/usr/bin/python3 scripts/summarize_runs.py "$OUT"/*/summary.json

@@ -1,0 +1,104 @@
+// determinism_test.cpp: the whole step program gives bitwise identical results on 1 and 2 TBB
+// threads (style.md 5): 50 adaptive predictor-corrector steps from conf_N500_contacts.txt at
+// rate 0.05 with friction, in simple shear and in planar extension; positions, velocities,
+// springs, contact states, clock, cell and the stress split compared bit for bit.
+// BLAS is limited to one thread as in the apps (TBB owns the cores).
+#include "systems/solve.hpp"
+#include "tests/support/reference_world.hpp"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+namespace {
+
+using engine::FlowType;
+
+struct Outcome {
+    Eigen::Matrix3Xd position, velocity, omega, xi;
+    std::vector<std::int32_t> i, j;
+    std::vector<std::uint8_t> contact, sliding;
+    Eigen::Matrix3d hydrodynamic, contact_stress, repulsive;
+    double time = 0, shift = 0, eps = 0;
+    std::uint64_t rebuilds = 0;
+    int contacts = 0;
+};
+
+Outcome run(FlowType flow, int threads)
+{
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    auto sim = test_support::make_simulation(test_support::reference_scene(flow, 0.05), config);
+    auto& w = sim->world;
+    w.integrator.next_stop = 1e300;
+    for (int k = 0; k < 50; ++k) sim->program->step(w);
+    sim->program->evaluate(w);
+    Outcome o;
+    o.position = w.particles.position;
+    o.velocity = w.particles.velocity_na;
+    o.omega = w.particles.omega_na;
+    o.xi = w.pairs.xi;
+    o.i = w.pairs.i;
+    o.j = w.pairs.j;
+    o.contact = w.pairs.contact;
+    o.sliding = w.pairs.sliding;
+    o.hydrodynamic = w.stress.hydrodynamic;
+    o.contact_stress = w.stress.contact;
+    o.repulsive = w.stress.repulsive;
+    o.time = w.clock.time;
+    o.shift = w.cell.shift;
+    o.eps = w.cell.eps_since_remap;
+    o.rebuilds = w.neighbours.rebuilds;
+    o.contacts = w.stress.contacts;
+    return o;
+}
+
+template <class M>
+bool same_bits(const M& a, const M& b)
+{
+    return a.rows() == b.rows() && a.cols() == b.cols() &&
+           std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void check(FlowType flow)
+{
+    systems::set_blas_threads(1);
+    const Outcome one = run(flow, 1);
+    const Outcome two = run(flow, 2);
+    EXPECT_TRUE(same_bits(one.position, two.position));
+    EXPECT_TRUE(same_bits(one.velocity, two.velocity));
+    EXPECT_TRUE(same_bits(one.omega, two.omega));
+    EXPECT_TRUE(same_bits(one.xi, two.xi));
+    EXPECT_EQ(one.i, two.i);
+    EXPECT_EQ(one.j, two.j);
+    EXPECT_EQ(one.contact, two.contact);
+    EXPECT_EQ(one.sliding, two.sliding);
+    EXPECT_TRUE(same_bits(one.hydrodynamic, two.hydrodynamic));
+    EXPECT_TRUE(same_bits(one.contact_stress, two.contact_stress));
+    EXPECT_TRUE(same_bits(one.repulsive, two.repulsive));
+    EXPECT_TRUE(same_bits(one.time, two.time));
+    EXPECT_TRUE(same_bits(one.shift, two.shift));
+    EXPECT_TRUE(same_bits(one.eps, two.eps));
+    EXPECT_EQ(one.rebuilds, two.rebuilds);
+    // The run does something: contacts with springs, time advanced.
+    EXPECT_GT(one.contacts, 50);
+    EXPECT_GT(one.xi.cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_GT(one.time, 0.0);
+}
+
+}  // namespace
+
+TEST(Determinism, FiftyFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInShear)
+{
+    check(FlowType::shear);
+}
+
+TEST(Determinism, FiftyFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
+{
+    check(FlowType::extension);
+}

@@ -1,0 +1,158 @@
+// energy_balance_test.cpp: the instantaneous energy balance of physics.md 13.10 on random
+// bidisperse clusters without contacts (radii 1 and 1.4, reduced gaps 0.005-0.4, isolated in
+// a large box), in simple shear and planar extension:
+//   V (sigma - 2 eta0 D):D = Q + sum_pairs F^R_i.(U_j* - U_i),
+//   Q = dV.R.dV - 2 dV.b_E + sum_lub E:M:E >= 0,
+// and, without repulsion, V (sigma - 2 eta0 D):D = sum E:M:E - dV.R.dV >= 0.
+// Hydrodynamic units: sigma in F_H/a^2, 2 eta0 D = 2D/(6 pi), V in a^3.
+#include "engine/units.hpp"
+#include "systems/shared/resistance_functions.hpp"
+#include "systems/solve.hpp"
+#include "tests/support/reference_world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+
+namespace {
+
+using engine::FlowType;
+using Vec3 = Eigen::Vector3d;
+
+// A connected random cluster in a 30^3 box: each new sphere (radius 1 or 1.4 with equal odds)
+// sits at a reduced gap in [0.005, 0.4] from a random earlier sphere, in a random direction,
+// and keeps a reduced gap >= 0.005 from every other sphere.
+engine::Configuration random_cluster(int n, std::uint64_t seed)
+{
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    engine::Configuration c;
+    c.lx = c.ly = c.lz = 30;
+    c.position.resize(3, n);
+    c.radius.resize(n);
+    c.position.col(0) = Vec3(15, 15, 15);
+    c.radius[0] = 1.0;
+    int placed = 1;
+    while (placed < n) {
+        const double a = u01(rng) < 0.5 ? 1.0 : 1.4;
+        const int k = static_cast<int>(u01(rng) * placed);
+        Vec3 dir(gauss(rng), gauss(rng), gauss(rng));
+        dir.normalize();
+        const double h = 0.005 + 0.395 * u01(rng);
+        const Vec3 x = c.position.col(k) + 0.5 * (a + c.radius[k]) * (2 + h) * dir;
+        bool ok = true;
+        for (int m = 0; m < placed && ok; ++m)
+            ok = (x - c.position.col(m)).norm() / (0.5 * (a + c.radius[m])) - 2 >= 0.005;
+        if (!ok) continue;
+        c.position.col(placed) = x;
+        c.radius[placed] = a;
+        ++placed;
+    }
+    return c;
+}
+
+struct Balance {
+    double lhs = 0;        // V (sigma - 2 eta0 D):D
+    double q = 0;          // hydrodynamic dissipation
+    double eme = 0;        // sum over lubricated pairs of E:M:E
+    double rdr = 0;        // dV.R.dV
+    double repulsion = 0;  // sum over tracked pairs of F^R_i.(U_j* - U_i)
+    int lubricated = 0, contacts = 0;
+};
+
+Balance balance(const engine::World& w)
+{
+    using namespace systems::resistance;
+    const auto& lin = w.linear;
+    const auto& pairs = w.pairs;
+    const Eigen::Matrix3d& d = w.flow.strain_rate;
+    const Eigen::Matrix3d& l = w.flow.grad_u;
+    const int dofs = lin.dofs_per_particle;
+    Balance b;
+
+    const Eigen::Matrix3d particle_stress = w.stress.total() - 2.0 * d / (6.0 * engine::pi);
+    b.lhs = w.cell.volume() * (particle_stress.array() * d.array()).sum();
+
+    const Eigen::VectorXd dv = lin.solution.rowwise().sum();
+    const Eigen::VectorXd b_e = lin.rhs.col(0);
+    b.rdr = dv.dot(systems::symmetric_multiply(lin, dv));
+
+    const bool has_repulsion = w.interactions.repulsion.size() == pairs.size();
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+        const auto c = static_cast<Eigen::Index>(p);
+        b.contacts += pairs.contact[p];
+        const int i = pairs.i[p], j = pairs.j[p];
+        const Vec3 n = pairs.normal.col(c);
+        const double zeta = w.interactions.zeta[p], ell = w.interactions.ell[p];
+        if (!pairs.contact[p] && (zeta != 0 || ell != 0)) {
+            ++b.lubricated;
+            b.eme += strain_dissipation(pair_coefficients(w.particles.radius[i], w.particles.radius[j]), n, d, zeta, ell);
+        }
+        if (has_repulsion && pairs.tracked[p]) {
+            const Vec3 du_i = dv.segment<3>(static_cast<Eigen::Index>(dofs) * i);
+            const Vec3 du_j = dv.segment<3>(static_cast<Eigen::Index>(dofs) * j);
+            const Vec3 relative = l * pairs.r.col(c) + du_j - du_i;
+            b.repulsion += -w.interactions.repulsion[p] * n.dot(relative);
+        }
+    }
+    b.q = b.rdr - 2.0 * dv.dot(b_e) + b.eme;
+    return b;
+}
+
+const char* flow_name(FlowType f) { return f == FlowType::shear ? "shear" : "extension"; }
+
+}  // namespace
+
+TEST(EnergyBalance, ParticleStressPowerEqualsDissipationPlusRepulsivePowerOnRandomBidisperseClusters)
+{
+    double worst = 0;
+    for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
+        for (const std::uint64_t seed : {11u, 12u, 13u}) {
+            SCOPED_TRACE(std::string(flow_name(flow)) + " seed " + std::to_string(seed));
+            const auto config = random_cluster(25, seed);
+            auto sim = test_support::make_simulation(test_support::reference_scene(flow, 0.05), config);
+            sim->program->evaluate(sim->world);
+            const Balance b = balance(sim->world);
+            ASSERT_EQ(b.contacts, 0);
+            ASSERT_GE(b.lubricated, 24);
+            EXPECT_GT(b.q, 0.0);
+            EXPECT_NE(b.repulsion, 0.0);
+            const double scale = std::max({std::abs(b.lhs), std::abs(b.q), std::abs(b.repulsion), b.eme});
+            const double err = std::abs(b.lhs - (b.q + b.repulsion)) / scale;
+            EXPECT_LT(err, 1e-8) << "lhs " << b.lhs << " Q " << b.q << " repulsive power " << b.repulsion;
+            worst = std::max(worst, err);
+        }
+    }
+    RecordProperty("max_relative_error", std::to_string(worst));
+}
+
+TEST(EnergyBalance, WithoutInterparticleForcesParticleStressPowerIsStrainDissipationMinusVelocityDissipation)
+{
+    double worst = 0;
+    for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
+        for (const std::uint64_t seed : {21u, 22u, 23u}) {
+            SCOPED_TRACE(std::string(flow_name(flow)) + " seed " + std::to_string(seed));
+            auto scene = test_support::reference_scene(flow, 0.05);
+            scene.physics.repulsion = false;
+            const auto config = random_cluster(25, seed);
+            auto sim = test_support::make_simulation(scene, config);
+            sim->program->evaluate(sim->world);
+            const Balance b = balance(sim->world);
+            ASSERT_EQ(b.contacts, 0);
+            ASSERT_GE(b.lubricated, 24);
+            EXPECT_EQ(b.repulsion, 0.0);
+            EXPECT_EQ(sim->world.linear.rhs.col(2).cwiseAbs().maxCoeff(), 0.0);
+            EXPECT_GT(b.lhs, 0.0);
+            const double err = std::abs(b.lhs - (b.eme - b.rdr)) / b.eme;
+            EXPECT_LT(err, 1e-8) << "lhs " << b.lhs << " EME " << b.eme << " dV.R.dV " << b.rdr;
+            // The general identity reduces to this one.
+            EXPECT_LT(std::abs(b.lhs - b.q) / b.eme, 1e-8);
+            worst = std::max(worst, err);
+        }
+    }
+    RecordProperty("max_relative_error", std::to_string(worst));
+}

@@ -1,0 +1,58 @@
+// Smoke run (issue 3 item 9, short version): N = 100, strain 1, rate 0.02, both flows, through
+// the whole run loop and output; kappa finite, positive and above the solvent value 2 eta0,
+// maximum overlap below 0.05 a, run folder complete.
+#include "engine/packing.hpp"
+#include "engine/run.hpp"
+#include "engine/world_setup.hpp"
+#include "systems/schedule.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace {
+
+void smoke(engine::FlowType flow, const std::string& name)
+{
+    engine::Scene scene;
+    scene.flow = flow;
+    scene.rate = 0.02;
+    scene.strain = 1.0;
+    engine::GeneratorSpec g;
+    g.n = 100;
+    g.phi = 0.54;
+    g.aspect = {1, 1, 1};
+    g.seed = 3;
+    scene.particles.generator = g;
+    scene.output.dir = (std::filesystem::temp_directory_path() / ("suspflow_smoke_" + name)).string();
+    scene.output.overwrite = true;
+    std::filesystem::remove_all(scene.output.dir);
+    std::filesystem::create_directories(scene.output.dir);
+
+    engine::World world;
+    engine::setup_world(world, scene, engine::scene_configuration(scene));
+    auto program = systems::make_program(scene, world);
+    std::ostringstream log;
+    const auto r = engine::run(scene, world, *program, log);
+    EXPECT_TRUE(std::isfinite(r.kappa_mean));
+    EXPECT_GT(r.kappa_mean, 2.0);
+    EXPECT_LT(r.max_overlap, 0.05);
+    EXPECT_NEAR(world.clock.time, 1.0, 1e-12);
+    for (const char* f : {"timeseries.tsv", "summary.json", "scene.toml", "snapshots.xyz"})
+        EXPECT_TRUE(std::filesystem::exists(scene.output.dir + "/" + f)) << f;
+    std::filesystem::remove_all(scene.output.dir);
+}
+
+TEST(SmokeRun, ShortShearRunGivesThickerThanSolventViscosityWithSmallOverlaps)
+{
+    smoke(engine::FlowType::shear, "shear");
+}
+
+TEST(SmokeRun, ShortExtensionRunGivesThickerThanSolventViscosityWithSmallOverlaps)
+{
+    smoke(engine::FlowType::extension, "extension");
+}
+
+}  // namespace
