@@ -11,12 +11,10 @@ export OPENBLAS_NUM_THREADS=1
 mkdir -p "$OUT"
 jobs_file="$OUT/jobs.txt"
 : > "$jobs_file"
-for flow in shear extension; do
-    for rate in 0.005 0.01 0.02 0.05; do
-        echo "$flow 1.0 $rate" >> "$jobs_file"
-    done
-    for rate in 0.005 0.05; do
-        echo "$flow 1.4 $rate" >> "$jobs_file"
+# Both flows of a rate side by side, so a partial campaign still compares the flows.
+for job in "1.0 0.02" "1.0 0.05" "1.0 0.01" "1.0 0.005" "1.4 0.05" "1.4 0.005"; do
+    for flow in shear extension; do
+        echo "$flow $job" >> "$jobs_file"
     done
 done
 # Each run: one thread (runs are independent; JOBS of them side by side).
