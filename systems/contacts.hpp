@@ -6,8 +6,7 @@
 
 #include "engine/access.hpp"
 #include "engine/world.hpp"
-#include "systems/lubrication.hpp"
-#include "systems/pair_update.hpp"
+#include "systems/shared/laws.hpp"
 
 #include <string_view>
 

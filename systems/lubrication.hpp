@@ -6,22 +6,12 @@
 
 #include "engine/access.hpp"
 #include "engine/scene.hpp"
+#include "systems/shared/laws.hpp"
 #include "engine/world.hpp"
 
 #include <string_view>
 
 namespace systems {
-
-struct LubricationLaw {
-    engine::LubricationModel model = engine::LubricationModel::tangential;
-    double delta = 1e-3;        // gap regularisation
-    double h_max = 0.5;         // lubrication cutoff (reduced gap)
-    double zeta_contact = 40;   // dashpot normal constant: 4 kn t_c, or 1/delta when t_c <= 0
-    double ell_contact = 0;     // dashpot tangential constant ln(1/delta) (0 unless tangential)
-};
-
-// The law of a scene (kn resolved for its rate).
-LubricationLaw make_lubrication_law(const engine::PhysicsSpec& physics, double kn);
 
 struct Lubrication {
     static constexpr std::string_view name = "lubrication";

@@ -7,17 +7,11 @@
 
 #include "engine/access.hpp"
 #include "engine/world.hpp"
+#include "systems/shared/laws.hpp"
 
 #include <string_view>
 
 namespace systems {
-
-struct ContactLaw {
-    bool contacts = true;     // springs/dashpots exist at all
-    bool friction = true;     // tangential spring exists (mu > 0)
-    double kn = 1e4, kt = 5e3;
-    double mu_static = 1, mu_dynamic = 1;
-};
 
 enum class PairStage {
     refresh,      // geometry only; new contacts start with xi = 0 (t = 0 and after a rebuild)

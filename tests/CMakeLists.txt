@@ -26,6 +26,7 @@ suspflow_test_binary(systems_tests
     systems/determinism_test.cpp
     systems/energy_balance_test.cpp
     systems/isolated_sphere_test.cpp
+    systems/integrate_test.cpp
     systems/neighbours_test.cpp
     systems/solve_test.cpp
     systems/reference_steps_test.cpp
@@ -40,3 +41,6 @@ suspflow_test_binary(systems_tests
 add_test(NAME paper_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/paper_table.sh)
 set_tests_properties(paper_table PROPERTIES LABELS long TIMEOUT 0
     ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};OUT=${PROJECT_BINARY_DIR}/runs/paper")
+
+# The include direction of design.md 2 (components <- engine <- systems, systems never each other).
+add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)

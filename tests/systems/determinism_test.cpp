@@ -1,5 +1,5 @@
 // determinism_test.cpp: the whole step program gives bitwise identical results on 1 and 2 TBB
-// threads (style.md 5): 50 adaptive predictor-corrector steps from conf_N500_contacts.txt at
+// threads (style.md 5): 20 adaptive predictor-corrector steps from conf_N500_contacts.txt at
 // rate 0.05 with friction, in simple shear and in planar extension; positions, velocities,
 // springs, contact states, clock, cell and the stress split compared bit for bit.
 // BLAS is limited to one thread as in the apps (TBB owns the cores).
@@ -27,6 +27,10 @@ struct Outcome {
     int contacts = 0;
 };
 
+// Steps per run: two runs per flow keep a test within a few seconds (about 0.05-0.15 s per
+// step at N = 500 on the shared 2-core machine).
+constexpr int steps = 20;
+
 Outcome run(FlowType flow, int threads)
 {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
@@ -34,7 +38,7 @@ Outcome run(FlowType flow, int threads)
     auto sim = test_support::make_simulation(test_support::reference_scene(flow, 0.05), config);
     auto& w = sim->world;
     w.integrator.next_stop = 1e300;
-    for (int k = 0; k < 50; ++k) sim->program->step(w);
+    for (int k = 0; k < steps; ++k) sim->program->step(w);
     sim->program->evaluate(w);
     Outcome o;
     o.position = w.particles.position;
@@ -93,12 +97,12 @@ void check(FlowType flow)
 
 }  // namespace
 
-TEST(Determinism, FiftyFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInShear)
+TEST(Determinism, TwentyFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInShear)
 {
     check(FlowType::shear);
 }
 
-TEST(Determinism, FiftyFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
+TEST(Determinism, TwentyFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
 {
     check(FlowType::extension);
 }

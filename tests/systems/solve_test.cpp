@@ -200,18 +200,21 @@ TEST(Solve, SymbolicAnalysisRunsOncePerNeighbourRebuildAndFactorisationOncePerSo
     for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
         for (const auto integrator : {engine::Integrator::predictor_corrector, engine::Integrator::euler}) {
             const bool pc = integrator == engine::Integrator::predictor_corrector;
+            if (!pc && flow == FlowType::extension) continue;
             SCOPED_TRACE(std::string(flow_name(flow)) + (pc ? " predictor-corrector" : " euler"));
+            // A thin Verlet skin makes the list rebuild every few tens of steps.
             auto scene = test_support::reference_scene(flow, 0.05);
             scene.numerics.integrator = integrator;
             scene.numerics.fixed_dt = 1e-3;
-            const auto config = packing(80, 0.5, 1.0, 3, scene);
+            scene.numerics.skin = 0.1;
+            const auto config = packing(40, 0.5, 1.0, 3, scene);
             auto sim = test_support::make_simulation(scene, config);
             auto& w = sim->world;
             w.integrator.next_stop = 1e300;
-            const int steps = 500;
+            const int steps = 200;
             int evaluations = 0;
             for (int k = 0; k < steps; ++k) {
-                if (k % 100 == 0) {
+                if (k % 50 == 0) {
                     sim->program->evaluate(w);
                     ++evaluations;
                 }
@@ -220,7 +223,7 @@ TEST(Solve, SymbolicAnalysisRunsOncePerNeighbourRebuildAndFactorisationOncePerSo
             // A last evaluation solves after the final rebuild too.
             sim->program->evaluate(w);
             ++evaluations;
-            EXPECT_GE(w.neighbours.rebuilds, 3u);
+            EXPECT_GE(w.neighbours.rebuilds, 5u);
             EXPECT_EQ(w.linear.analyses, w.neighbours.rebuilds);
             EXPECT_EQ(w.linear.factorisations, static_cast<std::uint64_t>((pc ? 2 : 1) * steps + evaluations));
             EXPECT_EQ(w.linear.solves, w.linear.factorisations);

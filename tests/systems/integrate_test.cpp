@@ -1,0 +1,95 @@
+// Time integration bookkeeping (physics.md 8): the step that reaches the Kraynik-Reinelt
+// period lands on it exactly and remaps; clock, strain and cell stay consistent; the
+// adaptive dt follows disp_max; output stops are reached exactly; Euler runs.
+#include "engine/cell_geometry.hpp"
+#include "engine/packing.hpp"
+#include "engine/world_setup.hpp"
+#include "systems/schedule.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+struct Small {
+    engine::Scene scene;
+    engine::World world;
+    std::unique_ptr<engine::StepProgram> program;
+
+    explicit Small(engine::FlowType flow, std::optional<double> fixed_dt = std::nullopt,
+                   engine::Integrator integrator = engine::Integrator::predictor_corrector)
+    {
+        scene.flow = flow;
+        scene.rate = 0.05;
+        scene.numerics.fixed_dt = fixed_dt;
+        scene.numerics.integrator = integrator;
+        engine::GeneratorSpec g;
+        g.n = 50;
+        g.phi = 0.3;
+        g.aspect = {1, 1, 1};
+        g.seed = 5;
+        engine::setup_world(world, scene, engine::generate_packing(g, 2.9));
+        program = systems::make_program(scene, world);
+        program->initialise(world);
+        world.integrator.next_stop = 1e300;
+    }
+};
+
+TEST(Integrate, KraynikReineltStepLandsExactlyOnThePeriodAndRemaps)
+{
+    Small s(engine::FlowType::extension, 0.013);
+    const double period = 2 * engine::kr_period_strain;   // in strain gamma = 2 eps
+    double remap_time = -1;
+    while (s.world.clock.time < 1.5 * period) {
+        const auto remaps = s.world.cell.remaps;
+        s.program->step(s.world);
+        if (s.world.cell.remaps != remaps) remap_time = s.world.clock.time;
+        // Cell strain is eps_dot (t - t_remap) at all times.
+        const double since = s.world.clock.time - (remap_time < 0 ? 0.0 : remap_time);
+        ASSERT_NEAR(s.world.cell.eps_since_remap, 0.5 * since, 1e-12);
+    }
+    EXPECT_EQ(s.world.cell.remaps, 1);
+    EXPECT_NEAR(remap_time, period, 1e-12);
+    // After the remap the basis is the initial one again: every particle inside it.
+    for (Eigen::Index k = 0; k < s.world.particles.position.cols(); ++k) {
+        const Eigen::Vector3d f = engine::fractional(s.world.cell, s.world.particles.position.col(k));
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_GE(f[a], 0.0);
+            EXPECT_LT(f[a], 1.0);
+        }
+    }
+}
+
+TEST(Integrate, AdaptiveStepFollowsDispMaxAndLandsOnTheNextStop)
+{
+    Small s(engine::FlowType::shear);
+    s.program->evaluate(s.world);
+    const double max_u = s.world.particles.velocity_na.colwise().norm().maxCoeff();
+    s.world.integrator.next_stop = 1.0;
+    s.program->step(s.world);
+    const double expected = std::min(1e-3 / std::max(max_u, s.world.pairs.max_slip_speed), 1e-3);
+    EXPECT_NEAR(s.world.clock.dt, expected, 1e-15);
+    s.world.integrator.next_stop = s.world.clock.time + 0.25 * s.world.clock.dt;
+    const double stop = s.world.integrator.next_stop;
+    s.program->step(s.world);
+    EXPECT_TRUE(s.world.integrator.landed_on_stop);
+    EXPECT_EQ(s.world.clock.time, stop);
+    EXPECT_NEAR(s.world.cell.shift, std::fmod(s.world.clock.time * s.world.cell.ly, s.world.cell.lx), 1e-12);
+}
+
+TEST(Integrate, EulerAndPredictorCorrectorAgreeToFirstOrderInDt)
+{
+    Small pc(engine::FlowType::shear, 1e-4), eu(engine::FlowType::shear, 1e-4, engine::Integrator::euler);
+    for (int k = 0; k < 10; ++k) {
+        pc.program->step(pc.world);
+        eu.program->step(eu.world);
+    }
+    const double diff = (pc.world.particles.position - eu.world.particles.position).cwiseAbs().maxCoeff();
+    EXPECT_GT(diff, 0.0);
+    EXPECT_LT(diff, 1e-4);   // O(dt) per unit time over 1e-3 strain
+    EXPECT_EQ(pc.world.linear.factorisations, 2u * 10u);
+    EXPECT_EQ(eu.world.linear.factorisations, 10u);
+}
+
+}  // namespace
