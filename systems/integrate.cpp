@@ -28,6 +28,8 @@ void finish_step(engine::World& world)
 
 }  // namespace
 
+void move_with_start_velocity(engine::World& world);
+
 double adaptive_dt(const engine::World& world, const StepControl& control)
 {
     if (control.fixed_dt) return *control.fixed_dt;
@@ -78,7 +80,8 @@ void StepStart::operator()(engine::World& world) const
     s.dt_pending = dt;
 }
 
-void PredictorMove::operator()(engine::World& world) const
+// X + U^- dt from the state kept at the step start (predictor and Euler moves).
+void move_with_start_velocity(engine::World& world)
 {
     const auto& s = world.integrator;
     const double dt = s.dt_pending;
@@ -88,6 +91,8 @@ void PredictorMove::operator()(engine::World& world) const
         x.col(k) = s.position_start.col(k) + (l * s.position_start.col(k) + s.velocity_pred.col(k)) * dt;
     });
 }
+
+void PredictorMove::operator()(engine::World& world) const { move_with_start_velocity(world); }
 
 void CorrectorMove::operator()(engine::World& world) const
 {
@@ -106,13 +111,7 @@ void CorrectorMove::operator()(engine::World& world) const
 
 void EulerMove::operator()(engine::World& world) const
 {
-    const auto& s = world.integrator;
-    const double dt = s.dt_pending;
-    const Eigen::Matrix3d& l = world.flow.grad_u;
-    auto& x = world.particles.position;
-    tbb::parallel_for(Eigen::Index{0}, x.cols(), [&](Eigen::Index k) {
-        x.col(k) = s.position_start.col(k) + (l * s.position_start.col(k) + s.velocity_pred.col(k)) * dt;
-    });
+    move_with_start_velocity(world);
     finish_step(world);
 }
 
