@@ -16,10 +16,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
 namespace {
+
+// Scientific notation for RecordProperty (std::to_string prints six fixed decimals).
+std::string sci(double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3e", v);
+    return buf;
+}
 
 using engine::FlowType;
 using Vec3 = Eigen::Vector3d;
@@ -139,7 +148,7 @@ TEST(Contacts, OverlapShrinksByOneMinusDtOverTauPerExplicitEulerStep)
         for (std::size_t k = 1; k < delta.size(); ++k)
             worst = std::max(worst, std::abs(delta[k] / delta[k - 1] / (1 - dt / tau) - 1));
         EXPECT_LT(worst, 1e-9);
-        RecordProperty(std::string("euler_worst_relative_") + flow_name(flow), std::to_string(worst));
+        RecordProperty(std::string("euler_worst_relative_") + flow_name(flow), sci(worst));
     }
 }
 
@@ -164,7 +173,7 @@ TEST(Contacts, OverlapFollowsTheHeunFactorAndTheExponentialToSecondOrderWithPred
             EXPECT_NEAR(error[level], t / tau * x * x / 6, 0.05 * t / tau * x * x / 6);
         }
         EXPECT_NEAR(error[0] / error[1], 4.0, 0.1);
-        RecordProperty(std::string("pc_error_") + flow_name(flow), std::to_string(error[0]) + " " + std::to_string(error[1]));
+        RecordProperty(std::string("pc_error_") + flow_name(flow), sci(error[0]) + " " + sci(error[1]));
     }
 }
 

@@ -14,10 +14,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 
 namespace {
+
+// Scientific notation for RecordProperty (std::to_string prints six fixed decimals).
+std::string sci(double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3e", v);
+    return buf;
+}
 
 using engine::FlowType;
 using Vec3 = Eigen::Vector3d;
@@ -127,7 +136,7 @@ TEST(EnergyBalance, ParticleStressPowerEqualsDissipationPlusRepulsivePowerOnRand
             worst = std::max(worst, err);
         }
     }
-    RecordProperty("max_relative_error", std::to_string(worst));
+    RecordProperty("max_relative_error", sci(worst));
 }
 
 TEST(EnergyBalance, WithoutInterparticleForcesParticleStressPowerIsStrainDissipationMinusVelocityDissipation)
@@ -154,5 +163,5 @@ TEST(EnergyBalance, WithoutInterparticleForcesParticleStressPowerIsStrainDissipa
             worst = std::max(worst, err);
         }
     }
-    RecordProperty("max_relative_error", std::to_string(worst));
+    RecordProperty("max_relative_error", sci(worst));
 }

@@ -1,4 +1,4 @@
-// Smoke run (issue 3 item 9, short version): N = 100, strain 1, rate 0.02, both flows, through
+// Smoke run (issue 3 item 9, short version): N = 100, strain 1, rate 0.02, disp_max 2e-3, both flows, through
 // the whole run loop and output; kappa finite, positive and above the solvent value 2 eta0,
 // maximum overlap below 0.05 a, run folder complete.
 #include "engine/packing.hpp"
@@ -20,6 +20,7 @@ void smoke(engine::FlowType flow, const std::string& name)
     scene.flow = flow;
     scene.rate = 0.02;
     scene.strain = 1.0;
+    scene.numerics.disp_max = 2e-3;   // half the steps of the default; still a full physics run
     engine::GeneratorSpec g;
     g.n = 100;
     g.phi = 0.54;

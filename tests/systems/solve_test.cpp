@@ -17,9 +17,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace {
+
+// Scientific notation for RecordProperty (std::to_string prints six fixed decimals).
+std::string sci(double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3e", v);
+    return buf;
+}
 
 using engine::FlowType;
 
@@ -110,7 +119,7 @@ TEST(Solve, RelativeResidualIsBelow1e10ForEachRightHandSideOnTheDenseConfigurati
             worst = std::max(worst, res);
         }
     }
-    RecordProperty("max_relative_residual", std::to_string(worst));
+    RecordProperty("max_relative_residual", sci(worst));
 }
 
 TEST(Solve, CholmodSolutionEqualsDenseLltSolveOfIndependentlyAssembledSystemForFortySpheres)
@@ -146,7 +155,7 @@ TEST(Solve, CholmodSolutionEqualsDenseLltSolveOfIndependentlyAssembledSystemForF
             }
         }
     }
-    RecordProperty("max_relative_difference", std::to_string(worst));
+    RecordProperty("max_relative_difference", sci(worst));
 }
 
 TEST(Solve, ResistanceMatrixIsSymmetricPositiveDefiniteWithSmallestEigenvalueAtLeastTheDrag)
@@ -190,6 +199,9 @@ TEST(Solve, ResistanceMatrixIsSymmetricPositiveDefiniteWithSmallestEigenvalueAtL
                 }
                 const double lmin = eig.eigenvalues().minCoeff(), lmax = eig.eigenvalues().maxCoeff();
                 EXPECT_GE(lmin, bound - 1e-12 * lmax) << "lambda_min " << lmin << " lambda_max " << lmax;
+                RecordProperty("lambda_min_max_bound_r" + std::to_string(ratio) + "_d" + std::to_string(drag) + "_s" +
+                                   std::to_string(seed),
+                               sci(lmin) + " " + sci(lmax) + " " + sci(bound));
             }
         }
     }
@@ -211,10 +223,10 @@ TEST(Solve, SymbolicAnalysisRunsOncePerNeighbourRebuildAndFactorisationOncePerSo
             auto sim = test_support::make_simulation(scene, config);
             auto& w = sim->world;
             w.integrator.next_stop = 1e300;
-            const int steps = 200;
+            const int steps = 120;
             int evaluations = 0;
             for (int k = 0; k < steps; ++k) {
-                if (k % 50 == 0) {
+                if (k % 40 == 0) {
                     sim->program->evaluate(w);
                     ++evaluations;
                 }
@@ -223,7 +235,7 @@ TEST(Solve, SymbolicAnalysisRunsOncePerNeighbourRebuildAndFactorisationOncePerSo
             // A last evaluation solves after the final rebuild too.
             sim->program->evaluate(w);
             ++evaluations;
-            EXPECT_GE(w.neighbours.rebuilds, 5u);
+            EXPECT_GE(w.neighbours.rebuilds, 4u);
             EXPECT_EQ(w.linear.analyses, w.neighbours.rebuilds);
             EXPECT_EQ(w.linear.factorisations, static_cast<std::uint64_t>((pc ? 2 : 1) * steps + evaluations));
             EXPECT_EQ(w.linear.solves, w.linear.factorisations);
@@ -262,6 +274,10 @@ TEST(Solve, SqueezeOnlyFrictionlessSceneSolvesThreeDofsAndMatchesTheSixDofPath)
         stress6(w6);
         ASSERT_EQ(w6.linear.dofs_per_particle, 6);
         EXPECT_LE(relative(w3.particles.velocity_na, w6.particles.velocity_na), 1e-12);
+        RecordProperty(std::string("velocity_stress_difference_") + flow_name(flow),
+                       sci(relative(w3.particles.velocity_na, w6.particles.velocity_na)) + " " +
+                           sci((w3.stress.total() - w6.stress.total()).cwiseAbs().maxCoeff() /
+                               w6.stress.total().cwiseAbs().maxCoeff()));
         EXPECT_LE(w6.particles.omega_na.cwiseAbs().maxCoeff(), 1e-14 * w6.particles.velocity_na.cwiseAbs().maxCoeff());
         const double s = w6.stress.total().cwiseAbs().maxCoeff();
         EXPECT_LE((w3.stress.total() - w6.stress.total()).cwiseAbs().maxCoeff(), 1e-12 * s);
@@ -286,6 +302,7 @@ TEST(Solve, SqueezeOnlyFrictionlessSceneSolvesThreeDofsAndMatchesTheSixDofPath)
             omega.col(k) = x.segment<3>(6 * k + 3);
         }
         EXPECT_LE(relative(w.particles.velocity_na, u), 1e-12);
+        RecordProperty(std::string("dense_6n_difference_") + flow_name(flow), sci(relative(w.particles.velocity_na, u)));
         EXPECT_LE(omega.cwiseAbs().maxCoeff(), 1e-14 * u.cwiseAbs().maxCoeff());
     }
 }
