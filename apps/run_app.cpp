@@ -12,7 +12,10 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -42,10 +45,23 @@ std::string number(T v)
     return s.str();
 }
 
+// CHOLMOD's OpenMP loops ask for 4 threads and OpenBLAS may start its own: on top of TBB they
+// oversubscribe the cores. Both read their limits when the libraries load, before main, so set
+// them and restart the program once (OMP_THREAD_LIMIT=1, OPENBLAS_NUM_THREADS=1) unless the
+// user has chosen values.
+void restart_with_one_thread_libraries(char** argv)
+{
+    if (std::getenv("OMP_THREAD_LIMIT") && std::getenv("OPENBLAS_NUM_THREADS")) return;
+    if (!std::getenv("OMP_THREAD_LIMIT")) setenv("OMP_THREAD_LIMIT", "1", 1);
+    if (!std::getenv("OPENBLAS_NUM_THREADS")) setenv("OPENBLAS_NUM_THREADS", "1", 1);
+    execv("/proc/self/exe", argv);   // returns only on failure: then run as we are
+}
+
 }  // namespace
 
 int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char** argv)
 {
+    restart_with_one_thread_libraries(argv);
     const char* flow_name = flow == engine::FlowType::shear ? "shear" : "extension";
     CLI::App cli{std::string("suspflow: dense suspension rheology in ") + flow_name +
                  " (Seto, Giusteri & Martiniello model). Without a scene file the embedded default scene runs."};

@@ -7,7 +7,7 @@ set -eu
 cd "$(dirname "$0")/.."
 N="${N:-500}"; STRAIN="${STRAIN:-10}"; JOBS="${JOBS:-2}"; OUT="${OUT:-runs/paper}"; EXTRA="${EXTRA:-}"
 BUILD="${BUILD:-build}"
-export OPENBLAS_NUM_THREADS=1
+export OPENBLAS_NUM_THREADS=1 OMP_THREAD_LIMIT=1
 mkdir -p "$OUT"
 jobs_file="$OUT/jobs.txt"
 : > "$jobs_file"

@@ -6,6 +6,6 @@ set -eu
 cd "$(dirname "$0")/.."
 ./scripts/build.sh
 strain="${1:-0.5}"
-export OPENBLAS_NUM_THREADS=1
+export OPENBLAS_NUM_THREADS=1 OMP_THREAD_LIMIT=1
 ./build/apps/suspflow-shear --strain "$strain" --out runs/default-shear --overwrite
 ./build/apps/suspflow-extension --strain "$strain" --out runs/default-extension --overwrite

@@ -3,6 +3,6 @@
 set -eu
 cd "$(dirname "$0")/.."
 ./scripts/build.sh
-export OPENBLAS_NUM_THREADS=1
+export OPENBLAS_NUM_THREADS=1 OMP_THREAD_LIMIT=1
 cd build
 ctest --output-on-failure -j2 -LE "long|slurm" "$@"
