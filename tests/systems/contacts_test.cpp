@@ -13,6 +13,8 @@
 #include "systems/shared/resistance_functions.hpp"
 #include "tests/support/reference_world.hpp"
 
+#include "tests/support/report.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,18 +24,12 @@
 
 namespace {
 
-// Scientific notation for RecordProperty (std::to_string prints six fixed decimals).
-std::string sci(double v)
-{
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3e", v);
-    return buf;
-}
+using test_support::sci;
 
 using engine::FlowType;
 using Vec3 = Eigen::Vector3d;
 
-const char* flow_name(FlowType f) { return f == FlowType::shear ? "shear" : "extension"; }
+using test_support::flow_name;
 
 // Two spheres in a 30^3 box, far from every periodic image.
 engine::Configuration two_spheres(const Vec3& xi, double ai, const Vec3& xj, double aj)

@@ -10,6 +10,8 @@
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
 
+#include "tests/support/report.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,13 +22,7 @@
 
 namespace {
 
-// Scientific notation for RecordProperty (std::to_string prints six fixed decimals).
-std::string sci(double v)
-{
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3e", v);
-    return buf;
-}
+using test_support::sci;
 
 using engine::FlowType;
 using Vec3 = Eigen::Vector3d;
@@ -112,7 +108,7 @@ Balance balance(const engine::World& w)
     return b;
 }
 
-const char* flow_name(FlowType f) { return f == FlowType::shear ? "shear" : "extension"; }
+using test_support::flow_name;
 
 }  // namespace
 

@@ -13,6 +13,8 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include "tests/support/report.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,17 +24,11 @@
 
 namespace {
 
-// Scientific notation for RecordProperty (std::to_string prints six fixed decimals).
-std::string sci(double v)
-{
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3e", v);
-    return buf;
-}
+using test_support::sci;
 
 using engine::FlowType;
 
-const char* flow_name(FlowType f) { return f == FlowType::shear ? "shear" : "extension"; }
+using test_support::flow_name;
 
 int count(const std::vector<std::uint8_t>& flags)
 {

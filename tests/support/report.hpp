@@ -1,0 +1,21 @@
+// report.hpp: small helpers for tests that record measured figures (gtest RecordProperty).
+#pragma once
+
+#include "engine/scene.hpp"
+
+#include <cstdio>
+#include <string>
+
+namespace test_support {
+
+// Scientific notation for RecordProperty (std::to_string prints six fixed decimals).
+inline std::string sci(double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3e", v);
+    return buf;
+}
+
+inline const char* flow_name(engine::FlowType f) { return f == engine::FlowType::shear ? "shear" : "extension"; }
+
+}  // namespace test_support
