@@ -44,3 +44,17 @@ set_tests_properties(paper_table PROPERTIES LABELS long TIMEOUT 0
 
 # The include direction of design.md 2 (components <- engine <- systems, systems never each other).
 add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)
+
+# The apps: bad input is one clear line and a non-zero exit, before anything runs.
+add_test(NAME app_shear_rejects_a_negative_rate
+    COMMAND suspflow-shear --rate -1 --out ${PROJECT_BINARY_DIR}/app_test_never_written)
+set_tests_properties(app_shear_rejects_a_negative_rate PROPERTIES
+    PASS_REGULAR_EXPRESSION "run.rate = -1 is out of range; expected")
+add_test(NAME app_extension_rejects_an_unknown_key
+    COMMAND suspflow-extension --set physics.frction=1 --out ${PROJECT_BINARY_DIR}/app_test_never_written)
+set_tests_properties(app_extension_rejects_an_unknown_key PROPERTIES
+    PASS_REGULAR_EXPRESSION "unknown key physics.frction")
+add_test(NAME app_shear_prints_its_schedule COMMAND suspflow-shear --print-schedule
+    --set particles.generator.n=100 --set particles.generator.aspect=[1,1,1])
+set_tests_properties(app_shear_prints_its_schedule PROPERTIES
+    PASS_REGULAR_EXPRESSION "solve_predictor.*solve_corrector")
