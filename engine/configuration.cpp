@@ -3,6 +3,7 @@
 // file, the line, the value and what was expected; particle indices count from 0.
 #include "engine/configuration.hpp"
 
+#include "engine/box_cell_list.hpp"
 #include "engine/error.hpp"
 
 #include <algorithm>
@@ -194,68 +195,22 @@ void for_each_close_pair(const Configuration& c, double range, F&& f)
     const double volume = c.lx * c.ly * c.lz;
     const double cell_size =
         std::max(range, std::cbrt(volume / (2.0 * static_cast<double>(std::max<std::size_t>(n, 1)))));
-    std::array<int, 3> nc{};
-    for (int d = 0; d < 3; ++d)
-        nc[d] = std::max(1, static_cast<int>(std::min(1e6, std::floor(box[d] / cell_size))));
-    const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
-
-    // Counting sort of particles into cells; within a cell particles stay in index order.
-    std::vector<std::size_t> cell_of(n), start(ncell + 1, 0), members(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        std::size_t idx = 0;
-        for (int d = 0; d < 3; ++d) {
-            const double x = c.position(d, static_cast<Eigen::Index>(i));
-            int k = static_cast<int>(std::floor(x / box[d] * nc[d]));
-            k = ((k % nc[d]) + nc[d]) % nc[d];
-            idx = idx * static_cast<std::size_t>(nc[d]) + static_cast<std::size_t>(k);
-        }
-        cell_of[i] = idx;
-        ++start[idx + 1];
-    }
-    for (std::size_t k = 0; k < ncell; ++k) start[k + 1] += start[k];
-    {
-        std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-        for (std::size_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = i;
-    }
-
-    // Distinct neighbour cells along one axis: c-1, c, c+1 modulo nc (fewer when nc < 3).
-    auto axis_neighbours = [&](int d, int k, std::array<int, 3>& out) {
-        int count = 0;
-        for (int o = -1; o <= 1; ++o) {
-            const int m = ((k + o) % nc[d] + nc[d]) % nc[d];
-            if (std::find(out.begin(), out.begin() + count, m) == out.begin() + count)
-                out[count++] = m;
-        }
-        return count;
-    };
+    static_assert(!decltype(c.position)::IsRowMajor, "x, y, z of each particle in turn");
+    const BoxCellList cells(box, std::span<const double>(c.position.data(), 3 * n), cell_size,
+                            Binning::periodic, 1e6);
 
     for (std::size_t i = 0; i < n; ++i) {
         const auto ci = static_cast<Eigen::Index>(i);
-        const std::size_t idx = cell_of[i];
-        const int kx = static_cast<int>(idx / (static_cast<std::size_t>(nc[1]) * nc[2]));
-        const int ky = static_cast<int>((idx / nc[2]) % nc[1]);
-        const int kz = static_cast<int>(idx % nc[2]);
-        std::array<int, 3> nx{}, ny{}, nz{};
-        const int cx = axis_neighbours(0, kx, nx);
-        const int cy = axis_neighbours(1, ky, ny);
-        const int cz = axis_neighbours(2, kz, nz);
-        for (int a = 0; a < cx; ++a)
-            for (int b = 0; b < cy; ++b)
-                for (int e = 0; e < cz; ++e) {
-                    const std::size_t cell =
-                        (static_cast<std::size_t>(nx[a]) * nc[1] + ny[b]) * nc[2] + nz[e];
-                    for (std::size_t m = start[cell]; m < start[cell + 1]; ++m) {
-                        const std::size_t j = members[m];
-                        if (j <= i) continue;
-                        double r2 = 0;
-                        for (int d = 0; d < 3; ++d) {
-                            double dx = c.position(d, static_cast<Eigen::Index>(j)) - c.position(d, ci);
-                            dx -= box[d] * std::nearbyint(dx / box[d]);
-                            r2 += dx * dx;
-                        }
-                        f(i, j, std::sqrt(r2));
-                    }
-                }
+        cells.for_each_candidate(i, [&](std::size_t j) {
+            if (j <= i) return;
+            double r2 = 0;
+            for (int d = 0; d < 3; ++d) {
+                double dx = c.position(d, static_cast<Eigen::Index>(j)) - c.position(d, ci);
+                dx -= box[d] * std::nearbyint(dx / box[d]);
+                r2 += dx * dx;
+            }
+            f(i, j, std::sqrt(r2));
+        });
     }
 }
 

@@ -5,6 +5,7 @@
 // every parallel loop writes one particle's data; sums run serially in index order.
 #include "engine/packing.hpp"
 
+#include "engine/box_cell_list.hpp"
 #include "engine/error.hpp"
 
 #include <oneapi/tbb/blocked_range.h>
@@ -224,61 +225,25 @@ private:
     void build_neighbours()
     {
         const double cutoff = 2.0 * a_max_ + skin_;
-        std::array<int, 3> nc{};
-        for (int d = 0; d < 3; ++d) nc[d] = std::max(1, static_cast<int>(std::floor(box_[d] / cutoff)));
-        const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
-
-        std::vector<std::array<int, 3>> cell(n_);
-        std::vector<std::size_t> start(ncell + 1, 0), members(n_);
-        auto linear = [&](int a, int b, int c) {
-            return (static_cast<std::size_t>(a) * nc[1] + b) * nc[2] + c;
-        };
-        for (std::size_t i = 0; i < n_; ++i) {
+        // Wrap into the box first: the cells bin wrapped coordinates (Binning::clamped).
+        for (std::size_t i = 0; i < n_; ++i)
             for (int d = 0; d < 3; ++d) {
                 double& w = x_[3 * i + d];
                 w -= box_[d] * std::floor(w / box_[d]);
-                const int k = static_cast<int>(w / box_[d] * nc[d]);
-                cell[i][d] = std::clamp(k, 0, nc[d] - 1);
             }
-            ++start[linear(cell[i][0], cell[i][1], cell[i][2]) + 1];
-        }
-        for (std::size_t k = 0; k < ncell; ++k) start[k + 1] += start[k];
-        {
-            std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-            for (std::size_t i = 0; i < n_; ++i)
-                members[fill[linear(cell[i][0], cell[i][1], cell[i][2])]++] = i;
-        }
+        const BoxCellList cells(box_, x_, cutoff, Binning::clamped);
 
-        // Distinct neighbour cells along an axis (fewer than three when the box is thin).
-        auto axis = [&](int d, int k, std::array<int, 3>& out) {
-            int count = 0;
-            for (int o = -1; o <= 1; ++o) {
-                const int m = ((k + o) % nc[d] + nc[d]) % nc[d];
-                if (std::find(out.begin(), out.begin() + count, m) == out.begin() + count)
-                    out[count++] = m;
-            }
-            return count;
-        };
         auto visit = [&](std::size_t i, auto&& take) {
-            std::array<int, 3> ax{}, ay{}, az{};
-            const int cx = axis(0, cell[i][0], ax), cy = axis(1, cell[i][1], ay),
-                      cz = axis(2, cell[i][2], az);
-            for (int a = 0; a < cx; ++a)
-                for (int b = 0; b < cy; ++b)
-                    for (int c = 0; c < cz; ++c) {
-                        const std::size_t cl = linear(ax[a], ay[b], az[c]);
-                        for (std::size_t m = start[cl]; m < start[cl + 1]; ++m) {
-                            const std::size_t j = members[m];
-                            if (j == i) continue;
-                            double r2 = 0;
-                            for (int d = 0; d < 3; ++d) {
-                                const double dx = min_image(x_[3 * j + d] - x_[3 * i + d], d);
-                                r2 += dx * dx;
-                            }
-                            const double reach = radius_[i] + radius_[j] + skin_;
-                            if (r2 < reach * reach) take(j);
-                        }
-                    }
+            cells.for_each_candidate(i, [&](std::size_t j) {
+                if (j == i) return;
+                double r2 = 0;
+                for (int d = 0; d < 3; ++d) {
+                    const double dx = min_image(x_[3 * j + d] - x_[3 * i + d], d);
+                    r2 += dx * dx;
+                }
+                const double reach = radius_[i] + radius_[j] + skin_;
+                if (r2 < reach * reach) take(j);
+            });
         };
 
         std::vector<std::size_t> count(n_ + 1, 0);

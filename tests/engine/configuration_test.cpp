@@ -4,6 +4,7 @@
 #include "engine/configuration.hpp"
 
 #include "engine/error.hpp"
+#include "tests/support/brute_force_overlap.hpp"
 
 #include <gtest/gtest.h>
 
@@ -111,19 +112,7 @@ TEST(Configuration, ReadsTheReferenceWithContactsAndRejectsItBelowItsOverlap)
 TEST(Configuration, MaxSurfaceOverlapMatchesAllPairs)
 {
     auto all_pairs = [](const engine::Configuration& c) {
-        const double box[3] = {c.lx, c.ly, c.lz};
-        double worst = -1;
-        for (Eigen::Index i = 0; i < c.position.cols(); ++i)
-            for (Eigen::Index j = i + 1; j < c.position.cols(); ++j) {
-                double r2 = 0;
-                for (int d = 0; d < 3; ++d) {
-                    double dx = c.position(d, j) - c.position(d, i);
-                    dx -= box[d] * std::round(dx / box[d]);
-                    r2 += dx * dx;
-                }
-                worst = std::max(worst, c.radius(i) + c.radius(j) - std::sqrt(r2));
-            }
-        return worst;
+        return test_support::brute_force_max_overlap(c, -1);
     };
     for (const char* name : {"/conf_N500_phi054.txt", "/conf_N500_contacts.txt"}) {
         const auto c = engine::read_configuration(reference_dir + name);

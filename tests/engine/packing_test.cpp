@@ -4,6 +4,7 @@
 #include "engine/packing.hpp"
 
 #include "engine/error.hpp"
+#include "tests/support/brute_force_overlap.hpp"
 
 #include <gtest/gtest.h>
 #include <oneapi/tbb/global_control.h>
@@ -30,24 +31,6 @@ engine::GeneratorSpec spec(int n, double phi, double beta, std::uint64_t seed = 
     return s;
 }
 
-// Deepest surface overlap a_i + a_j - r over all pairs, minimum image, O(N^2).
-double max_overlap_all_pairs(const engine::Configuration& c)
-{
-    const double box[3] = {c.lx, c.ly, c.lz};
-    double worst = -1e300;
-    for (Eigen::Index i = 0; i < c.position.cols(); ++i)
-        for (Eigen::Index j = i + 1; j < c.position.cols(); ++j) {
-            double r2 = 0;
-            for (int d = 0; d < 3; ++d) {
-                double dx = c.position(d, j) - c.position(d, i);
-                dx -= box[d] * std::round(dx / box[d]);
-                r2 += dx * dx;
-            }
-            worst = std::max(worst, c.radius(i) + c.radius(j) - std::sqrt(r2));
-        }
-    return worst;
-}
-
 double volume_fraction(const engine::Configuration& c)
 {
     return 4.0 / 3.0 * std::numbers::pi * c.radius.array().cube().sum() / (c.lx * c.ly * c.lz);
@@ -66,7 +49,7 @@ void expect_valid_packing(const engine::Configuration& c, const engine::Generato
     EXPECT_EQ((c.radius.array() == 1.0).count(), counts.small);
     EXPECT_EQ((c.radius.array() == s.size_ratio).count(), s.size_ratio == 1 ? s.n : counts.large);
     EXPECT_NEAR(volume_fraction(c), s.phi, 1e-12);
-    const double overlap = max_overlap_all_pairs(c);
+    const double overlap = test_support::brute_force_max_overlap(c, -1e300);
     EXPECT_LE(overlap, 1e-3);
     EXPECT_NEAR(engine::max_surface_overlap(c), overlap, 1e-12);  // the cell list agrees
     const double box[3] = {c.lx, c.ly, c.lz};
