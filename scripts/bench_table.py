@@ -1,0 +1,51 @@
+#!/usr/bin/python3
+"""bench_table.py: markdown tables of Google Benchmark JSON output (medians of repetitions).
+
+usage: bench_table.py step_bench.json [neighbours_bench.json]
+"""
+import json
+import math
+import sys
+
+
+def medians(path):
+    with open(path) as f:
+        data = json.load(f)
+    rows = {}
+    for b in data["benchmarks"]:
+        if b.get("aggregate_name", "median") != "median":
+            continue
+        rows[b["run_name"]] = b
+    return rows
+
+
+def step_table(rows):
+    systems = ["solve_predictor", "solve_corrector", "lubrication", "contacts", "repulsion",
+               "pair_update_predictor", "pair_update_corrector", "neighbours", "stress",
+               "predictor_move", "corrector_move"]
+    print("| N | flow | threads | ms/step | steps/s | strain/s | particle-steps/s | factorise ms | triangular ms | assemble ms | lubrication ms | pair updates ms | neighbours ms |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for name, b in rows.items():
+        parts = dict(p.split(":") for p in name.split("/")[1:4])
+        ms = b["real_time"] if b["time_unit"] == "ms" else b["real_time"] * 1e-6
+        c = lambda k: 1e3 * b.get("s/step:" + k, 0.0)
+        print(f"| {parts['N']} | {'extension' if parts['ext'] == '1' else 'shear'} | {parts['threads']} | {ms:.1f} | "
+              f"{b['steps/s']:.2f} | {b['strain/s']:.3g} | {b['particle_steps/s']:.3g} | {c('factorise'):.1f} | "
+              f"{c('triangular'):.2f} | {c('assemble'):.2f} | {c('lubrication'):.2f} | "
+              f"{c('pair_update_predictor') + c('pair_update_corrector'):.2f} | {c('neighbours'):.2f} |")
+
+
+def generic_table(rows):
+    print("| benchmark | real time | counters |")
+    print("|---|---|---|")
+    for name, b in rows.items():
+        counters = ", ".join(f"{k} {v:.3g}" for k, v in b.items()
+                             if isinstance(v, float) and k.endswith("/s"))
+        print(f"| {name} | {b['real_time']:.3g} {b['time_unit']} | {counters} |")
+
+
+if __name__ == "__main__":
+    step_table(medians(sys.argv[1]))
+    if len(sys.argv) > 2:
+        print()
+        generic_table(medians(sys.argv[2]))
