@@ -19,6 +19,18 @@ void wrap_all(engine::World& world)
     tbb::parallel_for(Eigen::Index{0}, x.cols(), [&](Eigen::Index k) { x.col(k) = engine::wrap(world.cell, x.col(k)); });
 }
 
+// X + U^- dt from the state kept at the step start (predictor and Euler moves).
+void move_with_start_velocity(engine::World& world)
+{
+    const auto& s = world.integrator;
+    const double dt = s.dt_pending;
+    const Eigen::Matrix3d& l = world.flow.grad_u;
+    auto& x = world.particles.position;
+    tbb::parallel_for(Eigen::Index{0}, x.cols(), [&](Eigen::Index k) {
+        x.col(k) = s.position_start.col(k) + (l * s.position_start.col(k) + s.velocity_pred.col(k)) * dt;
+    });
+}
+
 // Remap the Kraynik-Reinelt lattice when its period strain is reached, then wrap.
 void finish_step(engine::World& world)
 {
@@ -27,8 +39,6 @@ void finish_step(engine::World& world)
 }
 
 }  // namespace
-
-void move_with_start_velocity(engine::World& world);
 
 double adaptive_dt(const engine::World& world, const StepControl& control)
 {
@@ -78,18 +88,6 @@ void StepStart::operator()(engine::World& world) const
         s.landed_on_stop = false;
     }
     s.dt_pending = dt;
-}
-
-// X + U^- dt from the state kept at the step start (predictor and Euler moves).
-void move_with_start_velocity(engine::World& world)
-{
-    const auto& s = world.integrator;
-    const double dt = s.dt_pending;
-    const Eigen::Matrix3d& l = world.flow.grad_u;
-    auto& x = world.particles.position;
-    tbb::parallel_for(Eigen::Index{0}, x.cols(), [&](Eigen::Index k) {
-        x.col(k) = s.position_start.col(k) + (l * s.position_start.col(k) + s.velocity_pred.col(k)) * dt;
-    });
 }
 
 void PredictorMove::operator()(engine::World& world) const { move_with_start_velocity(world); }
