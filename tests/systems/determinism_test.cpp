@@ -1,5 +1,5 @@
 // determinism_test.cpp: the whole step program gives bitwise identical results on 1 and 2 TBB
-// threads (style.md 5): 10 adaptive predictor-corrector steps from conf_N500_contacts.txt at
+// threads (style.md 5): 50 adaptive predictor-corrector steps from conf_N500_contacts.txt at
 // rate 0.05 with friction, in simple shear and in planar extension; positions, velocities,
 // springs, contact states, clock, cell and the stress split compared bit for bit.
 // BLAS is limited to one thread as in the apps (TBB owns the cores).
@@ -27,10 +27,10 @@ struct Outcome {
     int contacts = 0;
 };
 
-// Steps per run: a thread-dependent rounding shows in the bits at the first step it occurs, so
-// ten steps (with contacts created, springs advanced, both solves) suffice; two runs per flow
-// then stay within a few seconds at 0.05-0.2 s per N = 500 step on a shared 2-core machine.
-constexpr int steps = 10;
+// Steps per run: a thread-dependent rounding shows in the bits at the first step it occurs;
+// 50 steps (contacts created and destroyed, springs advanced, both solves) at ~0.05 s per
+// N = 500 step keep the two runs per flow within a few seconds.
+constexpr int steps = 50;
 
 Outcome run(FlowType flow, int threads)
 {
@@ -98,12 +98,12 @@ void check(FlowType flow)
 
 }  // namespace
 
-TEST(Determinism, TenFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInShear)
+TEST(Determinism, FiftyFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInShear)
 {
     check(FlowType::shear);
 }
 
-TEST(Determinism, TenFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
+TEST(Determinism, FiftyFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
 {
     check(FlowType::extension);
 }

@@ -219,7 +219,7 @@ TEST(Solve, SymbolicAnalysisRunsOncePerNeighbourRebuildAndFactorisationOncePerSo
             auto sim = test_support::make_simulation(scene, config);
             auto& w = sim->world;
             w.integrator.next_stop = 1e300;
-            const int steps = 120;
+            const int steps = 1000;   // the issue asks for the count per 1000 steps
             int evaluations = 0;
             for (int k = 0; k < steps; ++k) {
                 if (k % 40 == 0) {
