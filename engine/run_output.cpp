@@ -96,9 +96,11 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir) : scene_(scene)
     const bool shear = scene.flow == FlowType::shear;
     series_ << "# suspflow time series; flow " << (shear ? "shear" : "extension") << ", rate eps_dot/eps_dot0 = "
             << scene.rate << "\n# units: strain = 2 eps_dot t; kappa, lambda0, lambda3, eta in eta0; p, N1, N2 in eta0 eps_dot;"
-            << " angle in degrees; Z contacts per particle; max_overlap in a; dt in strain\n";
+            << " angle in degrees; Z contacts per particle; max_overlap in a; dt in strain;"
+            << " s??_FR: total stress in F_R(0)/a^2 (lab frame)\n";
     series_ << "strain\tkappa\tlambda0\tlambda3\tangle_deg\tp\t"
-            << (shear ? "eta\tN1\tN2" : "eta_E") << "\tkappa_hydro\tkappa_contact\tkappa_repulsive\tp_contact\tp_repulsive\tZ\tsliding_fraction\tmax_overlap\tdt\n";
+            << (shear ? "eta\tN1\tN2" : "eta_E") << "\tkappa_hydro\tkappa_contact\tkappa_repulsive\tp_contact\tp_repulsive\tZ\tsliding_fraction\tmax_overlap\tdt"
+            << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\n";
     if (scene.output.snapshot_interval > 0) snapshots_.open(dir + "/snapshots.xyz", std::ios::trunc);
 }
 
@@ -112,7 +114,10 @@ void RunOutput::write_sample(const Sample& s)
     if (scene_.flow == FlowType::shear) line << '\t' << s.n1 << '\t' << s.n2;
     line << '\t' << s.hydro.kappa << '\t' << s.contact.kappa << '\t' << s.repulsive.kappa << '\t' << s.contact.pressure
          << '\t' << s.repulsive.pressure << '\t' << s.contacts_per_particle << '\t' << s.sliding_fraction << '\t'
-         << s.max_overlap << '\t' << s.dt << '\n';
+         << s.max_overlap << '\t' << s.dt;
+    const auto& f = s.sigma_repulsive_units;
+    line << '\t' << f(0, 0) << '\t' << f(1, 1) << '\t' << f(2, 2) << '\t' << f(0, 1) << '\t' << f(0, 2) << '\t'
+         << f(1, 2) << '\n';
     // One write and a flush per row, so readers never see a partial line except a torn last one.
     series_ << line.str();
     series_.flush();
