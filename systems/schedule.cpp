@@ -11,6 +11,7 @@
 #include "systems/solve.hpp"
 #include "systems/stress.hpp"
 
+#include <utility>
 #include <vector>
 
 namespace systems {
@@ -151,14 +152,22 @@ private:
         eval_.after(solve, stress);
     }
 
+    // The head of every step: the solve at the state at t, then the (optional) stress of that
+    // state beside the step start; returns {stress, step_start}.
+    std::pair<NodeId, NodeId> add_step_head(Pipeline& p, const char* solve_name)
+    {
+        const NodeId solve = p.add(solve_name, Solve::access(), [this] { solve_(world_); });
+        const NodeId stress = p.add_system(stress_, world_);
+        const NodeId start = p.add("step_start", StepStart::access(), [this] { StepStart{control_}(world_); });
+        p.after(solve, {stress, start});
+        return {stress, start};
+    }
+
     // Predictor-corrector (physics.md 8.3).
     void build_pc_step()
     {
         Pipeline& p = step_;
-        const NodeId solve_pred = p.add("solve_predictor", Solve::access(), [this] { solve_(world_); });
-        const NodeId stress = p.add_system(stress_, world_);
-        const NodeId start = p.add("step_start", StepStart::access(), [this] { StepStart{control_}(world_); });
-        p.after(solve_pred, {stress, start});
+        const auto [stress, start] = add_step_head(p, "solve_predictor");
         const NodeId deform = p.add("deform", Deform::access(), [this] { Deform{}(world_); });
         const NodeId move_pred = p.add("predictor_move", PredictorMove::access(), [this] { PredictorMove{}(world_); });
         p.after(start, {deform, move_pred});
@@ -179,10 +188,7 @@ private:
     void build_euler_step()
     {
         Pipeline& p = step_;
-        const NodeId solve = p.add("solve", Solve::access(), [this] { solve_(world_); });
-        const NodeId stress = p.add_system(stress_, world_);
-        const NodeId start = p.add("step_start", StepStart::access(), [this] { StepStart{control_}(world_); });
-        p.after(solve, {stress, start});
+        const auto [stress, start] = add_step_head(p, "solve");
         const NodeId deform = p.add("deform", Deform::access(), [this] { Deform{}(world_); });
         p.after(start, deform);
         const NodeId move = p.add("euler_move", EulerMove::access(), [this] { EulerMove{}(world_); });

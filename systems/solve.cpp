@@ -196,9 +196,10 @@ void Solve::assemble(engine::World& world)
 void Solve::operator()(engine::World& world)
 {
     auto t0 = std::chrono::steady_clock::now();
-    assemble(world);
     auto& lin = world.linear;
-    lin.seconds_assemble += since(t0) ;
+    const double analyse_before = lin.seconds_analyse;
+    assemble(world);
+    lin.seconds_assemble += since(t0) - (lin.seconds_analyse - analyse_before);   // analysis counted apart
     auto& cm = *cholmod_;
     cholmod_sparse a = view_sparse(lin);
     t0 = std::chrono::steady_clock::now();
