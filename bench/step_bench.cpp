@@ -1,7 +1,7 @@
 // step_bench.cpp: one full predictor-corrector step (issue 3 item 10) at phi = 0.54, rate 0.02,
 // from a contact-free random start, both flows, 1 and 2 threads.  Counters: steps/s,
 // particle_steps/s, strain/s, and seconds per step of every system and solver phase.
-// Args: N, flow (0 shear, 1 extension), threads.
+// Args: N, flow (0 shear, 1 extension), threads, solver (0 direct, 1 pcg: the scene default).
 #include "engine/packing.hpp"
 #include "engine/world_setup.hpp"
 #include "systems/schedule.hpp"
@@ -37,6 +37,7 @@ void full_step(benchmark::State& state)
     engine::Scene scene;
     scene.flow = shear ? engine::FlowType::shear : engine::FlowType::extension;
     scene.rate = 0.02;
+    scene.numerics.solver = state.range(3) == 0 ? engine::Solver::direct : engine::Solver::pcg;
     engine::World world;
     engine::setup_world(world, scene, packing(n));
     auto program = systems::make_program(scene, world);
@@ -60,14 +61,19 @@ void full_step(benchmark::State& state)
     state.counters["s/step:triangular"] = (world.linear.seconds_solve - lin0.seconds_solve) / steps;
     state.counters["s/step:assemble"] = (world.linear.seconds_assemble - lin0.seconds_assemble) / steps;
     state.counters["s/step:analyse"] = (world.linear.seconds_analyse - lin0.seconds_analyse) / steps;
+    state.counters["s/step:pcg_other"] = (world.linear.seconds_pcg - lin0.seconds_pcg) / steps;
+    state.counters["factorisations/step"] = static_cast<double>(world.linear.factorisations - lin0.factorisations) / steps;
+    const auto pcg_solves = world.linear.pcg_solves - lin0.pcg_solves;
+    state.counters["pcg_iterations/solve"] =
+        pcg_solves ? static_cast<double>(world.linear.pcg_iterations - lin0.pcg_iterations) / static_cast<double>(pcg_solves) : 0.0;
     state.counters["pairs"] = static_cast<double>(world.pairs.size());
 }
 
 }  // namespace
 
 BENCHMARK(full_step)
-    ->ArgNames({"N", "ext", "threads"})
-    ->ArgsProduct({{500, 2000, 8000}, {0, 1}, {1, 2}})
+    ->ArgNames({"N", "ext", "threads", "pcg"})
+    ->ArgsProduct({{500, 2000, 8000}, {0, 1}, {1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);

@@ -23,14 +23,19 @@ struct Linear {
     std::uint64_t pattern_version = 0;  // bumped whenever the pattern changes
 
     // Right-hand sides by origin (columns: strain, contact, repulsion) and their solutions.
+    // A solve without the split (no stress wanted) leaves the total in column 0, zeros elsewhere.
     Eigen::MatrixXd rhs;              // n x 3
     Eigen::MatrixXd solution;         // n x 3; total velocity = row sum
 
     // Counters (cumulative over the run).
     std::uint64_t analyses = 0;
     std::uint64_t factorisations = 0;
-    std::uint64_t solves = 0;
+    std::uint64_t solves = 0;          // solves by the direct path
+    std::uint64_t pcg_solves = 0, pcg_iterations = 0, pcg_fallbacks = 0;
+    int last_iterations = 0;           // of the latest solve (0 = direct)
+    double last_residual = 0;          // max over columns of ||R x - b|| / ||b|| of the latest solve
     double seconds_assemble = 0, seconds_analyse = 0, seconds_factorise = 0, seconds_solve = 0;
+    double seconds_pcg = 0;            // whole time of the pcg solves (their triangular solves included)
 };
 
 }  // namespace components

@@ -37,6 +37,8 @@ Sample make_sample(const World& world, const Scene& scene, double dt_in_use)
     s.sliding_fraction = st.contacts > 0 ? static_cast<double>(st.sliding) / st.contacts : 0.0;
     s.max_overlap = st.max_overlap;
     s.dt = dt_in_use;
+    s.residual = world.linear.last_residual;
+    s.solver_iterations = world.linear.last_iterations;
     s.sigma_repulsive_units = stress_in_repulsive_units(total, scene.rate);
     return s;
 }
@@ -97,10 +99,11 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir) : scene_(scene)
     series_ << "# suspflow time series; flow " << (shear ? "shear" : "extension") << ", rate eps_dot/eps_dot0 = "
             << scene.rate << "\n# units: strain = 2 eps_dot t; kappa, lambda0, lambda3, eta in eta0; p, N1, N2 in eta0 eps_dot;"
             << " angle in degrees; Z contacts per particle; max_overlap in a; dt in strain;"
+            << " residual: relative residual of the latest solve;"
             << " s??_FR: total stress in F_R(0)/a^2 (lab frame)\n";
     series_ << "strain\tkappa\tlambda0\tlambda3\tangle_deg\tp\t"
             << (shear ? "eta\tN1\tN2" : "eta_E") << "\tkappa_hydro\tkappa_contact\tkappa_repulsive\tp_contact\tp_repulsive\tZ\tsliding_fraction\tmax_overlap\tdt"
-            << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\n";
+            << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\tresidual\tpcg_iterations\n";
     if (scene.output.snapshot_interval > 0) snapshots_.open(dir + "/snapshots.xyz", std::ios::trunc);
 }
 
@@ -117,7 +120,7 @@ void RunOutput::write_sample(const Sample& s)
          << s.max_overlap << '\t' << s.dt;
     const auto& f = s.sigma_repulsive_units;
     line << '\t' << f(0, 0) << '\t' << f(1, 1) << '\t' << f(2, 2) << '\t' << f(0, 1) << '\t' << f(0, 2) << '\t'
-         << f(1, 2) << '\n';
+         << f(1, 2) << '\t' << s.residual << '\t' << s.solver_iterations << '\n';
     // One write and a flush per row, so readers never see a partial line except a torn last one.
     series_ << line.str();
     series_.flush();
@@ -181,12 +184,17 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     double worst = 0;
     for (const auto& s : samples_) worst = std::max(worst, s.max_overlap);
     j << "  \"max_overlap_whole_run\": " << worst << ",\n";
+    double residual = 0;
+    for (const auto& s : samples_) residual = std::max(residual, s.residual);
+    j << "  \"max_residual_sampled\": " << residual << ",\n";
     j << "  \"averaging_window\": [" << transient << ", " << world.clock.time << "],\n";
     j << "  \"samples_averaged\": " << window.size() << ",\n";
     j << "  \"strain\": " << world.clock.time << ",\n  \"steps\": " << steps << ",\n";
     j << "  \"wall_seconds\": " << wall_seconds << ",\n";
     j << "  \"factorisations\": " << world.linear.factorisations << ",\n  \"analyses\": " << world.linear.analyses << ",\n";
     j << "  \"neighbour_rebuilds\": " << world.neighbours.rebuilds << ",\n";
+    j << "  \"pcg_solves\": " << world.linear.pcg_solves << ",\n  \"pcg_iterations\": " << world.linear.pcg_iterations
+      << ",\n  \"pcg_fallbacks\": " << world.linear.pcg_fallbacks << ",\n";
     j << "  \"version\": \"suspflow 0.1.0\"\n}\n";
     write_file_atomically(dir_ + "/summary.json", j.str());
 }

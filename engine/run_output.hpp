@@ -22,6 +22,8 @@ struct Sample {
     double viscosity = 0, n1 = 0, n2 = 0;   // shear: eta/eta0, N1, N2 /(eta0 eps_dot); extension: eta_E in viscosity
     double contacts_per_particle = 0, sliding_fraction = 0, max_overlap = 0, dt = 0;
     Eigen::Matrix3d sigma_repulsive_units = Eigen::Matrix3d::Zero();  // total stress in F_R(0)/a^2
+    double residual = 0;                // latest solve: max relative residual over right-hand sides
+    int solver_iterations = 0;          // latest solve: pcg iterations (0 = direct)
 };
 
 Sample make_sample(const World& world, const Scene& scene, double dt_in_use);

@@ -185,6 +185,7 @@ const Choices<Integrator> integrator_names{{"predictor-corrector", Integrator::p
                                            {"euler", Integrator::euler}};
 const Choices<Ordering> ordering_names{
     {"auto", Ordering::automatic}, {"amd", Ordering::amd}, {"metis", Ordering::metis}};
+const Choices<Solver> solver_names{{"direct", Solver::direct}, {"pcg", Solver::pcg}};
 
 template <class E>
 std::string one_of(const Choices<E>& choices)
@@ -603,7 +604,8 @@ void read_numerics(const Context& ctx, Scene& s)
 {
     const Section n(ctx, ctx.root.get_as<toml::table>("numerics"), "numerics");
     auto& nu = s.numerics;
-    n.allow({"integrator", "disp_max", "dt_min", "dt_max", "fixed_dt", "skin", "threads", "ordering"});
+    n.allow({"integrator", "disp_max", "dt_min", "dt_max", "fixed_dt", "skin", "threads", "ordering", "solver",
+             "solver_tolerance", "refactor_iterations"});
     set_if(n.choice("integrator", integrator_names), nu.integrator);
     set_if(n.number("disp_max", open_closed(0, 0.1)), nu.disp_max);
     set_if(n.number("dt_min", ge(0)), nu.dt_min);
@@ -614,6 +616,9 @@ void read_numerics(const Context& ctx, Scene& s)
     set_if(n.number("skin", open_closed(0, 2)), nu.skin);
     if (const auto t = n.integer("threads", {0, 4096})) nu.threads = static_cast<int>(*t);
     set_if(n.choice("ordering", ordering_names), nu.ordering);
+    set_if(n.choice("solver", solver_names), nu.solver);
+    set_if(n.number("solver_tolerance", open_closed(0, 1e-3)), nu.solver_tolerance);
+    if (const auto k = n.integer("refactor_iterations", {1, 1000})) nu.refactor_iterations = static_cast<int>(*k);
 }
 
 void read_output(const Context& ctx, Scene& s)
@@ -791,6 +796,9 @@ std::string scene_to_toml(const Scene& s)
     o << "skin = " << number17(n.skin) << "\n";
     o << "threads = " << n.threads << "\n";
     o << "ordering = " << str(name_of(ordering_names, n.ordering)) << "\n";
+    o << "solver = " << str(name_of(solver_names, n.solver)) << "\n";
+    o << "solver_tolerance = " << number17(n.solver_tolerance) << "\n";
+    o << "refactor_iterations = " << n.refactor_iterations << "\n";
 
     const auto& out = s.output;
     o << "\n[output]\n";

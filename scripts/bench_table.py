@@ -23,15 +23,17 @@ def step_table(rows):
     systems = ["solve_predictor", "solve_corrector", "lubrication", "contacts", "repulsion",
                "pair_update_predictor", "pair_update_corrector", "neighbours", "stress",
                "predictor_move", "corrector_move"]
-    print("| N | flow | threads | ms/step | steps/s | strain/s | particle-steps/s | factorise ms | triangular ms | assemble ms | lubrication ms | pair updates ms | neighbours ms |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| N | flow | threads | solver | ms/step | steps/s | strain/s | particle-steps/s | factorisations/step | pcg it/solve | factorise ms | triangular ms | pcg other ms | assemble ms | lubrication ms | pair updates ms | neighbours ms |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name, b in rows.items():
-        parts = dict(p.split(":") for p in name.split("/")[1:4])
+        parts = dict(p.split(":") for p in name.split("/")[1:] if p.count(":") == 1)
         ms = b["real_time"] if b["time_unit"] == "ms" else b["real_time"] * 1e-6
         c = lambda k: 1e3 * b.get("s/step:" + k, 0.0)
-        print(f"| {parts['N']} | {'extension' if parts['ext'] == '1' else 'shear'} | {parts['threads']} | {ms:.1f} | "
-              f"{b['steps/s']:.2f} | {b['strain/s']:.3g} | {b['particle_steps/s']:.3g} | {c('factorise'):.1f} | "
-              f"{c('triangular'):.2f} | {c('assemble'):.2f} | {c('lubrication'):.2f} | "
+        print(f"| {parts['N']} | {'extension' if parts['ext'] == '1' else 'shear'} | {parts['threads']} | "
+              f"{'pcg' if parts.get('pcg') == '1' else 'direct'} | {ms:.1f} | "
+              f"{b['steps/s']:.2f} | {b['strain/s']:.3g} | {b['particle_steps/s']:.3g} | "
+              f"{b.get('factorisations/step', 2.0):.2f} | {b.get('pcg_iterations/solve', 0.0):.1f} | {c('factorise'):.1f} | "
+              f"{c('triangular'):.2f} | {c('pcg_other'):.2f} | {c('assemble'):.2f} | {c('lubrication'):.2f} | "
               f"{c('pair_update_predictor') + c('pair_update_corrector'):.2f} | {c('neighbours'):.2f} |")
 
 

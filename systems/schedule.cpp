@@ -51,6 +51,9 @@ public:
         // With squeeze-only lubrication and no friction no torque couples to anything.
         so.rotations = ph.lubrication == engine::LubricationModel::tangential || law_.friction;
         so.ordering = scene.numerics.ordering;
+        so.solver = scene.numerics.solver;
+        so.tolerance = scene.numerics.solver_tolerance;
+        so.refactor_iterations = scene.numerics.refactor_iterations;
         solve_ = Solve(so);
 
         stress_.volume = world.cell.volume();
@@ -156,7 +159,8 @@ private:
     // state beside the step start; returns {stress, step_start}.
     std::pair<NodeId, NodeId> add_step_head(Pipeline& p, const char* solve_name)
     {
-        const NodeId solve = p.add(solve_name, Solve::access(), [this] { solve_(world_); });
+        // The split by origin only where the stress of this state is wanted.
+        const NodeId solve = p.add(solve_name, Solve::access(), [this] { solve_.solve(world_, stress_requested_); });
         const NodeId stress = p.add_system(stress_, world_);
         const NodeId start = p.add("step_start", StepStart::access(), [this] { StepStart{control_}(world_); });
         p.after(solve, {stress, start});
@@ -174,7 +178,7 @@ private:
         const NodeId update_pred = add_stage(p, PairStage::predictor);
         p.after({deform, move_pred, stress}, update_pred);
         const auto forces_pred = add_forces(p, update_pred);
-        const NodeId solve_corr = p.add("solve_corrector", Solve::access(), [this] { solve_(world_); });
+        const NodeId solve_corr = p.add("solve_corrector", Solve::access(), [this] { solve_.solve(world_, false); });
         for (NodeId f : forces_pred) p.after(f, solve_corr);
         const NodeId move_corr = p.add("corrector_move", CorrectorMove::access(), [this] { CorrectorMove{}(world_); });
         p.after(solve_corr, move_corr);

@@ -8,6 +8,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <chrono>
 #include <numeric>
 #include <string>
@@ -17,9 +19,12 @@ namespace systems {
 struct Solve::Cholmod {
     cholmod_common common{};
     cholmod_factor* factor = nullptr;
+    cholmod_dense *x = nullptr, *y = nullptr, *e = nullptr;   // workspace reused by cholmod_solve2
     Cholmod() { cholmod_start(&common); }
     ~Cholmod()
     {
+        for (cholmod_dense** d : {&x, &y, &e})
+            if (*d) cholmod_free_dense(d, &common);
         if (factor) cholmod_free_factor(&factor, &common);
         cholmod_finish(&common);
     }
@@ -193,20 +198,35 @@ void Solve::assemble(engine::World& world)
     });
 }
 
-void Solve::operator()(engine::World& world)
+namespace {
+
+// A dense CHOLMOD view of an Eigen column-major matrix (no copy).
+cholmod_dense view_dense(const Eigen::MatrixXd& m)
 {
-    auto t0 = std::chrono::steady_clock::now();
+    cholmod_dense d{};
+    d.nrow = static_cast<std::size_t>(m.rows());
+    d.ncol = static_cast<std::size_t>(m.cols());
+    d.nzmax = d.nrow * d.ncol;
+    d.d = d.nrow;
+    d.x = const_cast<double*>(m.data());
+    d.xtype = CHOLMOD_REAL;
+    d.dtype = CHOLMOD_DOUBLE;
+    return d;
+}
+
+}  // namespace
+
+void Solve::factorise(engine::World& world)
+{
     auto& lin = world.linear;
-    const double analyse_before = lin.seconds_analyse;
-    assemble(world);
-    lin.seconds_assemble += since(t0) - (lin.seconds_analyse - analyse_before);   // analysis counted apart
     auto& cm = *cholmod_;
     cholmod_sparse a = view_sparse(lin);
-    t0 = std::chrono::steady_clock::now();
+    const auto t0 = std::chrono::steady_clock::now();
     cholmod_factorize(&a, cm.factor, &cm.common);
     lin.seconds_factorise += since(t0);
     lin.factorisations += 1;
     if (cm.common.status == CHOLMOD_NOT_POSDEF || cm.common.status < CHOLMOD_OK) {
+        factor_current_ = false;
         const long minor = static_cast<long>(cm.factor->minor);
         throw engine::Error("solve: the resistance matrix is not positive definite (CHOLMOD status " +
                             std::to_string(cm.common.status) + ", failed at dof " + std::to_string(minor) +
@@ -214,31 +234,170 @@ void Solve::operator()(engine::World& world)
                             ") at step " + std::to_string(world.clock.step) + ", strain " +
                             std::to_string(world.clock.time) + "; the assembly is wrong");
     }
+    factor_current_ = true;
+    refactor_next_ = false;
+}
 
-    cholmod_dense b{};
-    b.nrow = static_cast<std::size_t>(lin.rhs.rows());
-    b.ncol = 3;
-    b.nzmax = b.nrow * 3;
-    b.d = b.nrow;
-    b.x = lin.rhs.data();
-    b.xtype = CHOLMOD_REAL;
-    b.dtype = CHOLMOD_DOUBLE;
-    t0 = std::chrono::steady_clock::now();
-    cholmod_dense* x = cholmod_solve(CHOLMOD_A, cm.factor, &b, &cm.common);
-    if (!x) throw engine::Error("solve: CHOLMOD triangular solve failed");
-    std::copy_n(static_cast<const double*>(x->x), b.nzmax, lin.solution.data());
-    cholmod_free_dense(&x, &cm.common);
+// x = L^-T L^-1 b with the stored factor (of this or an earlier matrix).
+void Solve::apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
+{
+    auto& cm = *cholmod_;
+    cholmod_dense bd = view_dense(b);
+    if (!cholmod_solve2(CHOLMOD_A, cm.factor, &bd, nullptr, &cm.x, nullptr, &cm.y, &cm.e, &cm.common))
+        throw engine::Error("solve: CHOLMOD triangular solve failed");
+    x.resize(b.rows(), b.cols());
+    std::copy_n(static_cast<const double*>(cm.x->x), b.size(), x.data());
+}
+
+// y = R x with the current values (serial, so bitwise reproducible).
+void Solve::multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y)
+{
+    auto& cm = *cholmod_;
+    cholmod_sparse a = view_sparse(lin);
+    y.setZero(x.rows(), x.cols());
+    cholmod_dense xd = view_dense(x), yd = view_dense(y);
+    double one[2] = {1, 0}, zero[2] = {0, 0};
+    cholmod_sdmult(&a, 0, one, zero, &xd, &yd, &cm.common);
+}
+
+double Solve::relative_residual(components::Linear& lin, const Eigen::MatrixXd& b, const Eigen::MatrixXd& x)
+{
+    Eigen::MatrixXd r;
+    multiply(lin, x, r);
+    r -= b;
+    double worst = 0;
+    for (Eigen::Index c = 0; c < b.cols(); ++c) {
+        const double nb = b.col(c).norm();
+        if (nb > 0) worst = std::max(worst, r.col(c).norm() / nb);
+    }
+    return worst;
+}
+
+void Solve::solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
+{
+    auto& lin = world.linear;
+    factorise(world);
+    const auto t0 = std::chrono::steady_clock::now();
+    apply_factor(b, x);
     lin.solves += 1;
     lin.seconds_solve += since(t0);
+    lin.last_iterations = 0;
+}
+
+// Conjugate gradients on every column at once (each with its own step lengths), preconditioned
+// by the stored factor.  Returns the iterations, or -1 when some column did not converge.
+int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
+{
+    auto& lin = world.linear;
+    const Eigen::Index m = b.cols();
+    Eigen::VectorXd target(m), rz(m);
+    std::vector<bool> active(static_cast<std::size_t>(m));
+    Eigen::MatrixXd r, z, p, q;
+    multiply(lin, x, r);
+    r = b - r;
+    auto converged = [&](Eigen::Index c) { return r.col(c).norm() <= target[c]; };
+    bool any = false;
+    for (Eigen::Index c = 0; c < m; ++c) {
+        target[c] = options_.tolerance * b.col(c).norm();
+        if (target[c] == 0) x.col(c).setZero();
+        active[static_cast<std::size_t>(c)] = target[c] > 0 && !converged(c);
+        any = any || active[static_cast<std::size_t>(c)];
+    }
+    if (!any) return 0;
+    const auto t_solve = [&](const Eigen::MatrixXd& in, Eigen::MatrixXd& out) {
+        const auto t0 = std::chrono::steady_clock::now();
+        apply_factor(in, out);
+        lin.seconds_solve += since(t0);
+    };
+    t_solve(r, z);
+    p = z;
+    for (Eigen::Index c = 0; c < m; ++c) rz[c] = r.col(c).dot(z.col(c));
+    for (int it = 1; it <= options_.max_iterations; ++it) {
+        multiply(lin, p, q);
+        any = false;
+        for (Eigen::Index c = 0; c < m; ++c) {
+            if (!active[static_cast<std::size_t>(c)]) continue;
+            const double pq = p.col(c).dot(q.col(c));
+            if (!(pq > 0)) {   // exhausted (round-off) or not positive definite: stop this column
+                active[static_cast<std::size_t>(c)] = false;
+                continue;
+            }
+            const double alpha = rz[c] / pq;
+            x.col(c) += alpha * p.col(c);
+            r.col(c) -= alpha * q.col(c);
+            active[static_cast<std::size_t>(c)] = !converged(c);
+            any = any || active[static_cast<std::size_t>(c)];
+        }
+        if (!any) {
+            for (Eigen::Index c = 0; c < m; ++c)
+                if (target[c] > 0 && !converged(c)) return -1;
+            return it;
+        }
+        t_solve(r, z);
+        for (Eigen::Index c = 0; c < m; ++c) {
+            if (!active[static_cast<std::size_t>(c)]) continue;
+            const double rz_new = r.col(c).dot(z.col(c));
+            p.col(c) = z.col(c) + (rz_new / rz[c]) * p.col(c);
+            rz[c] = rz_new;
+        }
+    }
+    return -1;
+}
+
+void Solve::solve(engine::World& world, bool split)
+{
+    auto t0 = std::chrono::steady_clock::now();
+    auto& lin = world.linear;
+    const double analyse_before = lin.seconds_analyse;
+    if (built_version_ != lin.pattern_version || lin.pair_rank.size() != world.pairs.size()) factor_current_ = false;
+    assemble(world);
+    lin.seconds_assemble += since(t0) - (lin.seconds_analyse - analyse_before);   // analysis counted apart
+
+    const Eigen::Index dofs = lin.rhs.rows();
+    Eigen::MatrixXd b = split ? lin.rhs : Eigen::MatrixXd(lin.rhs.rowwise().sum());
+    Eigen::MatrixXd x;
+    const bool pcg = options_.solver == engine::Solver::pcg && factor_current_ && !refactor_next_;
+    if (pcg) {
+        // Warm start: the last split solution, or the last total velocity.
+        if (split)
+            x = last_split_.rows() == dofs ? last_split_ : Eigen::MatrixXd::Zero(dofs, 3);
+        else
+            x = last_total_.size() == dofs ? Eigen::MatrixXd(last_total_) : Eigen::MatrixXd::Zero(dofs, 1);
+        t0 = std::chrono::steady_clock::now();
+        const double solve_before = lin.seconds_solve;
+        const int iterations = solve_pcg(world, b, x);
+        lin.seconds_pcg += since(t0) - (lin.seconds_solve - solve_before);   // triangular solves counted apart
+        lin.pcg_solves += 1;
+        if (iterations < 0) {
+            lin.pcg_fallbacks += 1;
+            lin.pcg_iterations += static_cast<std::uint64_t>(options_.max_iterations);
+            solve_direct(world, b, x);
+        } else {
+            lin.pcg_iterations += static_cast<std::uint64_t>(iterations);
+            lin.last_iterations = iterations;
+            refactor_next_ = iterations > options_.refactor_iterations;
+        }
+    } else {
+        solve_direct(world, b, x);
+    }
+    lin.last_residual = relative_residual(lin, b, x);
+
+    if (split) {
+        lin.solution = x;
+        last_split_ = x;
+    } else {
+        lin.solution.setZero(dofs, 3);
+        lin.solution.col(0) = x.col(0);
+    }
+    last_total_ = lin.solution.rowwise().sum();
 
     // Total non-affine velocities.
     const int d = lin.dofs_per_particle;
     auto& particles = world.particles;
     const auto n = static_cast<Eigen::Index>(particles.size());
     for (Eigen::Index k = 0; k < n; ++k) {
-        const Eigen::VectorXd v = lin.solution.block(k * d, 0, d, 3).rowwise().sum();
-        particles.velocity_na.col(k) = v.head<3>();
-        particles.omega_na.col(k) = d == 6 ? Eigen::Vector3d(v.tail<3>()) : Eigen::Vector3d::Zero();
+        particles.velocity_na.col(k) = last_total_.segment(k * d, 3);
+        particles.omega_na.col(k) = d == 6 ? Eigen::Vector3d(last_total_.segment(k * d + 3, 3)) : Eigen::Vector3d::Zero();
     }
 }
 

@@ -3,7 +3,10 @@
 // compressed-column pattern and its slot map, and run the symbolic analysis once;
 // (2) every call, write the values in parallel through the slot map (drag + per-pair blocks,
 // diagonal blocks gathered per particle in fixed pair order), (3) refactorise numerically,
-// (4) solve for the three right-hand sides (strain, contact, repulsion) at once.
+// (4) solve for the three right-hand sides (strain, contact, repulsion) at once, or for their
+// sum when no stress is wanted.  The pcg path skips (3): conjugate gradients preconditioned by
+// the latest factor of an earlier matrix, warm-started from the last solution; it refactorises
+// when an iteration count passes a threshold (or the pattern changed).
 // Reads pair list, resistance, loads, radii; writes the linear system and the velocities.
 #pragma once
 
@@ -20,6 +23,10 @@ struct SolveOptions {
     double drag = 1.0;                 // c_sd
     bool rotations = true;             // false: 3 dofs per particle (no torque couples)
     engine::Ordering ordering = engine::Ordering::automatic;
+    engine::Solver solver = engine::Solver::pcg;
+    double tolerance = 1e-10;          // pcg: relative residual per right-hand side
+    int refactor_iterations = 8;       // pcg: refactorise after a solve that needed more
+    int max_iterations = 60;           // pcg: give up and factorise beyond this
 };
 
 class Solve {
@@ -37,7 +44,10 @@ public:
     Solve(Solve&&) noexcept;
     Solve& operator=(Solve&&) noexcept;
 
-    void operator()(engine::World& world);
+    // Solve with the split by origin (what the stress needs).
+    void operator()(engine::World& world) { solve(world, true); }
+    // split = false solves for the total velocity only (column 0 of the solution).
+    void solve(engine::World& world, bool split);
 
     // Assemble values and right-hand sides only (tests, benchmarks).
     void assemble(engine::World& world);
@@ -50,8 +60,18 @@ private:
     std::unique_ptr<Cholmod> cholmod_;
     std::uint64_t built_version_ = ~std::uint64_t{0};
     std::vector<std::int32_t> column_pairs_start_, column_pairs_;  // per particle j: pairs (i, j), i ascending
+    bool factor_current_ = false;     // the factor holds numeric values of some matrix of this pattern
+    bool refactor_next_ = true;       // pcg: the factor is too old
+    Eigen::MatrixXd last_split_;      // warm starts: last split solution, last total velocity
+    Eigen::VectorXd last_total_;
 
     void build_pattern(engine::World& world);
+    void factorise(engine::World& world);
+    void solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
+    int solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);   // -1: not converged
+    void apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
+    void multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y);
+    double relative_residual(components::Linear& lin, const Eigen::MatrixXd& b, const Eigen::MatrixXd& x);
 };
 
 // y = R x for the stored upper triangle (symmetric product); for residual checks.

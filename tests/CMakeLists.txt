@@ -29,6 +29,7 @@ suspflow_test_binary(systems_tests
     systems/integrate_test.cpp
     systems/neighbours_test.cpp
     systems/solve_test.cpp
+    systems/solve_pcg_test.cpp
     systems/reference_steps_test.cpp
     systems/reference_t0_test.cpp
     systems/smoke_run_test.cpp

@@ -88,8 +88,9 @@ TEST(Integrate, EulerAndPredictorCorrectorAgreeToFirstOrderInDt)
     const double diff = (pc.world.particles.position - eu.world.particles.position).cwiseAbs().maxCoeff();
     EXPECT_GT(diff, 0.0);
     EXPECT_LT(diff, 1e-4);   // O(dt) per unit time over 1e-3 strain
-    EXPECT_EQ(pc.world.linear.factorisations, 2u * 10u);
-    EXPECT_EQ(eu.world.linear.factorisations, 10u);
+    // Two solves per predictor-corrector step, one per Euler step (direct or pcg).
+    EXPECT_EQ(pc.world.linear.solves + pc.world.linear.pcg_solves, 2u * 10u);
+    EXPECT_EQ(eu.world.linear.solves + eu.world.linear.pcg_solves, 10u);
 }
 
 }  // namespace

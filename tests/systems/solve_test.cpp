@@ -215,6 +215,7 @@ TEST(Solve, SymbolicAnalysisRunsOncePerNeighbourRebuildAndFactorisationOncePerSo
             scene.numerics.integrator = integrator;
             scene.numerics.fixed_dt = 1e-3;
             scene.numerics.skin = 0.1;
+            scene.numerics.solver = engine::Solver::direct;   // the pcg path: solve_pcg_test.cpp
             const auto config = packing(40, 0.5, 1.0, 3, scene);
             auto sim = test_support::make_simulation(scene, config);
             auto& w = sim->world;

@@ -1,0 +1,156 @@
+// solve_pcg_test.cpp: the pcg solve path (issue 5 item 3): conjugate gradients preconditioned
+// by the factor of an earlier matrix and warm-started from the last solution.  Its answer
+// equals the direct solve of the same matrix to the tolerance asked for, the tolerance knob
+// trades iterations for error, the refactorisation threshold controls how often the matrix is
+// factorised, and a frictional trajectory follows the direct one.
+#include "systems/solve.hpp"
+#include "tests/support/reference_world.hpp"
+#include "tests/support/report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace {
+
+using engine::FlowType;
+using test_support::flow_name;
+using test_support::sci;
+
+double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
+
+engine::Scene pcg_scene(FlowType flow, double tolerance = 1e-10, int refactor = 8)
+{
+    auto scene = test_support::reference_scene(flow, 0.05);
+    scene.numerics.solver = engine::Solver::pcg;
+    scene.numerics.solver_tolerance = tolerance;
+    scene.numerics.refactor_iterations = refactor;
+    scene.numerics.fixed_dt = 1e-5;   // small steps: the older factor stays a good preconditioner
+    return scene;
+}
+
+const engine::Configuration& contacts_configuration()
+{
+    static const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    return config;
+}
+
+// The velocities of a direct solve (fresh factor) of the world's current matrix.
+Eigen::Matrix3Xd direct_velocities(const engine::World& world)
+{
+    engine::World copy = world;
+    systems::SolveOptions options;
+    options.rotations = world.linear.dofs_per_particle == 6;
+    options.solver = engine::Solver::direct;
+    systems::Solve direct(options);
+    direct(copy);
+    return copy.particles.velocity_na;
+}
+
+TEST(SolvePcg, EqualsTheDirectSolveOfTheSameMatrixWhenPreconditionedByAnOlderFactor)
+{
+    for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
+        SCOPED_TRACE(flow_name(flow));
+        auto sim = test_support::make_simulation(pcg_scene(flow, 1e-10, 1000), contacts_configuration());
+        auto& w = sim->world;
+        w.integrator.next_stop = 1e300;
+        sim->program->evaluate(w);   // first solve: factorises
+        for (int k = 0; k < 5; ++k) sim->program->step(w);
+        sim->program->evaluate(w);   // split solve at the new state, factor of an older matrix
+        const auto& lin = w.linear;
+        EXPECT_GT(lin.pcg_solves, 0u);
+        EXPECT_LT(lin.factorisations, lin.pcg_solves + lin.solves);
+        EXPECT_GT(lin.last_iterations, 0);
+        EXPECT_LE(lin.last_residual, 1e-10);
+        // The residual reported is the true one, column by column.
+        for (int c = 0; c < 3; ++c) {
+            const Eigen::VectorXd b = lin.rhs.col(c);
+            const double res = (systems::symmetric_multiply(lin, lin.solution.col(c)) - b).norm() / b.norm();
+            EXPECT_LE(res, 1e-10) << "rhs column " << c;
+        }
+        const double err = relative(w.particles.velocity_na, direct_velocities(w));
+        EXPECT_LE(err, 1e-8);
+        RecordProperty(std::string("iterations_error_") + flow_name(flow),
+                       std::to_string(lin.last_iterations) + " " + sci(err));
+    }
+}
+
+TEST(SolvePcg, TighterToleranceTakesMoreIterationsAndGivesSmallerErrors)
+{
+    int previous_iterations = -1;
+    double previous_error = 1e300;
+    std::string record;
+    for (const double tol : {1e-4, 1e-7, 1e-10, 1e-13}) {
+        SCOPED_TRACE("tolerance " + sci(tol));
+        auto sim = test_support::make_simulation(pcg_scene(FlowType::shear, tol, 1000), contacts_configuration());
+        auto& w = sim->world;
+        w.integrator.next_stop = 1e300;
+        sim->program->evaluate(w);
+        for (int k = 0; k < 3; ++k) sim->program->step(w);
+        sim->program->evaluate(w);
+        const auto& lin = w.linear;
+        ASSERT_EQ(lin.pcg_fallbacks, 0u);
+        EXPECT_LE(lin.last_residual, tol);
+        EXPECT_GE(lin.last_iterations, previous_iterations);
+        const double err = relative(w.particles.velocity_na, direct_velocities(w));
+        EXPECT_LT(err, previous_error) << lin.last_iterations << " iterations";
+        previous_iterations = lin.last_iterations;
+        previous_error = err;
+        record += sci(tol) + ":" + std::to_string(lin.last_iterations) + "/" + sci(err) + " ";
+    }
+    EXPECT_LE(previous_error, 1e-10);
+    RecordProperty("tolerance_iterations_error", record);
+}
+
+TEST(SolvePcg, RefactorisationThresholdSetsHowOftenTheMatrixIsFactorised)
+{
+    const int steps = 60;
+    std::uint64_t previous = 0;
+    std::string record;
+    for (const int threshold : {1000, 8, 1}) {
+        SCOPED_TRACE("refactor_iterations " + std::to_string(threshold));
+        auto sim = test_support::make_simulation(pcg_scene(FlowType::extension, 1e-10, threshold), contacts_configuration());
+        auto& w = sim->world;
+        w.integrator.next_stop = 1e300;
+        for (int k = 0; k < steps; ++k) sim->program->step(w);
+        const auto& lin = w.linear;
+        EXPECT_EQ(lin.solves + lin.pcg_solves - lin.pcg_fallbacks, 2u * steps);
+        // A factorisation happens on the first solve, after each symbolic analysis, after each
+        // solve past the threshold and on each fallback: never more, and more often for a lower
+        // threshold.
+        EXPECT_GE(lin.factorisations, lin.analyses);
+        EXPECT_GT(lin.factorisations, previous);
+        if (threshold == 1000) {
+            EXPECT_EQ(lin.factorisations, lin.analyses + lin.pcg_fallbacks);
+        }
+        previous = lin.factorisations;
+        record += std::to_string(threshold) + ":" + std::to_string(lin.factorisations) + "/" +
+                  std::to_string(lin.pcg_iterations) + " ";
+    }
+    EXPECT_LT(previous, 2u * steps + 1);
+    RecordProperty("threshold_factorisations_iterations", record);
+}
+
+TEST(SolvePcg, FrictionalTrajectoryFollowsTheDirectPath)
+{
+    for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
+        SCOPED_TRACE(flow_name(flow));
+        auto direct_scene = pcg_scene(flow);
+        direct_scene.numerics.solver = engine::Solver::direct;
+        auto a = test_support::make_simulation(pcg_scene(flow), contacts_configuration());
+        auto b = test_support::make_simulation(direct_scene, contacts_configuration());
+        for (auto* s : {a.get(), b.get()}) {
+            s->world.integrator.next_stop = 1e300;
+            for (int k = 0; k < 40; ++k) s->program->step(s->world);
+            s->program->evaluate(s->world);
+        }
+        EXPECT_GT(a->world.linear.pcg_solves, 70u);
+        const double dx = (a->world.particles.position - b->world.particles.position).cwiseAbs().maxCoeff();
+        const double ds = (a->world.stress.total() - b->world.stress.total()).norm() / b->world.stress.total().norm();
+        EXPECT_LE(dx, 1e-10);
+        EXPECT_LE(ds, 1e-8);
+        RecordProperty(std::string("position_stress_difference_") + flow_name(flow), sci(dx) + " " + sci(ds));
+    }
+}
+
+}  // namespace
