@@ -6,6 +6,7 @@ add_library(suspflow_engine
     pipeline.cpp
     run.cpp
     run_output.cpp
+    microstructure_output.cpp
     scene.cpp
     scene_parser.cpp
     units.cpp

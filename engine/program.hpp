@@ -2,7 +2,8 @@
 // (engine never includes systems).  Protocol: initialise() once at t = 0 (pairs, contacts,
 // coefficients), then step() repeatedly; evaluate() solves at the current state and computes
 // the stress (used at t = 0 and at the end); request_stress() makes the next step's predictor
-// solve also compute the stress (an output time was reached exactly).
+// solve also compute the stress (an output time was reached exactly); observe() samples the
+// microstructure at an output state.
 #pragma once
 
 #include "engine/world.hpp"
@@ -20,6 +21,9 @@ public:
     virtual void evaluate(World& world) = 0;
     virtual void step(World& world) = 0;
     virtual void request_stress(bool on) = 0;
+    // Microstructure of the current state: the layer order always, and one more frame of the
+    // histograms when `accumulate` (inside the averaging window).
+    virtual void observe(World& world, bool accumulate) = 0;
     virtual std::string schedule_dot() const = 0;
     // Seconds per system (node name) spent in step() since construction.
     virtual std::vector<std::pair<std::string, double>> step_timings() const = 0;

@@ -63,8 +63,11 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
     const double snap_interval = scene.output.snapshot_interval;
     const double transient = scene.output.transient ? *scene.output.transient : 0.5 * total;
 
+    const bool observe = scene.output.microstructure;
+    auto in_window = [&] { return world.clock.time >= transient - 1e-12; };
     program.initialise(world);
     program.evaluate(world);
+    program.observe(world, observe && in_window());
     out.write_sample(make_sample(world, scene, 0.0));
     out.write_snapshot(world);
 
@@ -93,6 +96,7 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
         if (world.integrator.landed_on_stop && world.clock.time < total - 1e-12) {
             ++output_index;
             pending_sample = true;
+            program.observe(world, observe && in_window());
             if (snap_interval > 0 && world.clock.time >= next_snapshot - 1e-12) {
                 out.write_snapshot(world);
                 next_snapshot += snap_interval;
@@ -102,6 +106,7 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
     }
     // Final state: one more solve at t = total.
     program.evaluate(world);
+    program.observe(world, observe);
     out.write_sample(make_sample(world, scene, dt_since_output / std::max<long>(steps_since_output, 1)));
     if (snap_interval > 0) out.write_snapshot(world);
     progress.update(world.clock.time, true);
@@ -110,6 +115,7 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
     r.steps = world.clock.step;
     r.wall_seconds = seconds_since(t0);
     out.write_summary(transient, r.steps, r.wall_seconds, world);
+    if (observe) out.write_microstructure(world);
     std::vector<double> kappas;
     for (const auto& s : out.samples()) {
         if (s.strain >= transient - 1e-12) kappas.push_back(s.total.kappa);

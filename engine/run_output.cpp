@@ -39,6 +39,7 @@ Sample make_sample(const World& world, const Scene& scene, double dt_in_use)
     s.dt = dt_in_use;
     s.residual = world.linear.last_residual;
     s.solver_iterations = world.linear.last_iterations;
+    s.order = world.microstructure.order;
     s.sigma_repulsive_units = stress_in_repulsive_units(total, scene.rate);
     return s;
 }
@@ -103,7 +104,7 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir) : scene_(scene)
             << " s??_FR: total stress in F_R(0)/a^2 (lab frame)\n";
     series_ << "strain\tkappa\tlambda0\tlambda3\tangle_deg\tp\t"
             << (shear ? "eta\tN1\tN2" : "eta_E") << "\tkappa_hydro\tkappa_contact\tkappa_repulsive\tp_contact\tp_repulsive\tZ\tsliding_fraction\tmax_overlap\tdt"
-            << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\tresidual\tpcg_iterations\n";
+            << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\tresidual\tpcg_iterations\torder\n";
     if (scene.output.snapshot_interval > 0) snapshots_.open(dir + "/snapshots.xyz", std::ios::trunc);
 }
 
@@ -120,7 +121,7 @@ void RunOutput::write_sample(const Sample& s)
          << s.max_overlap << '\t' << s.dt;
     const auto& f = s.sigma_repulsive_units;
     line << '\t' << f(0, 0) << '\t' << f(1, 1) << '\t' << f(2, 2) << '\t' << f(0, 1) << '\t' << f(0, 2) << '\t'
-         << f(1, 2) << '\t' << s.residual << '\t' << s.solver_iterations << '\n';
+         << f(1, 2) << '\t' << s.residual << '\t' << s.solver_iterations << '\t' << s.order << '\n';
     // One write and a flush per row, so readers never see a partial line except a torn last one.
     series_ << line.str();
     series_.flush();
@@ -181,6 +182,7 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     entry("contacts_per_particle", stat([](const Sample& s) { return s.contacts_per_particle; }));
     entry("sliding_fraction", stat([](const Sample& s) { return s.sliding_fraction; }));
     entry("max_overlap", stat([](const Sample& s) { return s.max_overlap; }));
+    entry("order", stat([](const Sample& s) { return s.order; }));
     double worst = 0;
     for (const auto& s : samples_) worst = std::max(worst, s.max_overlap);
     j << "  \"max_overlap_whole_run\": " << worst << ",\n";
@@ -193,6 +195,7 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     j << "  \"wall_seconds\": " << wall_seconds << ",\n";
     j << "  \"factorisations\": " << world.linear.factorisations << ",\n  \"analyses\": " << world.linear.analyses << ",\n";
     j << "  \"neighbour_rebuilds\": " << world.neighbours.rebuilds << ",\n";
+    j << "  \"microstructure_frames\": " << world.microstructure.frames << ",\n";
     j << "  \"pcg_solves\": " << world.linear.pcg_solves << ",\n  \"pcg_iterations\": " << world.linear.pcg_iterations
       << ",\n  \"pcg_fallbacks\": " << world.linear.pcg_fallbacks << ",\n";
     j << "  \"version\": \"suspflow 0.1.0\"\n}\n";

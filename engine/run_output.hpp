@@ -24,6 +24,7 @@ struct Sample {
     Eigen::Matrix3d sigma_repulsive_units = Eigen::Matrix3d::Zero();  // total stress in F_R(0)/a^2
     double residual = 0;                // latest solve: max relative residual over right-hand sides
     int solver_iterations = 0;          // latest solve: pcg iterations (0 = direct)
+    double order = 0;                   // layer order of the output state (systems/microstructure)
 };
 
 Sample make_sample(const World& world, const Scene& scene, double dt_in_use);
@@ -45,6 +46,8 @@ public:
     void write_snapshot(const World& world);
     // summary.json: averages of the samples with strain >= transient.
     void write_summary(double transient, long steps, double wall_seconds, const World& world);
+    // pair_distribution_{lab,principal}.tsv and contact_angles.tsv from world.microstructure.
+    void write_microstructure(const World& world);
     const std::vector<Sample>& samples() const { return samples_; }
     const std::string& dir() const { return dir_; }
 

@@ -69,6 +69,9 @@ struct OutputSpec {
     double snapshot_interval = 1.0;    // extended XYZ cadence (strain); 0 = none
     std::optional<double> transient;   // strain discarded before averaging; unset = half the run
     bool overwrite = false;
+    bool microstructure = true;        // g(r1, r2), g_c(theta) over the averaging window (physics.md 11)
+    double gr_bin = 0.05;              // g(r1, r2) bin side (a), 0 < bin <= 1
+    double gr_range = 6.0;             // |r1|, |r2| <= range (a), 0 < range <= 50
 };
 
 struct Scene {

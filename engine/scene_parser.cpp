@@ -625,7 +625,7 @@ void read_output(const Context& ctx, Scene& s)
 {
     const Section o(ctx, ctx.root.get_as<toml::table>("output"), "output");
     auto& out = s.output;
-    o.allow({"dir", "interval", "snapshot_interval", "transient", "overwrite"});
+    o.allow({"dir", "interval", "snapshot_interval", "transient", "overwrite", "microstructure", "gr_bin", "gr_range"});
     set_if(o.text("dir", "the run folder"), out.dir);
     set_if(o.number("interval", gt(0)), out.interval);
     set_if(o.number("snapshot_interval", ge(0)), out.snapshot_interval);
@@ -633,6 +633,10 @@ void read_output(const Context& ctx, Scene& s)
     if (out.transient && *out.transient >= s.strain)
         o.out_of_range("transient", "0 <= transient < strain (" + short_number(s.strain) + ")");
     set_if(o.boolean("overwrite"), out.overwrite);
+    set_if(o.boolean("microstructure"), out.microstructure);
+    set_if(o.number("gr_bin", open_closed(0, 1)), out.gr_bin);
+    set_if(o.number("gr_range", open_closed(0, 50)), out.gr_range);
+    if (out.gr_bin > out.gr_range) o.out_of_range("gr_bin", "gr_bin <= gr_range (" + short_number(out.gr_range) + ")");
 }
 
 Scene validate(const Context& ctx)
@@ -807,6 +811,9 @@ std::string scene_to_toml(const Scene& s)
     o << "snapshot_interval = " << number17(out.snapshot_interval) << "\n";
     if (out.transient) o << "transient = " << number17(*out.transient) << "\n";
     o << "overwrite = " << boolean(out.overwrite) << "\n";
+    o << "microstructure = " << boolean(out.microstructure) << "\n";
+    o << "gr_bin = " << number17(out.gr_bin) << "\n";
+    o << "gr_range = " << number17(out.gr_range) << "\n";
     return o.str();
 }
 

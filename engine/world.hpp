@@ -7,6 +7,7 @@
 #include "components/integrator_state.hpp"
 #include "components/interactions.hpp"
 #include "components/linear.hpp"
+#include "components/microstructure.hpp"
 #include "components/pairs.hpp"
 #include "components/particles.hpp"
 #include "components/stress.hpp"
@@ -31,6 +32,7 @@ struct World {
     components::Flow flow;
     components::Linear linear;
     components::Stress stress;
+    components::Microstructure microstructure;
     components::Clock clock;
     components::IntegratorState integrator;
     NeighbourBookkeeping neighbours;

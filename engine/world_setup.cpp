@@ -13,6 +13,9 @@ void setup_world(World& world, const Scene& scene, const Configuration& config)
     world.cell = make_cell(shear ? components::CellKind::lees_edwards : components::CellKind::kraynik_reinelt,
                            config.lx, config.ly, config.lz);
     world.flow = shear ? make_shear_flow() : make_extension_flow();
+    world.microstructure = components::Microstructure{};
+    world.microstructure.bin = scene.output.gr_bin;
+    world.microstructure.range = scene.output.gr_range;
     const std::size_t n = config.size();
     world.particles.resize(n);
     for (std::size_t k = 0; k < n; ++k) {

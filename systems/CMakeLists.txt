@@ -3,6 +3,7 @@ add_library(suspflow_systems
     deform.cpp
     integrate.cpp
     lubrication.cpp
+    microstructure.cpp
     neighbours.cpp
     pair_update.cpp
     repulsion.cpp

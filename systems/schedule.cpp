@@ -5,6 +5,7 @@
 #include "systems/deform.hpp"
 #include "systems/integrate.hpp"
 #include "systems/lubrication.hpp"
+#include "systems/microstructure.hpp"
 #include "systems/neighbours.hpp"
 #include "systems/pair_update.hpp"
 #include "systems/repulsion.hpp"
@@ -79,6 +80,7 @@ public:
         stress_requested_ = false;
     }
     void request_stress(bool on) override { stress_requested_ = on; }
+    void observe(engine::World& world, bool accumulate) override { Observe{}(world, accumulate); }
     std::string schedule_dot() const override { return step_.to_dot(); }
     std::vector<std::pair<std::string, double>> step_timings() const override { return step_.timings(); }
 

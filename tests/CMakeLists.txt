@@ -30,6 +30,7 @@ suspflow_test_binary(systems_tests
     systems/neighbours_test.cpp
     systems/solve_test.cpp
     systems/solve_pcg_test.cpp
+    systems/microstructure_test.cpp
     systems/reference_steps_test.cpp
     systems/reference_t0_test.cpp
     systems/smoke_run_test.cpp
@@ -59,3 +60,7 @@ add_test(NAME app_shear_prints_its_schedule COMMAND suspflow-shear --print-sched
     --set particles.generator.n=100 --set particles.generator.aspect=[1,1,1])
 set_tests_properties(app_shear_prints_its_schedule PROPERTIES
     PASS_REGULAR_EXPRESSION "solve_predictor.*solve_corrector")
+
+# Workflow tools (scripts/suspflow-analyze, scripts/figures.py) on synthetic run folders.
+add_test(NAME analysis_and_figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
+set_tests_properties(analysis_and_figures PROPERTIES LABELS python ENVIRONMENT MPLBACKEND=Agg)
