@@ -10,6 +10,10 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cstdlib>
 #include <map>
 #include <memory>
 
@@ -28,16 +32,31 @@ const engine::Configuration& packing(int n)
     return cache.emplace(n, engine::generate_packing(g, 2.9)).first->second;
 }
 
-void full_step(benchmark::State& state)
+// Peak resident memory of the process so far (MB); sizes run in ascending order, so after a
+// benchmark it is that size's peak.
+double peak_rss_mb()
 {
-    const int n = static_cast<int>(state.range(0));
-    const bool shear = state.range(1) == 0;
-    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(2)));
-    systems::set_blas_threads(1);
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+// OpenBLAS threads for CHOLMOD: SUSPFLOW_BENCH_BLAS_THREADS (default 1, so TBB owns the cores;
+// raise it together with OMP_THREAD_LIMIT to compare BLAS threads against TBB threads).
+int blas_threads()
+{
+    const char* v = std::getenv("SUSPFLOW_BENCH_BLAS_THREADS");
+    return v ? std::max(1, std::atoi(v)) : 1;
+}
+
+void run_steps(benchmark::State& state, int n, bool shear, engine::Solver solver)
+{
+    systems::set_blas_threads(blas_threads());
+    state.counters["blas_threads"] = blas_threads();
     engine::Scene scene;
     scene.flow = shear ? engine::FlowType::shear : engine::FlowType::extension;
     scene.rate = 0.02;
-    scene.numerics.solver = state.range(3) == 0 ? engine::Solver::direct : engine::Solver::pcg;
+    scene.numerics.solver = solver;
     engine::World world;
     engine::setup_world(world, scene, packing(n));
     auto program = systems::make_program(scene, world);
@@ -67,6 +86,21 @@ void full_step(benchmark::State& state)
     state.counters["pcg_iterations/solve"] =
         pcg_solves ? static_cast<double>(world.linear.pcg_iterations - lin0.pcg_iterations) / static_cast<double>(pcg_solves) : 0.0;
     state.counters["pairs"] = static_cast<double>(world.pairs.size());
+    state.counters["peak_rss_MB"] = peak_rss_mb();
+}
+
+void full_step(benchmark::State& state)
+{
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(2)));
+    run_steps(state, static_cast<int>(state.range(0)), state.range(1) == 0,
+              state.range(3) == 0 ? engine::Solver::direct : engine::Solver::pcg);
+}
+
+// Scaling with N (issue 5 item 6): default settings (pcg), shear, one thread, fixed step counts.
+void scaling_step(benchmark::State& state)
+{
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+    run_steps(state, static_cast<int>(state.range(0)), true, engine::Solver::pcg);
 }
 
 }  // namespace
@@ -77,5 +111,10 @@ BENCHMARK(full_step)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);
+
+BENCHMARK(scaling_step)->ArgName("N")->Arg(500)->Iterations(200)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(scaling_step)->ArgName("N")->Arg(2000)->Iterations(60)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(scaling_step)->ArgName("N")->Arg(8000)->Iterations(15)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(scaling_step)->ArgName("N")->Arg(32000)->Iterations(4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -61,6 +61,7 @@ struct NumericsSpec {
     Solver solver = Solver::pcg;       // direct: factorise every solve; pcg: CG preconditioned by an older factor
     double solver_tolerance = 1e-10;   // pcg: relative residual ||R x - b|| / ||b||, 0 < tol <= 1e-3
     int refactor_iterations = 8;       // pcg: refactorise after a solve needing more iterations, 1..1000
+    bool elide = true;                 // drop what the scene cannot need (rotations without torques)
 };
 
 struct OutputSpec {

@@ -605,7 +605,7 @@ void read_numerics(const Context& ctx, Scene& s)
     const Section n(ctx, ctx.root.get_as<toml::table>("numerics"), "numerics");
     auto& nu = s.numerics;
     n.allow({"integrator", "disp_max", "dt_min", "dt_max", "fixed_dt", "skin", "threads", "ordering", "solver",
-             "solver_tolerance", "refactor_iterations"});
+             "solver_tolerance", "refactor_iterations", "elide"});
     set_if(n.choice("integrator", integrator_names), nu.integrator);
     set_if(n.number("disp_max", open_closed(0, 0.1)), nu.disp_max);
     set_if(n.number("dt_min", ge(0)), nu.dt_min);
@@ -619,6 +619,7 @@ void read_numerics(const Context& ctx, Scene& s)
     set_if(n.choice("solver", solver_names), nu.solver);
     set_if(n.number("solver_tolerance", open_closed(0, 1e-3)), nu.solver_tolerance);
     if (const auto k = n.integer("refactor_iterations", {1, 1000})) nu.refactor_iterations = static_cast<int>(*k);
+    set_if(n.boolean("elide"), nu.elide);
 }
 
 void read_output(const Context& ctx, Scene& s)
@@ -803,6 +804,7 @@ std::string scene_to_toml(const Scene& s)
     o << "solver = " << str(name_of(solver_names, n.solver)) << "\n";
     o << "solver_tolerance = " << number17(n.solver_tolerance) << "\n";
     o << "refactor_iterations = " << n.refactor_iterations << "\n";
+    o << "elide = " << (n.elide ? "true" : "false") << "\n";
 
     const auto& out = s.output;
     o << "\n[output]\n";

@@ -50,7 +50,7 @@ public:
         SolveOptions so;
         so.drag = ph.drag;
         // With squeeze-only lubrication and no friction no torque couples to anything.
-        so.rotations = ph.lubrication == engine::LubricationModel::tangential || law_.friction;
+        so.rotations = !scene.numerics.elide || ph.lubrication == engine::LubricationModel::tangential || law_.friction;
         so.ordering = scene.numerics.ordering;
         so.solver = scene.numerics.solver;
         so.tolerance = scene.numerics.solver_tolerance;

@@ -303,3 +303,37 @@ TEST(Solve, SqueezeOnlyFrictionlessSceneSolvesThreeDofsAndMatchesTheSixDofPath)
         EXPECT_LE(omega.cwiseAbs().maxCoeff(), 1e-14 * u.cwiseAbs().maxCoeff());
     }
 }
+
+namespace {
+
+TEST(Solve, ElidedRotationsGiveTheSixDofTrajectoryTo1e10)
+{
+    const auto reference = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
+        SCOPED_TRACE(flow_name(flow));
+        auto scene = test_support::reference_scene(flow, 0.05);
+        scene.physics.lubrication = engine::LubricationModel::normal;
+        scene.physics.mu_static = 0;
+        scene.physics.mu_dynamic = 0;
+        scene.numerics.fixed_dt = 1e-4;
+        scene.numerics.solver = engine::Solver::direct;   // the elision alone
+        auto full = scene;
+        full.numerics.elide = false;
+        auto a = test_support::make_simulation(scene, reference);
+        auto b = test_support::make_simulation(full, reference);
+        for (auto* s : {a.get(), b.get()}) {
+            s->world.integrator.next_stop = 1e300;
+            for (int k = 0; k < 12; ++k) s->program->step(s->world);
+            s->program->evaluate(s->world);
+        }
+        ASSERT_EQ(a->world.linear.dofs_per_particle, 3);
+        ASSERT_EQ(b->world.linear.dofs_per_particle, 6);
+        const double dx = (a->world.particles.position - b->world.particles.position).cwiseAbs().maxCoeff();
+        const double ds = (a->world.stress.total() - b->world.stress.total()).norm() / b->world.stress.total().norm();
+        EXPECT_LE(dx, 1e-10);
+        EXPECT_LE(ds, 1e-10);
+        RecordProperty(std::string("position_stress_difference_") + flow_name(flow), sci(dx) + " " + sci(ds));
+    }
+}
+
+}  // namespace
