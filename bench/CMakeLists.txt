@@ -8,3 +8,4 @@ endfunction()
 
 suspflow_bench(neighbours_bench neighbours_bench.cpp)
 suspflow_bench(step_bench step_bench.cpp)
+suspflow_bench(solver_bench solver_bench.cpp)

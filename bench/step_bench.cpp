@@ -2,7 +2,7 @@
 // from a contact-free random start, both flows, 1 and 2 threads.  Counters: steps/s,
 // particle_steps/s, strain/s, and seconds per step of every system and solver phase.
 // Args: N, flow (0 shear, 1 extension), threads, solver (0 direct, 1 pcg: the scene default).
-#include "engine/packing.hpp"
+#include "bench/bench_support.hpp"
 #include "engine/world_setup.hpp"
 #include "systems/schedule.hpp"
 #include "systems/solve.hpp"
@@ -18,19 +18,6 @@
 #include <memory>
 
 namespace {
-
-const engine::Configuration& packing(int n)
-{
-    static std::map<int, engine::Configuration> cache;
-    auto it = cache.find(n);
-    if (it != cache.end()) return it->second;
-    engine::GeneratorSpec g;
-    g.n = n;
-    g.phi = 0.54;
-    g.aspect = n < 1000 ? std::array<double, 3>{5, 5, 2} : std::array<double, 3>{5, 5, 1};
-    g.seed = 11;
-    return cache.emplace(n, engine::generate_packing(g, 2.9)).first->second;
-}
 
 // Peak resident memory of the process so far (MB); sizes run in ascending order, so after a
 // benchmark it is that size's peak.
@@ -58,7 +45,7 @@ void run_steps(benchmark::State& state, int n, bool shear, engine::Solver solver
     scene.rate = 0.02;
     scene.numerics.solver = solver;
     engine::World world;
-    engine::setup_world(world, scene, packing(n));
+    engine::setup_world(world, scene, bench_support::packing(n));
     auto program = systems::make_program(scene, world);
     program->initialise(world);
     world.integrator.next_stop = 1e300;

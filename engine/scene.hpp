@@ -16,7 +16,7 @@ enum class FlowType { shear, extension };
 enum class LubricationModel { none, normal, tangential };
 enum class Integrator { predictor_corrector, euler };
 enum class RepulsionPrefactor { derjaguin, unit };
-enum class Ordering { automatic, amd, metis };
+enum class Ordering { automatic, amd, metis, cholmod };   // cholmod: CHOLMOD's own default choice
 enum class Solver { direct, pcg };
 
 struct GeneratorSpec {

@@ -184,7 +184,7 @@ const Choices<RepulsionPrefactor> prefactor_names{{"derjaguin", RepulsionPrefact
 const Choices<Integrator> integrator_names{{"predictor-corrector", Integrator::predictor_corrector},
                                            {"euler", Integrator::euler}};
 const Choices<Ordering> ordering_names{
-    {"auto", Ordering::automatic}, {"amd", Ordering::amd}, {"metis", Ordering::metis}};
+    {"auto", Ordering::automatic}, {"amd", Ordering::amd}, {"metis", Ordering::metis}, {"cholmod", Ordering::cholmod}};
 const Choices<Solver> solver_names{{"direct", Solver::direct}, {"pcg", Solver::pcg}};
 
 template <class E>

@@ -35,16 +35,11 @@ Solve::Solve(SolveOptions options) : options_(options), cholmod_(std::make_uniqu
     auto& c = cholmod_->common;
     c.supernodal = CHOLMOD_SUPERNODAL;
     c.final_ll = 1;
-    if (options_.ordering == engine::Ordering::amd) {
-        c.nmethods = 1;
-        c.method[0].ordering = CHOLMOD_AMD;
-        c.postorder = 1;
-    } else {
-        // METIS measured fastest for these matrices at N = 500 and beyond (docs/performance.md).
-        c.nmethods = 1;
-        c.method[0].ordering = CHOLMOD_METIS;
-        c.postorder = 1;
-    }
+    if (options_.ordering == engine::Ordering::cholmod) return;   // CHOLMOD's defaults (AMD, METIS if it fills much)
+    // METIS measured fastest for these matrices at N = 500 and beyond (docs/performance.md).
+    c.nmethods = 1;
+    c.method[0].ordering = options_.ordering == engine::Ordering::amd ? CHOLMOD_AMD : CHOLMOD_METIS;
+    c.postorder = 1;
 }
 
 Solve::~Solve() = default;

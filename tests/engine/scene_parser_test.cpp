@@ -257,7 +257,9 @@ TEST(SceneParser, EnumValueNotAllowedListsTheChoices)
     EXPECT_EQ(error_of(base + "[numerics]\nintegrator = \"rk4\"\n"),
               "scene.toml:7: numerics.integrator = \"rk4\" is not allowed; expected one of predictor-corrector, euler");
     EXPECT_EQ(error_of(base + "[numerics]\nordering = \"nd\"\n"),
-              "scene.toml:7: numerics.ordering = \"nd\" is not allowed; expected one of auto, amd, metis");
+              "scene.toml:7: numerics.ordering = \"nd\" is not allowed; expected one of auto, amd, metis, cholmod");
+    EXPECT_EQ(error_of(base + "[numerics]\nsolver = \"cg\"\n"),
+              "scene.toml:7: numerics.solver = \"cg\" is not allowed; expected one of direct, pcg");
     EXPECT_EQ(error_of(base + "[physics]\nrepulsion_prefactor = \"half\"\n"),
               "scene.toml:7: physics.repulsion_prefactor = \"half\" is not allowed; expected one of derjaguin, unit");
 }
@@ -312,6 +314,14 @@ TEST(SceneParser, OtherRangesAndCrossChecks)
               "scene.toml:7: output.interval = 0 is out of range; expected interval > 0");
     EXPECT_EQ(error_of(base + "[numerics]\nfixed_dt = 0\n"),
               "scene.toml:7: numerics.fixed_dt = 0 is out of range; expected fixed_dt > 0");
+    EXPECT_EQ(error_of(base + "[numerics]\nsolver_tolerance = 0.1\n"),
+              "scene.toml:7: numerics.solver_tolerance = 0.1 is out of range; expected 0 < solver_tolerance <= 0.001");
+    EXPECT_EQ(error_of(base + "[numerics]\nrefactor_iterations = 0\n"),
+              "scene.toml:7: numerics.refactor_iterations = 0 is out of range; expected 1 <= refactor_iterations <= 1000");
+    EXPECT_EQ(error_of(base + "[output]\ngr_bin = 2\n"),
+              "scene.toml:7: output.gr_bin = 2 is out of range; expected 0 < gr_bin <= 1");
+    EXPECT_EQ(error_of(base + "[output]\ngr_range = 0.5\ngr_bin = 0.8\n"),
+              "scene.toml:8: output.gr_bin = 0.8 is out of range; expected gr_bin <= gr_range (0.5)");
 }
 
 TEST(SceneParser, OverrideErrorsNameTheOverride)
