@@ -95,14 +95,16 @@ def main(out):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), dpi=100)
     for ax, key, label in ((axes[0], "err", "trajectory error after the short run (a)"),
                            (axes[1], "bias", "|bias of time-averaged kappa| / eta0")):
-        for r in rows:
+        for index, r in enumerate(rows):
             y = abs(r[key]) if not math.isnan(r[key]) else None
             if y is None or r["name"] == "reference":
                 continue
             yerr = r["bias_sem"] if key == "bias" else None
             style = dict(marker="*", markersize=14, color="C3") if r["name"] == "default" else dict(marker="o", color="C0")
             ax.errorbar(r["cost"], max(y, 1e-16), yerr=yerr, capsize=3, **style)
-            ax.annotate(r["name"], (r["cost"], max(y, 1e-16)), fontsize=7, xytext=(3, 3), textcoords="offset points")
+            # Staggered labels: several knobs share one error (the time step dominates it).
+            ax.annotate(r["name"], (r["cost"], max(y, 1e-16)), fontsize=7, xytext=(3, 3 + 8 * (index % 4)),
+                        textcoords="offset points")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("wall seconds per unit strain (1 core)")
