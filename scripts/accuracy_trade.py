@@ -3,8 +3,9 @@
 
 usage: accuracy_trade.py OUT   (the folder of scripts/accuracy_trade.sh)
 
-For each knob setting: cost per unit strain (wall seconds / strain, from the bias run when
-there is one, else the trajectory run), the trajectory error after the short run (RMS
+For each knob setting: cost per unit strain (wall seconds / strain of the trajectory run,
+run one at a time on a quiet machine for the published table; steps per unit strain from the longer bias run when
+there is one), the trajectory error after the short run (RMS
 minimum-image distance of the final positions to those of the reference run, in a), and the
 bias of time-averaged kappa against the reference with the combined standard error.
 Writes OUT/trade.md and OUT/pareto.png.
@@ -65,9 +66,9 @@ def main(out):
         st, sb = summary(traj), summary(bias)
         if st is None and sb is None:
             continue
-        cost_src = sb or st
+        cost_src, steps_src = st or sb, sb or st
         cost = cost_src["wall_seconds"] / cost_src["strain"]
-        steps = cost_src["steps"] / cost_src["strain"]
+        steps = steps_src["steps"] / steps_src["strain"]
         err = trajectory_error(traj, ref_traj) if st and name != "reference" else float("nan")
         b = e = k = ke = float("nan")
         if sb:
