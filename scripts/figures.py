@@ -127,7 +127,7 @@ def per_flow_plot(points, out, name, q, ylabel, title, logy):
 
 def kappa_vs_rate(points, out):
     return per_flow_plot(points, out, "kappa_vs_rate", "kappa", r"$\kappa/\eta_0$",
-                         "Viscosity against rate (error bars: std over seeds, sem of a single run)", logy=True)
+                         "Viscosity against rate (bars: std over seeds; one run: sem)", logy=True)
 
 
 def angle_vs_rate(points, out):
