@@ -93,6 +93,16 @@ DenseSystem dense_system(const engine::World& w, double drag)
 
 double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
 
+// No torque can arise: squeeze-only lubrication and frictionless contacts (3 dofs elide rotations).
+engine::Scene squeeze_only_frictionless_scene(FlowType flow)
+{
+    auto scene = test_support::reference_scene(flow, 0.05);
+    scene.physics.lubrication = engine::LubricationModel::normal;
+    scene.physics.mu_static = 0;
+    scene.physics.mu_dynamic = 0;
+    return scene;
+}
+
 }  // namespace
 
 TEST(Solve, RelativeResidualIsBelow1e10ForEachRightHandSideOnTheDenseConfigurationWithContacts)
@@ -247,10 +257,7 @@ TEST(Solve, SqueezeOnlyFrictionlessSceneSolvesThreeDofsAndMatchesTheSixDofPath)
     const auto reference = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
         SCOPED_TRACE(flow_name(flow));
-        auto scene = test_support::reference_scene(flow, 0.05);
-        scene.physics.lubrication = engine::LubricationModel::normal;
-        scene.physics.mu_static = 0;
-        scene.physics.mu_dynamic = 0;
+        auto scene = squeeze_only_frictionless_scene(flow);
 
         // N = 500: the 3-dof solve against CHOLMOD with all six dofs on a copy of the world.
         auto sim = test_support::make_simulation(scene, reference);
@@ -304,17 +311,12 @@ TEST(Solve, SqueezeOnlyFrictionlessSceneSolvesThreeDofsAndMatchesTheSixDofPath)
     }
 }
 
-namespace {
-
 TEST(Solve, ElidedRotationsGiveTheSixDofTrajectoryTo1e10)
 {
     const auto reference = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
         SCOPED_TRACE(flow_name(flow));
-        auto scene = test_support::reference_scene(flow, 0.05);
-        scene.physics.lubrication = engine::LubricationModel::normal;
-        scene.physics.mu_static = 0;
-        scene.physics.mu_dynamic = 0;
+        auto scene = squeeze_only_frictionless_scene(flow);
         scene.numerics.fixed_dt = 1e-4;
         scene.numerics.solver = engine::Solver::direct;   // the elision alone
         auto full = scene;
@@ -335,5 +337,3 @@ TEST(Solve, ElidedRotationsGiveTheSixDofTrajectoryTo1e10)
         RecordProperty(std::string("position_stress_difference_") + flow_name(flow), sci(dx) + " " + sci(ds));
     }
 }
-
-}  // namespace
