@@ -26,4 +26,9 @@ xargs -P "$JOBS" -L 1 sh -c '
         --set particles.generator.size_ratio="$ratio" --set particles.generator.aspect=[5,5,2] \
         --set output.snapshot_interval=0 '"$EXTRA"' > "$dir.log" 2>&1 || echo "FAILED: $dir (see $dir.log)"
 ' < "$jobs_file"
+missing=0
+while read -r flow ratio rate; do
+    [ -f "$OUT/${flow}_ratio${ratio}_rate${rate}/summary.json" ] || { echo "missing: $OUT/${flow}_ratio${ratio}_rate${rate}" >&2; missing=1; }
+done < "$jobs_file"
 /usr/bin/python3 scripts/summarize_runs.py "$OUT"/*/summary.json
+exit "$missing"

@@ -38,11 +38,11 @@ suspflow_test_binary(systems_tests
     systems/resistance_functions_test.cpp
 )
 
-# The paper's physics, measured (issue 3 item 9): ten N = 500 runs of strain 10 (hours on
-# 2 cores). Label `long`: run with `ctest -L long`.
+# The paper's physics, measured (issue 3 item 9): twelve N = 500 runs of strain 10 at the
+# reference code's disp_max, as in docs/results.md (about 2 hours on 2 cores). Label `long`.
 add_test(NAME paper_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/paper_table.sh)
 set_tests_properties(paper_table PROPERTIES LABELS long TIMEOUT 0
-    ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};OUT=${PROJECT_BINARY_DIR}/runs/paper")
+    ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};OUT=${PROJECT_BINARY_DIR}/runs/paper;EXTRA=--set numerics.disp_max=2e-3")
 
 # The include direction of design.md 2 (components <- engine <- systems, systems never each other).
 add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)
