@@ -1,6 +1,8 @@
 #include "apps/run_app.hpp"
 
+#include "engine/configuration.hpp"
 #include "engine/error.hpp"
+#include "engine/interrupt.hpp"
 #include "engine/run.hpp"
 #include "engine/run_output.hpp"
 #include "engine/scene_parser.hpp"
@@ -16,6 +18,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -71,7 +74,7 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     std::optional<long long> seed;
     std::optional<int> threads;
     std::vector<std::string> sets;
-    bool overwrite = false, print_schedule = false;
+    bool overwrite = false, print_schedule = false, resume = false, check = false;
     cli.add_option("scene", scene_file, "TOML scene file (default: the embedded default scene)");
     cli.add_option("--rate", rate, "imposed rate eps_dot/eps_dot0 (> 0)");
     cli.add_option("--strain", strain, "total strain 2 eps_dot t (> 0)");
@@ -81,7 +84,14 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     cli.add_option("--out", out, "run folder");
     cli.add_option("--set", sets, "override any scene key: --set physics.mu=0.5 (repeatable)");
     cli.add_flag("--overwrite", overwrite, "allow writing into a non-empty run folder");
+    cli.add_flag("--resume", resume,
+                 "continue the run in its folder from checkpoint.bin (nothing to do if summary.json exists; "
+                 "starts afresh there if it has no checkpoint)");
+    cli.add_flag("--check", check, "validate the scene and its configuration file, print one line and exit");
     cli.add_flag("--print-schedule", print_schedule, "print the step graph (Graphviz dot) and exit");
+    cli.footer("Exit status: 0 complete (or already complete), 2 bad input, 3 other error, 4 numerical failure "
+               "(last good checkpoint written), 75 interrupted by SIGINT/SIGTERM/SIGUSR1 (checkpoint written; "
+               "rerun with --resume).");
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -108,12 +118,39 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
         return 2;
     }
 
+    if (overwrite && resume) {
+        std::cerr << program_name << ": --overwrite and --resume exclude each other\n";
+        return 2;
+    }
+    const std::string summary = scene.output.dir + "/summary.json";
+    if (check) {
+        try {
+            if (scene.particles.config) engine::read_configuration(*scene.particles.config);
+        } catch (const engine::Error& e) {
+            std::cerr << program_name << ": " << e.what() << '\n';
+            return 2;
+        }
+        std::printf("%s: scene ok (%s, rate %g, strain %g) -> %s\n", scene.source.c_str(), flow_name, scene.rate,
+                    scene.strain, scene.output.dir.c_str());
+        return 0;
+    }
+    if (resume && std::filesystem::exists(summary)) {
+        std::printf("%s: complete already (%s exists)\n", scene.output.dir.c_str(), summary.c_str());
+        return 0;
+    }
+
     try {
         const int n_threads = scene.numerics.threads > 0 ? scene.numerics.threads : tbb::info::default_concurrency();
         tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n_threads));
         systems::set_blas_threads(1);   // TBB owns the cores
 
-        const engine::Configuration config_data = engine::scene_configuration(scene);
+        engine::Configuration config_data;
+        try {
+            config_data = engine::scene_configuration(scene);   // a bad configuration is bad input
+        } catch (const engine::Error& e) {
+            std::cerr << program_name << ": " << e.what() << '\n';
+            return 2;
+        }
         engine::World world;
         engine::setup_world(world, scene, config_data);
         auto program = systems::make_program(scene, world);
@@ -121,15 +158,22 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
             std::cout << program->schedule_dot();
             return 0;
         }
-        engine::prepare_run_folder(scene.output.dir, scene.output.overwrite);
+        engine::prepare_run_folder(scene.output.dir, scene.output.overwrite || resume);
         std::cerr << program_name << ": " << flow_name << ", N = " << world.particles.size() << ", rate "
                   << scene.rate << ", strain " << scene.strain << ", kn " << engine::resolved_kn(scene) << ", "
                   << n_threads << " threads -> " << scene.output.dir << '\n';
-        const auto result = engine::run(scene, world, *program, std::cerr);
+        engine::watch_interrupts();
+        engine::RunOptions options;
+        options.resume = resume;
+        const auto result = engine::run(scene, world, *program, std::cerr, options);
+        if (result.status == engine::RunStatus::interrupted) return engine::run_interrupted_status;
         std::printf("%s: kappa/eta0 = %.4g +- %.2g (strain %.3g, %ld steps, %.1f s) -> %s/summary.json\n", flow_name,
                     result.kappa_mean, result.kappa_sem, world.clock.time, result.steps, result.wall_seconds,
                     scene.output.dir.c_str());
         return 0;
+    } catch (const engine::NumericalFailure& e) {
+        std::cerr << program_name << ": " << e.what() << '\n';
+        return 4;
     } catch (const engine::Error& e) {
         std::cerr << program_name << ": " << e.what() << '\n';
         return 3;

@@ -27,6 +27,15 @@ struct Linear {
     Eigen::MatrixXd rhs;              // n x 3
     Eigen::MatrixXd solution;         // n x 3; total velocity = row sum
 
+    // What the pcg path carries from solve to solve (saved in checkpoints, so that a resumed run
+    // repeats the same iterations): the matrix the stored factor was computed from and its
+    // pattern version, the warm starts, and whether the factor is due for renewal.
+    std::vector<double> factored_values;   // empty: no factor kept
+    std::uint64_t factored_version = 0;
+    Eigen::MatrixXd warm_split;            // last split solution (n x 3)
+    Eigen::VectorXd warm_total;            // last total velocity (n)
+    bool refactor_next = true;
+
     // Counters (cumulative over the run).
     std::uint64_t analyses = 0;
     std::uint64_t factorisations = 0;

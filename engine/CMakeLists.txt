@@ -4,7 +4,10 @@ add_library(suspflow_engine
     flow_setup.cpp
     packing.cpp
     pipeline.cpp
+    checkpoint.cpp
+    interrupt.cpp
     run.cpp
+    state_checks.cpp
     run_output.cpp
     microstructure_output.cpp
     scene.cpp

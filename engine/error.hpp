@@ -10,4 +10,10 @@ struct Error : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// The state went bad (non-finite values, a failed factorisation, an overlap beyond the scene's
+// limit): the run stops after saving its last good checkpoint; apps exit with status 4.
+struct NumericalFailure : Error {
+    using Error::Error;
+};
+
 }  // namespace engine

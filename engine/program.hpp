@@ -3,7 +3,7 @@
 // coefficients), then step() repeatedly; evaluate() solves at the current state and computes
 // the stress (used at t = 0 and at the end); request_stress() makes the next step's predictor
 // solve also compute the stress (an output time was reached exactly); observe() samples the
-// microstructure at an output state.
+// microstructure at an output state; restore() resumes from a loaded checkpoint.
 #pragma once
 
 #include "engine/world.hpp"
@@ -24,6 +24,9 @@ public:
     // Microstructure of the current state: the layer order always, and one more frame of the
     // histograms when `accumulate` (inside the averaging window).
     virtual void observe(World& world, bool accumulate) = 0;
+    // After a checkpoint was loaded into the world: recompute what the checkpoint leaves out
+    // (the pair forces, the solver's factor) exactly as the interrupted run held them.
+    virtual void restore(World& world) = 0;
     virtual std::string schedule_dot() const = 0;
     // Seconds per system (node name) spent in step() since construction.
     virtual std::vector<std::pair<std::string, double>> step_timings() const = 0;

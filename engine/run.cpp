@@ -1,6 +1,10 @@
 #include "engine/run.hpp"
 
+#include "engine/checkpoint.hpp"
+#include "engine/error.hpp"
+#include "engine/interrupt.hpp"
 #include "engine/run_output.hpp"
+#include "engine/state_checks.hpp"
 
 #include <unistd.h>
 
@@ -8,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <ostream>
 
@@ -24,14 +29,17 @@ double seconds_since(Clock::time_point t0)
 
 class Progress {
 public:
-    Progress(std::ostream& log, double total) : log_(log), total_(total), tty_(isatty(STDERR_FILENO)), t0_(Clock::now()) {}
+    Progress(std::ostream& log, double total, double start)
+        : log_(log), total_(total), start_(start), tty_(isatty(STDERR_FILENO)), t0_(Clock::now())
+    {
+    }
 
     void update(double strain, bool last = false)
     {
         const double now = seconds_since(t0_);
         if (!last && now - last_print_ < (tty_ ? 0.5 : 30.0)) return;
         last_print_ = now;
-        const double speed = strain / std::max(now, 1e-9);
+        const double speed = (strain - start_) / std::max(now, 1e-9);
         const double left = speed > 0 ? (total_ - strain) / speed : 0.0;
         char line[200];
         std::snprintf(line, sizeof line, "strain %.4g / %.4g (%3.0f%%)  %.3g strain/s  %.0f s left", strain, total_,
@@ -46,7 +54,7 @@ public:
 
 private:
     std::ostream& log_;
-    double total_;
+    double total_, start_;   // strain at the end and where this process started
     bool tty_;
     Clock::time_point t0_;
     double last_print_ = -1e9;
@@ -54,77 +62,139 @@ private:
 
 }  // namespace
 
-RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostream& log)
+namespace {
+
+void remove_checkpoints(const std::string& dir)
+{
+    std::error_code ec;
+    for (const char* name : {"/checkpoint.bin", "/checkpoint.prev.bin", "/checkpoint.bin.tmp"})
+        std::filesystem::remove(dir + name, ec);
+}
+
+}  // namespace
+
+RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostream& log, const RunOptions& options)
 {
     const auto t0 = Clock::now();
-    RunOutput out(scene, scene.output.dir);
+    const std::string& dir = scene.output.dir;
     const double total = scene.strain;
     const double interval = scene.output.interval;
     const double snap_interval = scene.output.snapshot_interval;
+    const double checkpoint_interval = scene.output.checkpoint_interval;
     const double transient = scene.output.transient ? *scene.output.transient : 0.5 * total;
+    const std::string scene_key = checkpoint_scene_key(scene);
+    const auto stop_requested = options.stop_requested ? options.stop_requested : [] { return interrupt_requested(); };
+
+    RunResult result;
+    LoopState loop;
+    const bool resumed = options.resume && has_checkpoint(dir);
+    if (resumed) {
+        const std::string path = load_checkpoint(dir, scene_key, world, loop);
+        program.restore(world);
+        result.resumed_from = world.clock.time;
+        log << "resuming from " << path << " at strain " << world.clock.time << ", step " << world.clock.step << '\n';
+    } else {
+        remove_checkpoints(dir);
+    }
+    RunOutput out(scene, dir, resumed ? &loop.samples : nullptr, loop.series_bytes, loop.snapshot_bytes);
+    loop.samples.clear();   // the output keeps them from here on
 
     const bool observe = scene.output.microstructure;
     auto in_window = [&] { return world.clock.time >= transient - 1e-12; };
-    program.initialise(world);
-    program.evaluate(world);
-    program.observe(world, observe && in_window());
-    out.write_sample(make_sample(world, scene, 0.0));
-    out.write_snapshot(world);
-
-    long output_index = 0;
-    double next_snapshot = snap_interval;
-    double dt_since_output = 0;
-    long steps_since_output = 0;
-    Progress progress(log, total);
-    bool pending_sample = false;
-    while (world.clock.time < total - 1e-12) {
-        const double next_output = std::min(total, (output_index + 1) * interval);
-        world.integrator.next_stop = next_output;
-        program.request_stress(pending_sample);
-        program.step(world);
-        if (pending_sample) {
-            // The stress of the output state was computed by this step's predictor solve.
-            Sample s = make_sample(world, scene, dt_since_output / std::max<long>(steps_since_output, 1));
-            s.strain = (output_index)*interval;
-            out.write_sample(s);
-            pending_sample = false;
-            dt_since_output = 0;
-            steps_since_output = 0;
-        }
-        dt_since_output += world.clock.dt;
-        ++steps_since_output;
-        if (world.integrator.landed_on_stop && world.clock.time < total - 1e-12) {
-            ++output_index;
-            pending_sample = true;
-            program.observe(world, observe && in_window());
-            if (snap_interval > 0 && world.clock.time >= next_snapshot - 1e-12) {
-                out.write_snapshot(world);
-                next_snapshot += snap_interval;
-            }
-        }
-        progress.update(world.clock.time);
+    if (!resumed) {
+        program.initialise(world);
+        program.evaluate(world);
+        program.observe(world, observe && in_window());
+        out.write_sample(make_sample(world, scene, 0.0));
+        out.write_snapshot(world);
+        loop.next_snapshot = snap_interval;
+        loop.next_checkpoint = checkpoint_interval;
     }
-    // Final state: one more solve at t = total.
-    program.evaluate(world);
+    const double wall_before = loop.wall_seconds;
+    auto snapshot_of_state = [&] {
+        loop.wall_seconds = wall_before + seconds_since(t0);
+        loop.series_bytes = out.series_bytes();
+        loop.snapshot_bytes = out.snapshot_bytes();
+        loop.samples = out.samples();
+        std::string bytes = serialize_checkpoint(world, loop, scene_key);
+        loop.samples.clear();
+        return bytes;
+    };
+    std::string last_good = snapshot_of_state();
+
+    Progress progress(log, total, world.clock.time);
+    try {
+        while (world.clock.time < total - 1e-12) {
+            if (stop_requested()) {
+                write_checkpoint(dir, snapshot_of_state());
+                if (observe) out.write_microstructure(world);
+                log << "\ninterrupted at strain " << world.clock.time << ", step " << world.clock.step
+                    << ": checkpoint written to " << dir << "/checkpoint.bin; continue with --resume\n";
+                result.status = RunStatus::interrupted;
+                result.steps = world.clock.step;
+                result.wall_seconds = wall_before + seconds_since(t0);
+                return result;
+            }
+            world.integrator.next_stop = std::min(total, (loop.output_index + 1) * interval);
+            program.request_stress(loop.pending_sample);
+            program.step(world);
+            if (options.after_step) options.after_step(world);
+            check_state(world, scene);
+            if (loop.pending_sample) {
+                // The stress of the output state was computed by this step's predictor solve.
+                Sample s = make_sample(world, scene, loop.dt_since_output / std::max<long>(loop.steps_since_output, 1));
+                s.strain = loop.output_index * interval;
+                out.write_sample(s);
+                loop.pending_sample = false;
+                loop.dt_since_output = 0;
+                loop.steps_since_output = 0;
+            }
+            loop.dt_since_output += world.clock.dt;
+            ++loop.steps_since_output;
+            if (world.integrator.landed_on_stop && world.clock.time < total - 1e-12) {
+                ++loop.output_index;
+                loop.pending_sample = true;
+                program.observe(world, observe && in_window());
+                if (snap_interval > 0 && world.clock.time >= loop.next_snapshot - 1e-12) {
+                    out.write_snapshot(world);
+                    loop.next_snapshot += snap_interval;
+                }
+                const bool checkpoint_due =
+                    checkpoint_interval > 0 && world.clock.time >= loop.next_checkpoint - 1e-12;
+                if (checkpoint_due) loop.next_checkpoint += checkpoint_interval;
+                last_good = snapshot_of_state();
+                if (checkpoint_due) write_checkpoint(dir, last_good);
+            }
+            progress.update(world.clock.time);
+        }
+        // Final state: one more solve at t = total.
+        program.evaluate(world);
+        check_state(world, scene);
+    } catch (const NumericalFailure& e) {
+        write_checkpoint(dir, last_good);
+        if (observe) out.write_microstructure(world);
+        throw NumericalFailure(std::string(e.what()) + "; the last good state (the latest output time) is in " + dir +
+                               "/checkpoint.bin");
+    }
     program.observe(world, observe);
-    out.write_sample(make_sample(world, scene, dt_since_output / std::max<long>(steps_since_output, 1)));
+    out.write_sample(make_sample(world, scene, loop.dt_since_output / std::max<long>(loop.steps_since_output, 1)));
     if (snap_interval > 0) out.write_snapshot(world);
     progress.update(world.clock.time, true);
 
-    RunResult r;
-    r.steps = world.clock.step;
-    r.wall_seconds = seconds_since(t0);
-    out.write_summary(transient, r.steps, r.wall_seconds, world);
+    result.steps = world.clock.step;
+    result.wall_seconds = wall_before + seconds_since(t0);
+    out.write_summary(transient, result.steps, result.wall_seconds, world);
     if (observe) out.write_microstructure(world);
+    remove_checkpoints(dir);   // the run is complete: summary.json says so
     std::vector<double> kappas;
     for (const auto& s : out.samples()) {
         if (s.strain >= transient - 1e-12) kappas.push_back(s.total.kappa);
-        r.max_overlap = std::max(r.max_overlap, s.max_overlap);
+        result.max_overlap = std::max(result.max_overlap, s.max_overlap);
     }
     const auto k = block_average(kappas);
-    r.kappa_mean = k.mean;
-    r.kappa_sem = k.sem;
-    return r;
+    result.kappa_mean = k.mean;
+    result.kappa_sem = k.sem;
+    return result;
 }
 
 }  // namespace engine

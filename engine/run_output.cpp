@@ -91,11 +91,41 @@ void write_file_atomically(const std::string& path, const std::string& text)
     fs::rename(tmp, path);
 }
 
-RunOutput::RunOutput(const Scene& scene, const std::string& dir) : scene_(scene), dir_(dir)
+namespace {
+
+// Cuts a file back to the size it had at the checkpoint; it may not be shorter.
+void cut_back(const std::string& path, std::uint64_t size)
+{
+    std::error_code ec;
+    const auto now = fs::exists(path, ec) ? fs::file_size(path, ec) : 0;
+    if (ec || now < size)
+        throw Error(path + " has " + std::to_string(now) + " bytes but the checkpoint recorded " +
+                    std::to_string(size) + ": the run folder was changed since; cannot resume");
+    fs::resize_file(path, size, ec);
+    if (ec) throw Error("cannot truncate " + path + ": " + ec.message());
+}
+
+}  // namespace
+
+RunOutput::RunOutput(const Scene& scene, const std::string& dir, const std::vector<Sample>* resume_samples,
+                     std::uint64_t series_bytes, std::uint64_t snapshot_bytes)
+    : scene_(scene), dir_(dir)
 {
     write_file_atomically(dir + "/scene.toml", scene_to_toml(scene));
-    series_.open(dir + "/timeseries.tsv", std::ios::trunc);
-    if (!series_) throw Error("cannot write " + dir + "/timeseries.tsv");
+    const std::string series = dir + "/timeseries.tsv", snapshots = dir + "/snapshots.xyz";
+    if (resume_samples) {
+        samples_ = *resume_samples;
+        cut_back(series, series_bytes);
+        series_.open(series, std::ios::app);
+        if (!series_) throw Error("cannot append to " + series);
+        if (scene.output.snapshot_interval > 0) {
+            cut_back(snapshots, snapshot_bytes);
+            snapshots_.open(snapshots, std::ios::app);
+        }
+        return;
+    }
+    series_.open(series, std::ios::trunc);
+    if (!series_) throw Error("cannot write " + series);
     const bool shear = scene.flow == FlowType::shear;
     series_ << "# suspflow time series; flow " << (shear ? "shear" : "extension") << ", rate eps_dot/eps_dot0 = "
             << scene.rate << "\n# units: strain = 2 eps_dot t; kappa, lambda0, lambda3, eta in eta0; p, N1, N2 in eta0 eps_dot;"
@@ -105,7 +135,22 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir) : scene_(scene)
     series_ << "strain\tkappa\tlambda0\tlambda3\tangle_deg\tp\t"
             << (shear ? "eta\tN1\tN2" : "eta_E") << "\tkappa_hydro\tkappa_contact\tkappa_repulsive\tp_contact\tp_repulsive\tZ\tsliding_fraction\tmax_overlap\tdt"
             << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\tresidual\tpcg_iterations\torder\n";
-    if (scene.output.snapshot_interval > 0) snapshots_.open(dir + "/snapshots.xyz", std::ios::trunc);
+    if (scene.output.snapshot_interval > 0) snapshots_.open(snapshots, std::ios::trunc);
+}
+
+std::uint64_t RunOutput::series_bytes() const
+{
+    std::error_code ec;
+    const auto n = fs::file_size(dir_ + "/timeseries.tsv", ec);
+    return ec ? 0 : n;
+}
+
+std::uint64_t RunOutput::snapshot_bytes() const
+{
+    std::error_code ec;
+    if (!snapshots_.is_open()) return 0;
+    const auto n = fs::file_size(dir_ + "/snapshots.xyz", ec);
+    return ec ? 0 : n;
 }
 
 void RunOutput::write_sample(const Sample& s)

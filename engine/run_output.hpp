@@ -41,7 +41,11 @@ void prepare_run_folder(const std::string& dir, bool overwrite);
 
 class RunOutput {
 public:
-    RunOutput(const Scene& scene, const std::string& dir);
+    // A new run: creates the files.  Resuming (`resume` holds the samples written and the
+    // file sizes at the checkpoint): cuts timeseries.tsv and snapshots.xyz back to those sizes,
+    // dropping rows written after the checkpoint (and a torn last line), and appends.
+    RunOutput(const Scene& scene, const std::string& dir, const std::vector<Sample>* resume_samples = nullptr,
+              std::uint64_t series_bytes = 0, std::uint64_t snapshot_bytes = 0);
     void write_sample(const Sample& s);
     void write_snapshot(const World& world);
     // summary.json: averages of the samples with strain >= transient.
@@ -49,6 +53,8 @@ public:
     // pair_distribution_{lab,principal}.tsv and contact_angles.tsv from world.microstructure.
     void write_microstructure(const World& world);
     const std::vector<Sample>& samples() const { return samples_; }
+    std::uint64_t series_bytes() const;
+    std::uint64_t snapshot_bytes() const;
     const std::string& dir() const { return dir_; }
 
 private:

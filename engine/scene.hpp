@@ -62,6 +62,7 @@ struct NumericsSpec {
     double solver_tolerance = 1e-10;   // pcg: relative residual ||R x - b|| / ||b||, 0 < tol <= 1e-3
     int refactor_iterations = 8;       // pcg: refactorise after a solve needing more iterations, 1..1000
     bool elide = true;                 // drop what the scene cannot need (rotations without torques)
+    double max_overlap = 0.1;          // stop when a contact overlap exceeds this fraction of the smaller radius, (0, 1]
 };
 
 struct OutputSpec {
@@ -73,6 +74,7 @@ struct OutputSpec {
     bool microstructure = true;        // g(r1, r2), g_c(theta) over the averaging window (physics.md 11)
     double gr_bin = 0.05;              // g(r1, r2) bin side (a), 0 < bin <= 1
     double gr_range = 6.0;             // |r1|, |r2| <= range (a), 0 < range <= 50
+    double checkpoint_interval = 1.0;  // strain between checkpoints (checkpoint.bin); 0 = none
 };
 
 struct Scene {

@@ -394,11 +394,17 @@ std::string trim(std::string_view s)
 // the chain of one-entry tables it makes.
 std::vector<std::string> override_key_parts(const std::string& key, const std::string& label)
 {
+    const auto invalid = [&] {
+        return Error(label + ": " + toml_quoted(key) + " is not a valid key; expected dotted.key=value");
+    };
+    // One line: a line break could hide table headers, a comment could hide the key; and not
+    // a header itself (toml++ 3.3 asserts on "[[=", see check_table_headers).
+    if (key.find_first_of("\r\n") != std::string::npos || key.front() == '[') throw invalid();
     toml::table t;
     try {
         t = toml::parse(key + " = 0", label);
     } catch (const toml::parse_error&) {
-        throw Error(label + ": " + toml_quoted(key) + " is not a valid key; expected dotted.key=value");
+        throw invalid();
     }
     std::vector<std::string> parts;
     const toml::table* at = &t;
@@ -407,6 +413,7 @@ std::vector<std::string> override_key_parts(const std::string& key, const std::s
         parts.emplace_back(it->first.str());
         at = it->second.as_table();
     }
+    if (parts.empty() || at) throw invalid();  // "# comment": no key at all
     return parts;
 }
 
@@ -605,7 +612,7 @@ void read_numerics(const Context& ctx, Scene& s)
     const Section n(ctx, ctx.root.get_as<toml::table>("numerics"), "numerics");
     auto& nu = s.numerics;
     n.allow({"integrator", "disp_max", "dt_min", "dt_max", "fixed_dt", "skin", "threads", "ordering", "solver",
-             "solver_tolerance", "refactor_iterations", "elide"});
+             "solver_tolerance", "refactor_iterations", "elide", "max_overlap"});
     set_if(n.choice("integrator", integrator_names), nu.integrator);
     set_if(n.number("disp_max", open_closed(0, 0.1)), nu.disp_max);
     set_if(n.number("dt_min", ge(0)), nu.dt_min);
@@ -620,13 +627,15 @@ void read_numerics(const Context& ctx, Scene& s)
     set_if(n.number("solver_tolerance", open_closed(0, 1e-3)), nu.solver_tolerance);
     if (const auto k = n.integer("refactor_iterations", {1, 1000})) nu.refactor_iterations = static_cast<int>(*k);
     set_if(n.boolean("elide"), nu.elide);
+    set_if(n.number("max_overlap", open_closed(0, 1)), nu.max_overlap);
 }
 
 void read_output(const Context& ctx, Scene& s)
 {
     const Section o(ctx, ctx.root.get_as<toml::table>("output"), "output");
     auto& out = s.output;
-    o.allow({"dir", "interval", "snapshot_interval", "transient", "overwrite", "microstructure", "gr_bin", "gr_range"});
+    o.allow({"dir", "interval", "snapshot_interval", "transient", "overwrite", "microstructure", "gr_bin", "gr_range",
+             "checkpoint_interval"});
     set_if(o.text("dir", "the run folder"), out.dir);
     set_if(o.number("interval", gt(0)), out.interval);
     set_if(o.number("snapshot_interval", ge(0)), out.snapshot_interval);
@@ -638,6 +647,7 @@ void read_output(const Context& ctx, Scene& s)
     set_if(o.number("gr_bin", open_closed(0, 1)), out.gr_bin);
     set_if(o.number("gr_range", open_closed(0, 50)), out.gr_range);
     if (out.gr_bin > out.gr_range) o.out_of_range("gr_bin", "gr_bin <= gr_range (" + short_number(out.gr_range) + ")");
+    set_if(o.number("checkpoint_interval", ge(0)), out.checkpoint_interval);
 }
 
 Scene validate(const Context& ctx)
@@ -676,12 +686,37 @@ Scene validate(const Context& ctx)
     return s;
 }
 
+// toml++ 3.3 enters its key parser after "[" or "[[" without checking that a key follows
+// ("[[[1]]]", "[\x02]", "[]"): an assertion, undefined behaviour in a release build (fixed
+// upstream after 3.3).  So a line that starts with "[" must go on with a bare or quoted key.
+// Lines of multi-line strings and arrays are checked too; no valid scene has such a line.
+void check_table_headers(const std::string& text, const std::string& source)
+{
+    std::size_t line = 1;
+    for (std::size_t k = 0; k < text.size(); ++line) {
+        const std::size_t end = std::min(text.find('\n', k), text.size());
+        std::size_t c = text.find_first_not_of(" \t", k);
+        if (c < end && text[c] == '[') {
+            c = text[c + 1] == '[' ? c + 2 : c + 1;  // "[" or "[[": c + 1 <= end < size() + 1
+            while (c < end && (text[c] == ' ' || text[c] == '\t')) ++c;
+            const auto ch = c < end ? static_cast<unsigned char>(text[c]) : '\n';
+            if (!(std::isalnum(ch) || ch == '_' || ch == '-' || ch == '"' || ch == '\''))
+                throw Error(source + ":" + std::to_string(line)
+                            + ": TOML syntax error: a table header must start with a bare or quoted key, saw "
+                            + (ch < 0x20 || ch >= 0x7f ? toml_quoted(std::string(1, static_cast<char>(ch)))
+                                                       : "'" + std::string(1, static_cast<char>(ch)) + "'"));
+        }
+        k = end + 1;
+    }
+}
+
 Scene parse(const std::string& text, const std::string& source, std::optional<std::filesystem::path> base,
             const std::vector<std::string>& overrides)
 {
     Context ctx;
     ctx.source = source.empty() ? "<scene>" : source;
     ctx.base = std::move(base);
+    check_table_headers(text, ctx.source);
     try {
         ctx.root = toml::parse(text, ctx.source);
     } catch (const toml::parse_error& e) {
@@ -805,6 +840,7 @@ std::string scene_to_toml(const Scene& s)
     o << "solver_tolerance = " << number17(n.solver_tolerance) << "\n";
     o << "refactor_iterations = " << n.refactor_iterations << "\n";
     o << "elide = " << (n.elide ? "true" : "false") << "\n";
+    o << "max_overlap = " << number17(n.max_overlap) << "\n";
 
     const auto& out = s.output;
     o << "\n[output]\n";
@@ -816,6 +852,7 @@ std::string scene_to_toml(const Scene& s)
     o << "microstructure = " << boolean(out.microstructure) << "\n";
     o << "gr_bin = " << number17(out.gr_bin) << "\n";
     o << "gr_range = " << number17(out.gr_range) << "\n";
+    o << "checkpoint_interval = " << number17(out.checkpoint_interval) << "\n";
     return o.str();
 }
 

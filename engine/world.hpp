@@ -19,6 +19,7 @@ namespace engine {
 struct NeighbourBookkeeping {
     Eigen::Matrix3Xd position_at_build;   // unwrapped displacement reference
     double list_cutoff = 0;               // r_c + skin of the largest pair (a)
+    components::Cell cell_at_build;       // the cell when the list was built
     std::uint64_t rebuilds = 0;
     bool rebuilt_this_step = false;
 };

@@ -216,6 +216,13 @@ void Neighbours::operator()(engine::World& world)
         world.neighbours.rebuilt_this_step = false;
 }
 
+void Neighbours::adopt(engine::World& world)
+{
+    last_build.world = &world;
+    last_build.rebuilds = world.neighbours.rebuilds;
+    last_build.cell = world.neighbours.cell_at_build;
+}
+
 bool Neighbours::needs_rebuild(const engine::World& world) const
 {
     const auto& book = world.neighbours;
@@ -426,6 +433,7 @@ void Neighbours::rebuild(engine::World& world)
     book.list_cutoff = cutoff;
     book.rebuilds += 1;
     book.rebuilt_this_step = true;
+    book.cell_at_build = cell;
     world.linear.pattern_version += 1;
     last_build.world = &world;
     last_build.rebuilds = book.rebuilds;

@@ -61,6 +61,10 @@ struct Neighbours {
     // then be in range through two images).
     void rebuild(engine::World& world);
 
+    // Takes the list in `world` (loaded from a checkpoint) as built by this system, so the
+    // rebuild test goes on from the bookkeeping saved with it.
+    void adopt(engine::World& world);
+
     // True when the list was never built for this world, sizes or radii changed, or the
     // largest non-affine displacement since the build (plus the affine stretch of the skin)
     // could have brought an unlisted pair within r_c.  Without deformation since the build

@@ -65,11 +65,12 @@ public:
         control_.fixed_dt = scene.numerics.fixed_dt;
         euler_ = scene.numerics.integrator == engine::Integrator::euler;
 
-        for (Pipeline* p : {&init_, &eval_, &step_}) p->set_serial(serial);
+        for (Pipeline* p : {&init_, &eval_, &step_, &restore_}) p->set_serial(serial);
         build_init();
+        build_restore();
         build_eval();
         euler_ ? build_euler_step() : build_pc_step();
-        for (Pipeline* p : {&init_, &eval_, &step_}) p->check_access();
+        for (Pipeline* p : {&init_, &eval_, &step_, &restore_}) p->check_access();
     }
 
     void initialise(engine::World&) override { init_.run(); }
@@ -81,6 +82,12 @@ public:
     }
     void request_stress(bool on) override { stress_requested_ = on; }
     void observe(engine::World& world, bool accumulate) override { Observe{}(world, accumulate); }
+    void restore(engine::World& world) override
+    {
+        neighbours_.adopt(world);
+        restore_.run();
+        solve_.restore(world);
+    }
     std::string schedule_dot() const override { return step_.to_dot(); }
     std::vector<std::pair<std::string, double>> step_timings() const override { return step_.timings(); }
 
@@ -96,7 +103,7 @@ private:
     StepControl control_;
     bool with_repulsion_ = true, with_contacts_ = true, euler_ = false;
     bool stress_requested_ = false;
-    Pipeline init_, eval_, step_;
+    Pipeline init_, eval_, step_, restore_;
 
     PairUpdate pair_update(PairStage stage) const { return PairUpdate{stage, neighbours_.lub_max_gap, law_}; }
 
@@ -146,6 +153,13 @@ private:
     {
         const NodeId rf = add_neighbours(init_, -1, true);
         add_forces(init_, rf);
+    }
+
+    // The forces of the loaded pair state (they are pure functions of it).
+    void build_restore()
+    {
+        const NodeId start = restore_.add("restore_start", engine::Access{}, [] {});
+        add_forces(restore_, start);
     }
 
     void build_eval()

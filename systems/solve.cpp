@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <numeric>
 #include <string>
@@ -221,14 +222,45 @@ void Solve::factorise(engine::World& world)
     if (cm.common.status == CHOLMOD_NOT_POSDEF || cm.common.status < CHOLMOD_OK) {
         factor_current_ = false;
         const long minor = static_cast<long>(cm.factor->minor);
-        throw engine::Error("solve: the resistance matrix is not positive definite (CHOLMOD status " +
+        throw engine::NumericalFailure("solve: the resistance matrix is not positive definite (CHOLMOD status " +
                             std::to_string(cm.common.status) + ", failed at dof " + std::to_string(minor) +
                             ", particle " + std::to_string(minor / lin.dofs_per_particle) +
                             ") at step " + std::to_string(world.clock.step) + ", strain " +
-                            std::to_string(world.clock.time) + "; the assembly is wrong");
+                            std::to_string(world.clock.time) + "; the assembly or an input is wrong");
     }
     factor_current_ = true;
-    refactor_next_ = false;
+    lin.refactor_next = false;
+    if (options_.solver == engine::Solver::pcg) {
+        lin.factored_values = lin.values;
+        lin.factored_version = lin.pattern_version;
+    }
+}
+
+void Solve::restore(engine::World& world)
+{
+    auto& lin = world.linear;
+    const auto analyses = lin.analyses, factorisations = lin.factorisations;
+    const double analyse = lin.seconds_analyse, factorise_s = lin.seconds_factorise;
+    const Eigen::MatrixXd solution = lin.solution;
+    factor_current_ = false;
+    built_version_ = ~std::uint64_t{0};
+    const bool kept = options_.solver == engine::Solver::pcg && !lin.factored_values.empty() &&
+                      lin.factored_version == lin.pattern_version;
+    if (kept) {
+        std::vector<double> values = lin.factored_values;
+        build_pattern(world);
+        if (values.size() != lin.values.size())
+            throw engine::Error("checkpoint: the stored factor does not match the pair list");
+        lin.values = std::move(values);
+        const bool refactor = lin.refactor_next;
+        factorise(world);
+        lin.refactor_next = refactor;
+    }
+    lin.solution = solution;
+    lin.analyses = analyses;
+    lin.factorisations = factorisations;
+    lin.seconds_analyse = analyse;
+    lin.seconds_factorise = factorise_s;
 }
 
 // x = L^-T L^-1 b with the stored factor (of this or an earlier matrix).
@@ -251,6 +283,19 @@ void Solve::multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::M
     cholmod_dense xd = view_dense(x), yd = view_dense(y);
     double one[2] = {1, 0}, zero[2] = {0, 0};
     cholmod_sdmult(&a, 0, one, zero, &xd, &yd, &cm.common);
+}
+
+// A non-finite velocity must stop the run before it moves any particle (style.md 9).
+void Solve::check_finite(const engine::World& world, const Eigen::VectorXd& v) const
+{
+    if (v.allFinite()) return;
+    Eigen::Index k = 0;
+    while (k < v.size() && std::isfinite(v[k])) ++k;
+    const int d = world.linear.dofs_per_particle;
+    throw engine::NumericalFailure("solve: non-finite " + std::string(k % d < 3 ? "velocity" : "angular velocity") +
+                                   " of particle " + std::to_string(k / d) + " at step " +
+                                   std::to_string(world.clock.step) + ", strain " + std::to_string(world.clock.time) +
+                                   " (a force, a radius or the matrix is not finite)");
 }
 
 double Solve::relative_residual(components::Linear& lin, const Eigen::MatrixXd& b, const Eigen::MatrixXd& x)
@@ -349,13 +394,13 @@ void Solve::solve(engine::World& world, bool split)
     const Eigen::Index dofs = lin.rhs.rows();
     Eigen::MatrixXd b = split ? lin.rhs : Eigen::MatrixXd(lin.rhs.rowwise().sum());
     Eigen::MatrixXd x;
-    const bool pcg = options_.solver == engine::Solver::pcg && factor_current_ && !refactor_next_;
+    const bool pcg = options_.solver == engine::Solver::pcg && factor_current_ && !lin.refactor_next;
     if (pcg) {
         // Warm start: the last split solution, or the last total velocity.
         if (split)
-            x = last_split_.rows() == dofs ? last_split_ : Eigen::MatrixXd::Zero(dofs, 3);
+            x = lin.warm_split.rows() == dofs ? lin.warm_split : Eigen::MatrixXd::Zero(dofs, 3);
         else
-            x = last_total_.size() == dofs ? Eigen::MatrixXd(last_total_) : Eigen::MatrixXd::Zero(dofs, 1);
+            x = lin.warm_total.size() == dofs ? Eigen::MatrixXd(lin.warm_total) : Eigen::MatrixXd::Zero(dofs, 1);
         t0 = std::chrono::steady_clock::now();
         const double solve_before = lin.seconds_solve;
         const int iterations = solve_pcg(world, b, x);
@@ -368,7 +413,7 @@ void Solve::solve(engine::World& world, bool split)
         } else {
             lin.pcg_iterations += static_cast<std::uint64_t>(iterations);
             lin.last_iterations = iterations;
-            refactor_next_ = iterations > options_.refactor_iterations;
+            lin.refactor_next = iterations > options_.refactor_iterations;
         }
     } else {
         solve_direct(world, b, x);
@@ -377,20 +422,21 @@ void Solve::solve(engine::World& world, bool split)
 
     if (split) {
         lin.solution = x;
-        last_split_ = x;
+        lin.warm_split = x;
     } else {
         lin.solution.setZero(dofs, 3);
         lin.solution.col(0) = x.col(0);
     }
-    last_total_ = lin.solution.rowwise().sum();
+    lin.warm_total = lin.solution.rowwise().sum();
+    check_finite(world, lin.warm_total);
 
     // Total non-affine velocities.
     const int d = lin.dofs_per_particle;
     auto& particles = world.particles;
     const auto n = static_cast<Eigen::Index>(particles.size());
     for (Eigen::Index k = 0; k < n; ++k) {
-        particles.velocity_na.col(k) = last_total_.segment(k * d, 3);
-        particles.omega_na.col(k) = d == 6 ? Eigen::Vector3d(last_total_.segment(k * d + 3, 3)) : Eigen::Vector3d::Zero();
+        particles.velocity_na.col(k) = lin.warm_total.segment(k * d, 3);
+        particles.omega_na.col(k) = d == 6 ? Eigen::Vector3d(lin.warm_total.segment(k * d + 3, 3)) : Eigen::Vector3d::Zero();
     }
 }
 

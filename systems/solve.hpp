@@ -49,6 +49,12 @@ public:
     // split = false solves for the total velocity only (column 0 of the solution).
     void solve(engine::World& world, bool split);
 
+    // After a checkpoint was loaded into `world`: rebuild the pattern and, when the pcg path
+    // kept a factor of the current pattern, refactorise the matrix it was computed from, so
+    // the next solve iterates exactly as it would have without the interruption.  The counters
+    // do not count this work.
+    void restore(engine::World& world);
+
     // Assemble values and right-hand sides only (tests, benchmarks).
     void assemble(engine::World& world);
 
@@ -61,9 +67,6 @@ private:
     std::uint64_t built_version_ = ~std::uint64_t{0};
     std::vector<std::int32_t> column_pairs_start_, column_pairs_;  // per particle j: pairs (i, j), i ascending
     bool factor_current_ = false;     // the factor holds numeric values of some matrix of this pattern
-    bool refactor_next_ = true;       // pcg: the factor is too old
-    Eigen::MatrixXd last_split_;      // warm starts: last split solution, last total velocity
-    Eigen::VectorXd last_total_;
 
     void build_pattern(engine::World& world);
     void factorise(engine::World& world);
@@ -71,6 +74,7 @@ private:
     int solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);   // -1: not converged
     void apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     void multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y);
+    void check_finite(const engine::World& world, const Eigen::VectorXd& v) const;
     double relative_residual(components::Linear& lin, const Eigen::MatrixXd& b, const Eigen::MatrixXd& x);
 };
 

@@ -1,0 +1,62 @@
+// checkpoint.hpp: versioned binary checkpoints for exact resume (design.md 7).
+// A checkpoint holds every piece of state that the next step reads: particles, cell (LE shift
+// or KR basis and strain since the remap), the pair list with its contact springs and states,
+// the neighbour bookkeeping, clock, integrator, the solver's carried state (factored matrix,
+// warm starts), stress, microstructure histograms, and the run loop's own state (output
+// schedule, the samples averaged so far, the sizes of the output files).  What it leaves out
+// (pair forces, the numeric factor) is a pure function of it: StepProgram::restore rebuilds it.
+//
+// File layout: 48-byte header (magic "SUSPCKPT", format version, particle and pair counts,
+// payload size, FNV-1a checksum of the payload), then tagged sections.  Written to
+// checkpoint.bin.tmp, flushed to disk, then the old checkpoint.bin becomes checkpoint.prev.bin
+// and the new file is renamed into place, so a crash at any moment leaves one that loads.
+#pragma once
+
+#include "engine/run_output.hpp"
+#include "engine/scene.hpp"
+#include "engine/world.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace engine {
+
+inline constexpr std::uint32_t checkpoint_format_version = 1;
+
+// The run loop's state between two steps.
+struct LoopState {
+    long output_index = 0;            // output times reached so far
+    double next_snapshot = 0;         // strain of the next XYZ snapshot
+    double next_checkpoint = 0;       // strain of the next periodic checkpoint
+    double dt_since_output = 0;       // strain stepped since the last written sample
+    long steps_since_output = 0;
+    bool pending_sample = false;      // the next step's predictor computes an output stress
+    double wall_seconds = 0;          // wall time of the run up to this state
+    std::uint64_t series_bytes = 0;   // timeseries.tsv and snapshots.xyz sizes at this state
+    std::uint64_t snapshot_bytes = 0;
+    std::vector<Sample> samples;      // rows written so far (the averaging accumulators)
+};
+
+// The scene as the checkpoint records it: the resolved TOML with the keys that cannot change
+// the trajectory (run folder, overwrite, thread count) neutralised.
+std::string checkpoint_scene_key(const Scene& scene);
+
+std::string serialize_checkpoint(const World& world, const LoopState& loop, const std::string& scene_key);
+
+// Atomic write into dir/checkpoint.bin, keeping the previous one as checkpoint.prev.bin.
+void write_checkpoint(const std::string& dir, const std::string& bytes);
+
+bool has_checkpoint(const std::string& dir);
+
+// Loads dir/checkpoint.bin, or checkpoint.prev.bin when the newest is missing or damaged.
+// Throws engine::Error naming the file and what is wrong (magic, version, sizes, checksum,
+// truncation) when neither loads, and when the checkpoint was written for another scene
+// (naming the first line that differs).  Returns the path it loaded.
+std::string load_checkpoint(const std::string& dir, const std::string& scene_key, World& world, LoopState& loop);
+
+// Parses one checkpoint file's bytes into world and loop (tests; `source` names it in errors).
+void parse_checkpoint(const std::string& bytes, const std::string& source, const std::string& scene_key, World& world,
+                      LoopState& loop);
+
+}  // namespace engine
