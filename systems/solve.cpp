@@ -221,7 +221,10 @@ void Solve::factorise(engine::World& world)
     lin.factorisations += 1;
     if (cm.common.status == CHOLMOD_NOT_POSDEF || cm.common.status < CHOLMOD_OK) {
         factor_current_ = false;
-        const long minor = static_cast<long>(cm.factor->minor);
+        // CHOLMOD's minor counts columns of the permuted matrix: map it back to a dof.
+        long minor = static_cast<long>(cm.factor->minor);
+        if (cm.factor->Perm && minor >= 0 && static_cast<std::size_t>(minor) < cm.factor->n)
+            minor = static_cast<const int*>(cm.factor->Perm)[minor];
         throw engine::NumericalFailure("solve: the resistance matrix is not positive definite (CHOLMOD status " +
                             std::to_string(cm.common.status) + ", failed at dof " + std::to_string(minor) +
                             ", particle " + std::to_string(minor / lin.dofs_per_particle) +

@@ -38,6 +38,12 @@ suspflow_test_binary(systems_tests
     systems/resistance_functions_test.cpp
 )
 
+# Checkpoints, exact resume and loud, safe failures (issue 6).
+suspflow_test_binary(reliability_tests
+    systems/checkpoint_resume_test.cpp
+    systems/run_faults_test.cpp
+)
+
 # The paper's physics, measured (issue 3 item 9): twelve N = 500 runs of strain 10 at the
 # reference code's disp_max, as in docs/results.md (about 2 hours on 2 cores). Label `long`.
 add_test(NAME paper_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/paper_table.sh)

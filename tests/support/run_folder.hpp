@@ -1,0 +1,74 @@
+// run_folder.hpp: test helpers for whole runs: a small generated scene in a fresh temporary
+// run folder, a World and program for it, and reading files back.
+#pragma once
+
+#include "engine/run.hpp"
+#include "engine/scene.hpp"
+#include "engine/world.hpp"
+#include "engine/world_setup.hpp"
+#include "systems/schedule.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+namespace test_support {
+
+// N = 100 generated at phi = 0.54 in a cubic cell, friction on (mu = 1), checkpoints every
+// 0.05 strain; the folder is emptied.
+inline engine::Scene small_run_scene(engine::FlowType flow, double rate, double strain, const std::string& name)
+{
+    engine::Scene s;
+    s.flow = flow;
+    s.rate = rate;
+    s.strain = strain;
+    s.numerics.disp_max = 4e-3;
+    engine::GeneratorSpec g;
+    g.n = 100;
+    g.phi = 0.54;
+    g.aspect = {1, 1, 1};
+    g.seed = 11;
+    s.particles.generator = g;
+    s.output.interval = 0.01;
+    s.output.snapshot_interval = 0.1;
+    s.output.checkpoint_interval = 0.05;
+    s.output.dir = (std::filesystem::temp_directory_path() / ("suspflow_test_" + name)).string();
+    std::filesystem::remove_all(s.output.dir);
+    std::filesystem::create_directories(s.output.dir);
+    return s;
+}
+
+struct RunSetup {
+    engine::World world;
+    std::unique_ptr<engine::StepProgram> program;
+};
+
+inline std::unique_ptr<RunSetup> setup_run(const engine::Scene& scene)
+{
+    auto r = std::make_unique<RunSetup>();
+    engine::setup_world(r->world, scene, engine::scene_configuration(scene));
+    r->program = systems::make_program(scene, r->world);
+    return r;
+}
+
+inline std::string read_file(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// summary.json without the lines that measure wall time.
+inline std::string summary_without_wall_time(const std::string& dir)
+{
+    std::istringstream in(read_file(dir + "/summary.json"));
+    std::string line, out;
+    while (std::getline(in, line))
+        if (line.find("wall_seconds") == std::string::npos) out += line + "\n";
+    return out;
+}
+
+}  // namespace test_support

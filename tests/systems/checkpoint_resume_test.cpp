@@ -1,0 +1,201 @@
+// checkpoint_resume_test.cpp: a run stopped at a random step (as by SIGINT: finish the step,
+// checkpoint, return) and resumed in a fresh World and program (as a new process would) gives
+// bitwise the same time series, snapshots, microstructure, summary (but wall time) and final
+// state as the run without interruption; in simple shear and in planar extension across a
+// Kraynik-Reinelt remap, with friction.  The checkpoint format refuses damage with the reason
+// and falls back to the previous checkpoint.  The random step is printed; SUSPFLOW_TEST_SEED
+// repeats it.
+#include "engine/checkpoint.hpp"
+#include "engine/error.hpp"
+#include "tests/support/run_folder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <random>
+
+namespace {
+
+using engine::FlowType;
+namespace fs = std::filesystem;
+using test_support::read_file;
+
+std::uint32_t test_seed()
+{
+    if (const char* s = std::getenv("SUSPFLOW_TEST_SEED")) return static_cast<std::uint32_t>(std::strtoul(s, nullptr, 10));
+    return std::random_device{}();
+}
+
+// The world's state as bytes, leaving out the wall-clock timers.
+std::string state_bytes(const engine::World& world)
+{
+    engine::World w = world;
+    w.linear.seconds_assemble = w.linear.seconds_analyse = w.linear.seconds_factorise = 0;
+    w.linear.seconds_solve = w.linear.seconds_pcg = 0;
+    return engine::serialize_checkpoint(w, engine::LoopState{}, "");
+}
+
+struct Outcome {
+    std::string state;
+    long steps = 0;
+    double remaps = 0;
+};
+
+Outcome run_whole(const engine::Scene& scene)
+{
+    auto r = test_support::setup_run(scene);
+    std::ostringstream log;
+    const auto result = engine::run(scene, r->world, *r->program, log);
+    EXPECT_EQ(result.status, engine::RunStatus::complete);
+    return {state_bytes(r->world), result.steps, static_cast<double>(r->world.cell.remaps)};
+}
+
+// Stops after `stop_step` steps, then resumes in a fresh setup; returns the final state.
+Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stopped_at)
+{
+    {
+        auto r = test_support::setup_run(scene);
+        engine::RunOptions options;
+        options.stop_requested = [&w = r->world, stop_step] { return w.clock.step >= stop_step; };
+        std::ostringstream log;
+        const auto result = engine::run(scene, r->world, *r->program, log, options);
+        EXPECT_EQ(result.status, engine::RunStatus::interrupted);
+        EXPECT_TRUE(fs::exists(scene.output.dir + "/checkpoint.bin"));
+        EXPECT_FALSE(fs::exists(scene.output.dir + "/summary.json"));
+        *stopped_at = r->world.clock.time;
+    }
+    auto r = test_support::setup_run(scene);
+    engine::RunOptions options;
+    options.resume = true;
+    std::ostringstream log;
+    const auto result = engine::run(scene, r->world, *r->program, log, options);
+    EXPECT_EQ(result.status, engine::RunStatus::complete);
+    EXPECT_DOUBLE_EQ(result.resumed_from, *stopped_at);
+    return {state_bytes(r->world), result.steps, static_cast<double>(r->world.cell.remaps)};
+}
+
+void expect_same_run(FlowType flow, double rate, double strain, const std::string& name, double stop_before)
+{
+    engine::Scene whole = test_support::small_run_scene(flow, rate, strain, name + "_whole");
+    engine::Scene parts = test_support::small_run_scene(flow, rate, strain, name + "_parts");
+    const Outcome a = run_whole(whole);
+
+    // A random step in the part of the run before `stop_before` (and after the first output).
+    std::mt19937 rng(test_seed());
+    const long last = static_cast<long>(stop_before / strain * static_cast<double>(a.steps));
+    const long stop_step = std::uniform_int_distribution<long>(a.steps / 20 + 1, std::max(last, a.steps / 20 + 2))(rng);
+    std::cout << name << ": interrupted after step " << stop_step << " of " << a.steps << '\n';
+    double stopped_at = 0;
+    const Outcome b = run_interrupted(parts, stop_step, &stopped_at);
+
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_TRUE(a.state == b.state) << "final states differ (stopped at step " << stop_step << ")";
+    for (const char* f : {"timeseries.tsv", "snapshots.xyz", "pair_distribution_lab.tsv", "pair_distribution_principal.tsv",
+                          "contact_angles.tsv"})
+        EXPECT_TRUE(read_file(whole.output.dir + "/" + f) == read_file(parts.output.dir + "/" + f)) << f;
+    EXPECT_EQ(test_support::summary_without_wall_time(whole.output.dir),
+              test_support::summary_without_wall_time(parts.output.dir));
+    EXPECT_FALSE(fs::exists(parts.output.dir + "/checkpoint.bin")) << "a complete run keeps no checkpoint";
+    if (flow == FlowType::extension) {
+        EXPECT_GE(a.remaps, 1) << "the run must cross a Kraynik-Reinelt remap";
+        EXPECT_LT(stopped_at, 1.9248473002) << "interrupted before the remap, resumed across it";
+    }
+    fs::remove_all(whole.output.dir);
+    fs::remove_all(parts.output.dir);
+}
+
+TEST(CheckpointResume, ShearInterruptedAtARandomStepRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear", 0.3);
+}
+
+TEST(CheckpointResume, ExtensionInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
+{
+    expect_same_run(FlowType::extension, 0.02, 2.0, "resume_extension", 1.85);
+}
+
+class CheckpointFormat : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        scene = test_support::small_run_scene(FlowType::shear, 0.05, 0.1, "format");
+        setup = test_support::setup_run(scene);
+        std::ostringstream log;
+        engine::RunOptions options;
+        options.stop_requested = [&w = setup->world] { return w.clock.step >= 40; };
+        engine::run(scene, setup->world, *setup->program, log, options);
+        key = engine::checkpoint_scene_key(scene);
+        bytes = read_file(scene.output.dir + "/checkpoint.bin");
+    }
+    void TearDown() override { fs::remove_all(scene.output.dir); }
+
+    std::string load_error(const std::string& damaged)
+    {
+        auto fresh = test_support::setup_run(scene);
+        engine::LoopState loop;
+        try {
+            engine::parse_checkpoint(damaged, "ck", key, fresh->world, loop);
+        } catch (const engine::Error& e) {
+            return e.what();
+        }
+        return "";
+    }
+
+    engine::Scene scene;
+    std::unique_ptr<test_support::RunSetup> setup;
+    std::string key, bytes;
+};
+
+TEST_F(CheckpointFormat, RoundTripGivesTheSameBytes)
+{
+    auto fresh = test_support::setup_run(scene);
+    engine::LoopState loop;
+    engine::parse_checkpoint(bytes, "ck", key, fresh->world, loop);
+    EXPECT_EQ(fresh->world.clock.step, 40);
+    EXPECT_GT(fresh->world.pairs.size(), 0u);
+    EXPECT_TRUE(engine::serialize_checkpoint(fresh->world, loop, key) == bytes);
+}
+
+TEST_F(CheckpointFormat, DamageIsRefusedWithTheReason)
+{
+    std::string flipped = bytes;
+    flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x10);
+    EXPECT_NE(load_error(flipped).find("checksum mismatch"), std::string::npos) << load_error(flipped);
+    EXPECT_NE(load_error(bytes.substr(0, bytes.size() - 100)).find("truncated"), std::string::npos);
+    EXPECT_NE(load_error(bytes.substr(0, 20)).find("shorter than the header"), std::string::npos);
+    EXPECT_NE(load_error("junk" + bytes).find("wrong magic"), std::string::npos);
+    std::string version = bytes;
+    version[8] = 9;
+    EXPECT_NE(load_error(version).find("format version 9"), std::string::npos) << load_error(version);
+}
+
+TEST_F(CheckpointFormat, AnotherSceneIsRefusedNamingTheLine)
+{
+    engine::Scene other = scene;
+    other.physics.mu_static = other.physics.mu_dynamic = 0.5;
+    key = engine::checkpoint_scene_key(other);
+    const std::string e = load_error(bytes);
+    EXPECT_NE(e.find("written for another scene"), std::string::npos) << e;
+    EXPECT_NE(e.find("mu_static"), std::string::npos) << e;
+}
+
+TEST_F(CheckpointFormat, ADamagedNewestFallsBackToThePreviousCheckpoint)
+{
+    const std::string dir = scene.output.dir;
+    engine::write_checkpoint(dir, bytes);                           // bytes become checkpoint.prev.bin
+    engine::write_checkpoint(dir, bytes.substr(0, bytes.size() / 3));  // a torn newest
+    auto fresh = test_support::setup_run(scene);
+    engine::LoopState loop;
+    EXPECT_EQ(engine::load_checkpoint(dir, key, fresh->world, loop), dir + "/checkpoint.prev.bin");
+    EXPECT_EQ(fresh->world.clock.step, 40);
+    fs::remove(dir + "/checkpoint.prev.bin");
+    try {
+        engine::load_checkpoint(dir, key, fresh->world, loop);
+        ADD_FAILURE() << "a torn checkpoint loaded";
+    } catch (const engine::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("no checkpoint in " + dir + " loads"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace

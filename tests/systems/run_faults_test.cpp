@@ -1,0 +1,114 @@
+// run_faults_test.cpp: failures are loud and safe.  Each fault is injected after a step of a
+// real run (or arises from the scene): a NaN position, a NaN contact force, a negative radius
+// that makes the factorisation fail, a non-finite velocity from the solve, and an overlap
+// beyond numerics.max_overlap from contacts far too soft.  The run must stop with a
+// NumericalFailure naming the step, strain, particle(s) and quantity, and leave a checkpoint
+// of the last good state that loads, is finite, and lies before the failure.
+#include "engine/checkpoint.hpp"
+#include "engine/error.hpp"
+#include "systems/solve.hpp"
+#include "tests/support/run_folder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace {
+
+using engine::FlowType;
+namespace fs = std::filesystem;
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+// Runs `scene` with `inject` applied after step `at`; returns the failure message.
+std::string failure_of(const engine::Scene& scene, long at, const std::function<void(engine::World&)>& inject,
+                       double* failed_at)
+{
+    auto r = test_support::setup_run(scene);
+    engine::RunOptions options;
+    options.after_step = [&](engine::World& w) {
+        if (w.clock.step == at) inject(w);
+    };
+    std::ostringstream log;
+    try {
+        engine::run(scene, r->world, *r->program, log, options);
+    } catch (const engine::NumericalFailure& e) {
+        *failed_at = r->world.clock.time;
+        return e.what();
+    }
+    return "";
+}
+
+// The checkpoint left behind loads, holds finite positions and lies before the failure.
+void expect_last_good_checkpoint(const engine::Scene& scene, double failed_at)
+{
+    auto fresh = test_support::setup_run(scene);
+    engine::LoopState loop;
+    ASSERT_NO_THROW(engine::load_checkpoint(scene.output.dir, engine::checkpoint_scene_key(scene), fresh->world, loop));
+    EXPECT_TRUE(fresh->world.particles.position.allFinite());
+    EXPECT_TRUE(fresh->world.particles.radius.minCoeff() > 0);
+    EXPECT_LT(fresh->world.clock.time, failed_at);
+    fs::remove_all(scene.output.dir);
+}
+
+void expect_contains(const std::string& text, std::initializer_list<const char*> parts)
+{
+    for (const char* p : parts) EXPECT_NE(text.find(p), std::string::npos) << "'" << p << "' missing in: " << text;
+}
+
+TEST(RunFaults, NanPositionStopsTheRunNamingTheParticle)
+{
+    const auto scene = test_support::small_run_scene(FlowType::shear, 0.05, 0.1, "fault_position");
+    double at = 0;
+    const auto e = failure_of(scene, 30, [](engine::World& w) { w.particles.position(1, 7) = nan; }, &at);
+    expect_contains(e, {"step 30", "strain", "non-finite position of particle 7", "checkpoint.bin"});
+    expect_last_good_checkpoint(scene, at);
+}
+
+TEST(RunFaults, NanContactForceStopsTheRunNamingThePair)
+{
+    const auto scene = test_support::small_run_scene(FlowType::extension, 0.05, 0.1, "fault_force");
+    double at = 0;
+    const auto e = failure_of(scene, 25, [](engine::World& w) { w.interactions.load_contact(2, 3) = nan; }, &at);
+    expect_contains(e, {"step 25", "non-finite contact force of pair 3 (particles"});
+    expect_last_good_checkpoint(scene, at);
+}
+
+TEST(RunFaults, FailedFactorisationStopsTheRunNamingTheParticle)
+{
+    auto scene = test_support::small_run_scene(FlowType::shear, 0.05, 0.1, "fault_factor");
+    scene.numerics.solver = engine::Solver::direct;
+    double at = 0;
+    const auto e = failure_of(scene, 20, [](engine::World& w) { w.particles.radius[12] = -1.0; }, &at);
+    expect_contains(e, {"not positive definite", "particle 12", "step 21", "strain"});   // the step after the injection
+    expect_last_good_checkpoint(scene, at);
+}
+
+TEST(RunFaults, NonFiniteSolutionIsRefusedBeforeAnyParticleMoves)
+{
+    auto scene = test_support::small_run_scene(FlowType::shear, 0.05, 0.1, "fault_solution");
+    auto r = test_support::setup_run(scene);
+    r->program->initialise(r->world);
+    r->world.interactions.load_strain(0, 4) = std::numeric_limits<double>::infinity();
+    systems::Solve solve;
+    try {
+        solve(r->world);
+        ADD_FAILURE() << "a non-finite right-hand side gave a velocity";
+    } catch (const engine::NumericalFailure& e) {
+        expect_contains(e.what(), {"non-finite", "of particle", "step 0"});
+    }
+    fs::remove_all(scene.output.dir);
+}
+
+TEST(RunFaults, OverlapBeyondTheLimitStopsTheRunNamingBothParticles)
+{
+    auto scene = test_support::small_run_scene(FlowType::shear, 0.1, 0.5, "fault_overlap");
+    scene.physics.kn = 20.0;   // far too soft at this rate: overlaps grow past 0.1 a
+    scene.physics.kt = 10.0;
+    double at = 0;
+    const auto e = failure_of(scene, -1, [](engine::World&) {}, &at);
+    expect_contains(e, {"overlap", "of the smaller radius in pair", "(particles", "exceeds numerics.max_overlap = 0.1"});
+    expect_last_good_checkpoint(scene, at);
+}
+
+}  // namespace
