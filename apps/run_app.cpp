@@ -140,6 +140,13 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     }
 
     try {
+        if (!resume) engine::refuse_occupied_run_folder(scene.output.dir, scene.output.overwrite);
+    } catch (const engine::Error& e) {
+        std::cerr << program_name << ": " << e.what() << '\n';
+        return 2;
+    }
+
+    try {
         const int n_threads = scene.numerics.threads > 0 ? scene.numerics.threads : tbb::info::default_concurrency();
         tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n_threads));
         systems::set_blas_threads(1);   // TBB owns the cores

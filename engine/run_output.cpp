@@ -69,11 +69,19 @@ MeanSem block_average(const std::vector<double>& v)
     return r;
 }
 
-void prepare_run_folder(const std::string& dir, bool overwrite)
+void refuse_occupied_run_folder(const std::string& dir, bool overwrite)
 {
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_empty(dir, ec) && !overwrite)
-        throw Error("run folder " + dir + " exists and is not empty; choose another --out or pass --overwrite");
+        throw Error("run folder " + dir +
+                    " exists and is not empty; choose another --out, pass --overwrite to replace it, or --resume to "
+                    "continue the run in it");
+}
+
+void prepare_run_folder(const std::string& dir, bool overwrite)
+{
+    refuse_occupied_run_folder(dir, overwrite);
+    std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw Error("cannot create run folder " + dir + ": " + ec.message());
 }

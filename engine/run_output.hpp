@@ -37,6 +37,8 @@ struct MeanSem {
 MeanSem block_average(const std::vector<double>& values);
 
 // Throws engine::Error if `dir` exists, is not empty and overwrite is false.
+void refuse_occupied_run_folder(const std::string& dir, bool overwrite);
+// The same check, then creates the folder.
 void prepare_run_folder(const std::string& dir, bool overwrite);
 
 class RunOutput {

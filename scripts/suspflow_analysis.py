@@ -9,6 +9,7 @@ import json
 import math
 import os
 import re
+import sys
 import tomllib
 
 import numpy as np
@@ -62,12 +63,19 @@ def read_summary(path):
     return summary
 
 
-def read_timeseries(path):
-    """timeseries.tsv as {column name: numpy array}."""
+def read_timeseries(path, warn=sys.stderr):
+    """timeseries.tsv as {column name: numpy array}.
+
+    A run killed while writing (kill -9, power loss) can leave one torn last line without its
+    newline: it is dropped with a warning; a damaged line anywhere else is an error."""
     try:
         with open(path) as f:
-            lines = [l for l in f if l.strip() and not l.startswith("#")]
-        names = lines[0].rstrip("\n").split("\t")
+            text = f.read()
+        lines = text.split("\n")
+        if lines[-1] != "":
+            print(f"{path}: dropping a torn last line (the run was killed while writing it)", file=warn)
+        lines = [l for l in lines[:-1] if l.strip() and not l.startswith("#")]
+        names = lines[0].split("\t")
         data = np.array([[float(x) for x in l.split("\t")] for l in lines[1:]], ndmin=2)
         if data.size and data.shape[1] != len(names):
             raise ValueError(f"{data.shape[1]} columns, header has {len(names)}")

@@ -44,6 +44,14 @@ suspflow_test_binary(reliability_tests
     systems/run_faults_test.cpp
 )
 
+# The apps under SIGINT/SIGTERM/SIGUSR1, 20 kill -9, an occupied run folder, and 1 vs 2 threads
+# (>= 2000 steps per flow): outputs bitwise equal to the uninterrupted run.
+foreach(part signals kill9 refuse determinism)
+    add_test(NAME app_reliability_${part}
+        COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reliability/app_reliability_test.py ${PROJECT_BINARY_DIR} ${part})
+    set_tests_properties(app_reliability_${part} PROPERTIES LABELS reliability TIMEOUT 600)
+endforeach()
+
 # The paper's physics, measured (issue 3 item 9): twelve N = 500 runs of strain 10 at the
 # reference code's disp_max, as in docs/results.md (about 2 hours on 2 cores). Label `long`.
 add_test(NAME paper_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/paper_table.sh)

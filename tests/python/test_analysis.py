@@ -190,6 +190,24 @@ class Readers(unittest.TestCase):
         self.assertIn("order", series)
         self.assertEqual(len(series["strain"]), len(series["kappa"]))
 
+    def test_a_torn_last_line_is_dropped_with_a_warning_and_a_torn_middle_line_is_an_error(self):
+        import io
+        tmp = tempfile.mkdtemp(prefix="suspflow_torn_test_")
+        try:
+            path = os.path.join(tmp, "timeseries.tsv")
+            with open(path, "w") as f:
+                f.write("# header\nstrain\tkappa\n0\t1.5\n0.01\t1.6\n0.02\t1.")
+            warn = io.StringIO()
+            series = sa.read_timeseries(path, warn=warn)
+            self.assertEqual(list(series["kappa"]), [1.5, 1.6])
+            self.assertIn("torn last line", warn.getvalue())
+            with open(path, "w") as f:
+                f.write("strain\tkappa\n0\t1.5\n0.01\n0.02\t1.7\n")
+            with self.assertRaises(sa.AnalysisError):
+                sa.read_timeseries(path, warn=io.StringIO())
+        finally:
+            shutil.rmtree(tmp)
+
 
 class Figures(unittest.TestCase):
     def setUp(self):
