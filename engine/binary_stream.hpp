@@ -29,8 +29,11 @@ inline std::uint64_t fnv1a64(const char* data, std::size_t size)
     return h;
 }
 
+// Appends to a caller's buffer, so a buffer reused across checkpoints keeps its capacity (a
+// fresh multi-megabyte string costs more in page faults than the copying itself).
 class BinaryWriter {
 public:
+    explicit BinaryWriter(std::string& buffer) : buf_(buffer) {}
     template <class T>
     void put(const T& v)
     {
@@ -60,7 +63,7 @@ public:
     std::string& bytes() { return buf_; }
 
 private:
-    std::string buf_;
+    std::string& buf_;
 };
 
 class BinaryReader {

@@ -355,25 +355,33 @@ std::string checkpoint_scene_key(const Scene& scene)
     return scene_to_toml(s);
 }
 
-std::string serialize_checkpoint(const World& world, const LoopState& loop, const std::string& scene_key)
+void serialize_checkpoint(const World& world, const LoopState& loop, const std::string& scene_key, std::string& out)
 {
-    BinaryWriter w;
+    out.clear();
+    BinaryWriter w(out);
+    out.append(magic, sizeof magic);
+    w.put(checkpoint_format_version);
+    w.put<std::uint32_t>(0);
+    w.put<std::uint64_t>(world.particles.size());
+    w.put<std::uint64_t>(world.pairs.size());
+    w.put<std::uint64_t>(0);   // payload size and checksum, filled in below
+    w.put<std::uint64_t>(0);
     w.tag("SCEN");
     w.put(scene_key);
     put_world(w, world);
     put_loop(w, loop);
     w.tag("END.");
-    const std::string& payload = w.bytes();
+    const std::uint64_t size = out.size() - header_size;
+    const std::uint64_t checksum = fnv1a64(out.data() + header_size, size);
+    std::memcpy(out.data() + 32, &size, 8);
+    std::memcpy(out.data() + 40, &checksum, 8);
+}
 
-    BinaryWriter h;
-    h.bytes().append(magic, sizeof magic);
-    h.put(checkpoint_format_version);
-    h.put<std::uint32_t>(0);
-    h.put<std::uint64_t>(world.particles.size());
-    h.put<std::uint64_t>(world.pairs.size());
-    h.put<std::uint64_t>(payload.size());
-    h.put(fnv1a64(payload.data(), payload.size()));
-    return h.bytes() + payload;
+std::string serialize_checkpoint(const World& world, const LoopState& loop, const std::string& scene_key)
+{
+    std::string out;
+    serialize_checkpoint(world, loop, scene_key, out);
+    return out;
 }
 
 void parse_checkpoint(const std::string& bytes, const std::string& source, const std::string& scene_key, World& world,

@@ -43,6 +43,8 @@ struct LoopState {
 std::string checkpoint_scene_key(const Scene& scene);
 
 std::string serialize_checkpoint(const World& world, const LoopState& loop, const std::string& scene_key);
+// The same into `out`, reusing its capacity (the run loop serialises at every output time).
+void serialize_checkpoint(const World& world, const LoopState& loop, const std::string& scene_key, std::string& out);
 
 // Atomic write into dir/checkpoint.bin, keeping the previous one as checkpoint.prev.bin.
 void write_checkpoint(const std::string& dir, const std::string& bytes);

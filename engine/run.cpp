@@ -111,22 +111,23 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
         loop.next_checkpoint = checkpoint_interval;
     }
     const double wall_before = loop.wall_seconds;
-    auto snapshot_of_state = [&] {
+    auto snapshot_of_state = [&](std::string& bytes) {
         loop.wall_seconds = wall_before + seconds_since(t0);
         loop.series_bytes = out.series_bytes();
         loop.snapshot_bytes = out.snapshot_bytes();
         loop.samples = out.samples();
-        std::string bytes = serialize_checkpoint(world, loop, scene_key);
+        serialize_checkpoint(world, loop, scene_key, bytes);
         loop.samples.clear();
-        return bytes;
     };
-    std::string last_good = snapshot_of_state();
+    std::string last_good;   // the state at the latest output time, written when a fault stops the run
+    snapshot_of_state(last_good);
 
     Progress progress(log, total, world.clock.time);
     try {
         while (world.clock.time < total - 1e-12) {
             if (stop_requested()) {
-                write_checkpoint(dir, snapshot_of_state());
+                snapshot_of_state(last_good);
+                write_checkpoint(dir, last_good);
                 if (observe) out.write_microstructure(world);
                 log << "\ninterrupted at strain " << world.clock.time << ", step " << world.clock.step
                     << ": checkpoint written to " << dir << "/checkpoint.bin; continue with --resume\n";
@@ -162,7 +163,7 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
                 const bool checkpoint_due =
                     checkpoint_interval > 0 && world.clock.time >= loop.next_checkpoint - 1e-12;
                 if (checkpoint_due) loop.next_checkpoint += checkpoint_interval;
-                last_good = snapshot_of_state();
+                snapshot_of_state(last_good);
                 if (checkpoint_due) write_checkpoint(dir, last_good);
             }
             progress.update(world.clock.time);
