@@ -15,6 +15,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <memory>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -27,6 +29,7 @@ namespace {
 constexpr std::size_t max_particles = 10'000'000;
 constexpr std::size_t max_line_length = 4096;
 constexpr double box_tolerance = 1e-9;     // relative to the box edge
+constexpr double max_box_edge = 1e6;       // keeps positions resolved to ~1e-10 a (doubles)
 constexpr double radius_tolerance = 1e-9;  // on the smallest radius being 1
 
 // A number as it should appear in a message (shortest round-trip form).
@@ -63,12 +66,11 @@ std::string at(const std::string& path, std::size_t line)
     return path + ":" + std::to_string(line);
 }
 
-// Reads a file line by line with a bound on the line length, so that a binary file without
+// Reads a stream line by line with a bound on the line length, so that a binary file without
 // newlines is rejected instead of being slurped into memory.
 class LineReader {
 public:
-    explicit LineReader(const std::string& path) : in_(path, std::ios::binary) {}
-    bool is_open() const { return in_.is_open(); }
+    explicit LineReader(std::unique_ptr<std::istream> in) : in_(std::move(in)) {}
     std::size_t line_number() const { return line_; }
 
     // False at the end of the file; throws on an over-long line.
@@ -77,8 +79,8 @@ public:
         line.clear();
         for (;;) {
             if (pos_ == len_) {
-                in_.read(buf_.data(), static_cast<std::streamsize>(buf_.size()));
-                len_ = static_cast<std::size_t>(in_.gcount());
+                in_->read(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+                len_ = static_cast<std::size_t>(in_->gcount());
                 pos_ = 0;
                 if (len_ == 0) {
                     if (line.empty() && !pending_) return false;
@@ -107,7 +109,7 @@ public:
     }
 
 private:
-    std::ifstream in_;
+    std::unique_ptr<std::istream> in_;
     std::array<char, 1 << 16> buf_{};
     std::size_t pos_ = 0, len_ = 0, line_ = 0;
     bool pending_ = false;  // bytes of an unterminated last line have been read
@@ -191,10 +193,18 @@ void for_each_close_pair(const Configuration& c, double range, F&& f)
     const std::size_t n = c.size();
     const std::array<double, 3> box{c.lx, c.ly, c.lz};
 
-    // Cells no smaller than the range, and no more cells than about 2N (sparse boxes).
+    // Cells no smaller than the range, and no more cells than about 2N (sparse boxes).  A flat
+    // or huge box can still give far more (floor(L / size) per axis, volume overflowing to
+    // inf), so the size grows until the count is bounded: no allocation beyond O(N).
     const double volume = c.lx * c.ly * c.lz;
-    const double cell_size =
+    double cell_size =
         std::max(range, std::cbrt(volume / (2.0 * static_cast<double>(std::max<std::size_t>(n, 1)))));
+    auto cell_count = [&] {
+        double count = 1;
+        for (const double l : box) count *= std::max(1.0, std::floor(l / cell_size));
+        return count;
+    };
+    while (cell_count() > 2.0 * static_cast<double>(n) + 27.0) cell_size *= 2;
     static_assert(!decltype(c.position)::IsRowMajor, "x, y, z of each particle in turn");
     const BoxCellList cells(box, std::span<const double>(c.position.data(), 3 * n), cell_size,
                             Binning::periodic, 1e6);
@@ -228,7 +238,12 @@ double max_surface_overlap(const Configuration& config)
     return deepest;
 }
 
-Configuration read_configuration(const std::string& path, double max_overlap)
+namespace {
+
+// Gives the text afresh for each of the two passes (the file, or a stream over a string).
+using Opener = std::function<std::unique_ptr<std::istream>()>;
+
+Configuration read_lines(const Opener& open, const std::string& path, double max_overlap)
 {
     if (!(max_overlap >= 0) || !std::isfinite(max_overlap))
         throw Error(path + ": max_overlap = " + number(max_overlap) +
@@ -239,9 +254,7 @@ Configuration read_configuration(const std::string& path, double max_overlap)
     std::string line;
     std::size_t data_lines = 0;
     {
-        LineReader reader(path);
-        if (!reader.is_open())
-            throw Error(path + ": cannot open for reading (" + std::strerror(errno) + ")");
+        LineReader reader(open());
         while (reader.next(line, path)) {
             if (classify(line, path, reader.line_number()) != LineKind::data) continue;
             if (++data_lines > max_particles + 1)
@@ -267,9 +280,7 @@ Configuration read_configuration(const std::string& path, double max_overlap)
     static constexpr std::array<const char*, 3> box_names{"Lx", "Ly", "Lz"};
     static constexpr std::array<const char*, 4> particle_names{"x", "y", "z", "radius"};
 
-    LineReader reader(path);
-    if (!reader.is_open())
-        throw Error(path + ": cannot open for reading (" + std::strerror(errno) + ")");
+    LineReader reader(open());
     while (reader.next(line, path)) {
         const std::size_t line_number = reader.line_number();
         auto where = [&] { return at(path, line_number); };
@@ -292,6 +303,10 @@ Configuration read_configuration(const std::string& path, double max_overlap)
                 if (!(box[d] > 0))
                     throw Error(where() + ": " + box_names[d] + " = " + std::string(tokens[d]) +
                                 " is out of range; expected " + box_names[d] + " > 0");
+                if (box[d] > max_box_edge)
+                    throw Error(where() + ": " + box_names[d] + " = " + std::string(tokens[d]) +
+                                " is out of range; expected " + box_names[d] + " <= " + number(max_box_edge) +
+                                " (positions would lose their resolution)");
             }
             have_box = true;
             continue;
@@ -380,6 +395,27 @@ Configuration read_configuration(const std::string& path, double max_overlap)
         throw Error(msg.str());
     }
     return config;
+}
+
+}  // namespace
+
+Configuration read_configuration(const std::string& path, double max_overlap)
+{
+    return read_lines(
+        [&]() -> std::unique_ptr<std::istream> {
+            auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
+            if (!in->is_open())
+                throw Error(path + ": cannot open for reading (" + std::strerror(errno) + ")");
+            return in;
+        },
+        path, max_overlap);
+}
+
+Configuration parse_configuration_text(const std::string& text, const std::string& source,
+                                       double max_overlap)
+{
+    return read_lines([&] { return std::make_unique<std::istringstream>(text); },
+                      source.empty() ? "<configuration>" : source, max_overlap);
 }
 
 void write_configuration(const std::string& path, const Configuration& config)

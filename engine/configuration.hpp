@@ -21,9 +21,15 @@ struct Configuration {
 };
 
 // Reads and validates a configuration; throws engine::Error naming the file and line
-// (unreadable file, wrong field count, non-numeric or non-finite values, radius <= 0,
-// fewer than 2 particles, particles outside the box, overlaps deeper than max_overlap * a).
+// (unreadable file, wrong field count, non-numeric or non-finite values, a box edge outside
+// (0, 1e6], radius <= 0, fewer than 2 particles, particles outside the box, overlaps deeper
+// than max_overlap * a).
 Configuration read_configuration(const std::string& path, double max_overlap = 0.1);
+
+// The same checks on text already in memory; `source` names it in messages (a file name or
+// a label such as "<fuzz>").
+Configuration parse_configuration_text(const std::string& text, const std::string& source,
+                                       double max_overlap = 0.1);
 
 // Writes atomically (temporary file, flush, rename) with 17 significant digits.
 void write_configuration(const std::string& path, const Configuration& config);

@@ -4,6 +4,7 @@
 #include "engine/scene_parser.hpp"
 
 #include "engine/error.hpp"
+#include "engine/toml_text_check.hpp"
 
 #include <toml++/toml.h>
 
@@ -397,9 +398,9 @@ std::vector<std::string> override_key_parts(const std::string& key, const std::s
     const auto invalid = [&] {
         return Error(label + ": " + toml_quoted(key) + " is not a valid key; expected dotted.key=value");
     };
-    // One line: a line break could hide table headers, a comment could hide the key; and not
-    // a header itself (toml++ 3.3 asserts on "[[=", see check_table_headers).
-    if (key.find_first_of("\r\n") != std::string::npos || key.front() == '[') throw invalid();
+    // One line: a line break could hide table headers, a comment could hide the key; and
+    // nothing toml++ 3.3 mishandles (engine/toml_text_check.hpp).
+    if (key.find_first_of("\r\n") != std::string::npos || find_toml_text_problem(key + " = 0")) throw invalid();
     toml::table t;
     try {
         t = toml::parse(key + " = 0", label);
@@ -433,7 +434,8 @@ void erase_key(Context& ctx, toml::table* table, const std::string& dotted, std:
 
 void apply_override(Context& ctx, const std::string& spec)
 {
-    const std::string label = "--set " + spec;
+    std::string label = "--set ";
+    for (const char c : spec) label += c == '\n' ? "\\n" : c == '\r' ? "\\r" : std::string(1, c);  // one line
     const auto eq = spec.find('=');
     const std::string key = eq == std::string::npos ? std::string{} : trim(spec.substr(0, eq));
     if (key.empty()) throw Error(label + ": expected dotted.key=value (e.g. physics.mu=0.5)");
@@ -444,7 +446,7 @@ void apply_override(Context& ctx, const std::string& spec)
     // (so that run.flow=extension works without quotes).  A newline would smuggle in more keys.
     toml::table snippet;
     bool parsed = false;
-    if (value.find_first_of("\r\n") == std::string::npos) {
+    if (value.find_first_of("\r\n") == std::string::npos && !find_toml_text_problem(key + " = " + value)) {
         try {
             snippet = toml::parse(key + " = " + value, label);
             parsed = true;
@@ -465,7 +467,11 @@ void apply_override(Context& ctx, const std::string& spec)
     for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
         dotted += (k ? "." : "") + parts[k];
         src = src->get(parts[k])->as_table();
-        if (!dst->get(parts[k]) || !dst->get(parts[k])->is_table()) {
+        // "run = 5" in the file stays an error, not silently replaced by a table.
+        if (const auto* existing = dst->get(parts[k]); existing && !existing->is_table())
+            ctx.fail(dotted, &existing->source(),
+                     dotted + " has type " + type_and_value(*existing) + "; expected a table");
+        if (!dst->get(parts[k])) {
             dst->insert_or_assign(parts[k], toml::table{});
             ctx.origins[dotted] = label;  // the table itself came from here
         }
@@ -686,37 +692,14 @@ Scene validate(const Context& ctx)
     return s;
 }
 
-// toml++ 3.3 enters its key parser after "[" or "[[" without checking that a key follows
-// ("[[[1]]]", "[\x02]", "[]"): an assertion, undefined behaviour in a release build (fixed
-// upstream after 3.3).  So a line that starts with "[" must go on with a bare or quoted key.
-// Lines of multi-line strings and arrays are checked too; no valid scene has such a line.
-void check_table_headers(const std::string& text, const std::string& source)
-{
-    std::size_t line = 1;
-    for (std::size_t k = 0; k < text.size(); ++line) {
-        const std::size_t end = std::min(text.find('\n', k), text.size());
-        std::size_t c = text.find_first_not_of(" \t", k);
-        if (c < end && text[c] == '[') {
-            c = text[c + 1] == '[' ? c + 2 : c + 1;  // "[" or "[[": c + 1 <= end < size() + 1
-            while (c < end && (text[c] == ' ' || text[c] == '\t')) ++c;
-            const auto ch = c < end ? static_cast<unsigned char>(text[c]) : '\n';
-            if (!(std::isalnum(ch) || ch == '_' || ch == '-' || ch == '"' || ch == '\''))
-                throw Error(source + ":" + std::to_string(line)
-                            + ": TOML syntax error: a table header must start with a bare or quoted key, saw "
-                            + (ch < 0x20 || ch >= 0x7f ? toml_quoted(std::string(1, static_cast<char>(ch)))
-                                                       : "'" + std::string(1, static_cast<char>(ch)) + "'"));
-        }
-        k = end + 1;
-    }
-}
-
 Scene parse(const std::string& text, const std::string& source, std::optional<std::filesystem::path> base,
             const std::vector<std::string>& overrides)
 {
     Context ctx;
     ctx.source = source.empty() ? "<scene>" : source;
     ctx.base = std::move(base);
-    check_table_headers(text, ctx.source);
+    if (const auto problem = find_toml_text_problem(text))
+        throw Error(ctx.source + ":" + std::to_string(problem->line) + ": TOML syntax error: " + problem->message);
     try {
         ctx.root = toml::parse(text, ctx.source);
     } catch (const toml::parse_error& e) {

@@ -59,7 +59,7 @@ void check_state(const World& world, const Scene& scene)
         const double fraction = (ai + aj - q.distance[k]) / std::min(ai, aj);
         if (!(fraction <= limit)) {
             std::ostringstream m;
-            m.precision(4);
+            m.precision(6);
             m << "overlap " << fraction << " of the smaller radius in " << pair_name(world, k)
               << " exceeds numerics.max_overlap = " << limit
               << " (contacts too soft for this rate: raise physics.kn or lower numerics.disp_max)";

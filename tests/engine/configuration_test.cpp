@@ -370,4 +370,24 @@ TEST_F(ConfigurationFiles, RejectsAnInvalidOverlapAllowance)
     EXPECT_EQ(error_of(path, 0.0), "");
 }
 
+// Found by the bad-input corpus: a 1e150 box made a cell list of 10^12 cells (std::bad_alloc).
+TEST_F(ConfigurationFiles, RejectsABoxEdgeAboveAMillionRadii)
+{
+    const auto path = file("huge.txt", "1e150 1e150 2\n0 0 0 1\n5 5 0 1\n");
+    EXPECT_EQ(error_of(path), path + ":1: Lx = 1e150 is out of range; expected Lx <= 1e+06 (positions "
+                                     "would lose their resolution)");
+    EXPECT_EQ(error_of(file("flat.txt", "1e6 1e6 2\n0 0 0 1\n5 5 0 1\n")), "");
+}
+
+TEST(Configuration, MaxSurfaceOverlapOfAHugeSparseBoxNeedsNoHugeCellList)
+{
+    engine::Configuration c;
+    c.lx = c.ly = 1e150;
+    c.lz = 2;
+    c.position.resize(3, 2);
+    c.position << 0, 2.5, 0, 0, 0, 0;  // x = 0 and 2.5: a gap of 0.5
+    c.radius.setOnes(2);
+    EXPECT_DOUBLE_EQ(engine::max_surface_overlap(c), -0.5);
+}
+
 }  // namespace

@@ -600,4 +600,37 @@ TEST(SceneParser, ConfigPathIsRelativeToTheSceneFile)
               "here.txt");
 }
 
+// ---------------------------------------------------------------- found by tests/fuzz/fuzz_scene
+
+TEST(SceneParser, AnOverrideKeyThatIsOnlyACommentOrSpansLinesIsRefused)
+{
+    // "# note = 1" read as TOML has no key at all (it used to index an empty key list).
+    EXPECT_EQ(error_of(base, {"# note=1"}), "--set # note=1: \"# note\" is not a valid key; expected dotted.key=value");
+    EXPECT_EQ(error_of(base, {"[run]\nrate=1"}),
+              "--set [run]\\nrate=1: \"[run]\\nrate\" is not a valid key; expected dotted.key=value");
+}
+
+TEST(SceneParser, NonAsciiOutsideStringsIsASyntaxErrorAndInsideThemIsText)
+{
+    // toml++ 3.3 reaches __builtin_unreachable on U+0424 where whitespace may be.
+    EXPECT_EQ(error_of(base + "\xd0\xa4 = 1\n"),
+              "scene.toml:6: TOML syntax error: byte 0xd0 outside a string or comment; expected ASCII there "
+              "(non-ASCII text belongs in a quoted string)");
+    EXPECT_NE(error_of(base + "[output]\ndir = 5.'\xd0\xa4'\n").find("scene.toml:7: TOML syntax error: byte 0xd0"),
+              std::string::npos);
+    EXPECT_NE(error_of(base, {"output.d\xd0\xa4r=1"}).find("is not a valid key"), std::string::npos);
+    const auto scene = engine::parse_scene_text(base + "# \xd0\xa4\n[output]\ndir = \"runs/\xd0\xa4\" # \xd0\xa4\n",
+                                                "scene.toml", {"output.dir=\xd0\xa4"});
+    EXPECT_EQ(scene.output.dir, "\xd0\xa4");
+    EXPECT_EQ(engine::parse_scene_text(base + "[output]\ndir = \"\"\"a\n\xd0\xa4\"\"\"\n", "scene.toml").output.dir,
+              "a\n\xd0\xa4");
+}
+
+TEST(SceneParser, AnOverrideInsideAKeyThatIsNotATableNamesTheFileLine)
+{
+    // The apps add run.flow=...: "run = 5" used to be replaced silently by a table.
+    EXPECT_EQ(error_of("run = 5\n[particles.generator]\nn = 100\n", {"run.flow=shear"}),
+              "scene.toml:1: run has type integer (5); expected a table");
+}
+
 }  // namespace
