@@ -44,6 +44,12 @@ suspflow_test_binary(reliability_tests
     systems/run_faults_test.cpp
 )
 
+# Stability at the extremes (issue 6 item 6): short runs at the edges of the parameter space,
+# about 20 minutes on 2 cores (N = 32000 and 104 Kraynik-Reinelt remaps dominate).  Label `long`.
+add_test(NAME extremes_matrix COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/extremes_matrix.py
+    --build ${PROJECT_BINARY_DIR} --root ${PROJECT_BINARY_DIR}/runs/extremes --out ${PROJECT_BINARY_DIR}/runs/extremes/table.md)
+set_tests_properties(extremes_matrix PROPERTIES LABELS long TIMEOUT 0)
+
 # The apps under SIGINT/SIGTERM/SIGUSR1, 20 kill -9, an occupied run folder, and 1 vs 2 threads
 # (>= 2000 steps per flow): outputs bitwise equal to the uninterrupted run.
 foreach(part signals kill9 refuse determinism)
@@ -70,6 +76,14 @@ add_test(NAME app_extension_rejects_an_unknown_key
     COMMAND suspflow-extension --set physics.frction=1 --out ${PROJECT_BINARY_DIR}/app_test_never_written)
 set_tests_properties(app_extension_rejects_an_unknown_key PROPERTIES
     PASS_REGULAR_EXPRESSION "unknown key physics.frction")
+# The bad-input corpus (truncated, wrong types, NaN, huge N, overlaps, outside the box, binary
+# junk): exit 2, one line naming the file and line, nothing written (tests/data/bad_inputs).
+# Both apps share the parsing (apps/run_app.cpp), so one runs the corpus.
+add_test(NAME app_shear_rejects_the_bad_input_corpus
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_inputs_test.sh $<TARGET_FILE:suspflow-shear>
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_inputs)
+set_tests_properties(app_shear_rejects_the_bad_input_corpus PROPERTIES TIMEOUT 120
+    ENVIRONMENT "OMP_THREAD_LIMIT=1;OPENBLAS_NUM_THREADS=1")
 add_test(NAME app_shear_prints_its_schedule COMMAND suspflow-shear --print-schedule
     --set particles.generator.n=100 --set particles.generator.aspect=[1,1,1])
 set_tests_properties(app_shear_prints_its_schedule PROPERTIES
@@ -78,3 +92,13 @@ set_tests_properties(app_shear_prints_its_schedule PROPERTIES
 # Workflow tools (scripts/suspflow-analyze, scripts/figures.py) on synthetic run folders.
 add_test(NAME analysis_and_figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
 set_tests_properties(analysis_and_figures PROPERTIES LABELS python ENVIRONMENT MPLBACKEND=Agg)
+
+# Campaigns (scripts/suspflow-campaign): expand, GNU parallel runs, resume, aggregate, the
+# Slurm script; real N = 50 runs of the built apps, about 20 s.
+add_test(NAME campaign_tools COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_campaign.py)
+set_tests_properties(campaign_tools PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "MPLBACKEND=Agg;SUSPFLOW_BIN=${PROJECT_BINARY_DIR}/apps")
+# The same on a real single-node Slurm cluster it installs and starts (root, about 1 minute).
+add_test(NAME campaign_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh)
+set_tests_properties(campaign_slurm PROPERTIES LABELS slurm TIMEOUT 900
+    ENVIRONMENT "MPLBACKEND=Agg;SUSPFLOW_BIN=${PROJECT_BINARY_DIR}/apps")

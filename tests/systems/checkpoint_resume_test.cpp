@@ -119,7 +119,9 @@ class CheckpointFormat : public ::testing::Test {
 protected:
     void SetUp() override
     {
-        scene = test_support::small_run_scene(FlowType::shear, 0.05, 0.1, "format");
+        // One folder per test: ctest runs the tests of this fixture side by side.
+        const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+        scene = test_support::small_run_scene(FlowType::shear, 0.05, 0.1, "format_" + test);
         setup = test_support::setup_run(scene);
         std::ostringstream log;
         engine::RunOptions options;

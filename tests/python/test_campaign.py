@@ -1,0 +1,280 @@
+#!/usr/bin/python3
+"""Tests of scripts/suspflow-campaign: campaign files, expand (manifest, axes, log ranges,
+validation that leaves nothing written), local runs with GNU parallel (skip finished,
+a failing run listed with its log, interrupt and resume from the checkpoint), the Slurm
+array script, and aggregate. Real runs of N = 50 at strain 0.1 (about 30 s on 2 cores).
+
+    SUSPFLOW_BIN=build/apps /usr/bin/python3 tests/python/test_campaign.py
+"""
+import csv
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCRIPTS = os.path.join(ROOT, "scripts")
+CAMPAIGN = os.path.join(SCRIPTS, "suspflow-campaign")
+BASE = os.path.join(ROOT, "scenes", "default.toml")
+sys.path.insert(0, SCRIPTS)
+import campaign_spec as spec  # noqa: E402
+
+ENV = dict(os.environ, MPLBACKEND="Agg", SUSPFLOW_BIN=os.environ.get("SUSPFLOW_BIN", os.path.join(ROOT, "build", "apps")))
+SMALL = """
+[campaign]
+root = "{root}"
+base = "{base}"
+[scene]
+run.strain = {strain}
+particles.generator.n = 50
+particles.generator.aspect = [1, 1, 1]
+output.transient = {transient}
+output.snapshot_interval = 0
+output.checkpoint_interval = 0.1
+"""
+# 8 good runs, and one that stops with a numerical failure (exit 4) at its first contact.
+SWEEP = SMALL + """
+[axes]
+flow = ["shear", "extension"]
+rate = {{ log = [0.01, 0.04], count = 2 }}
+seed = {{ range = [1, 2] }}
+[[group]]
+phi = [0.54]
+[[group]]
+phi = [0.5]
+flow = ["shear"]
+rate = [0.04]
+seed = [1]
+numerics.max_overlap = [1e-6]
+"""
+FAILING = "phi0.5_shear_rate0.04_max_overlap1e-06_seed1"
+
+
+def campaign(*args, timeout=300):
+    return subprocess.run([CAMPAIGN, *args], capture_output=True, text=True, env=ENV, timeout=timeout)
+
+
+def write(folder, name, text):
+    path = os.path.join(folder, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def small_campaign(folder, name, root, axes, strain=0.1, transient=0.05):
+    """Writes the small campaign with these [axes] lines into folder/name; returns its path."""
+    text = SMALL.format(root=root, base=BASE, strain=strain, transient=transient) + "[axes]\n" + axes
+    return write(folder, name, text)
+
+
+def manifest(root):
+    with open(os.path.join(root, "manifest.tsv")) as f:
+        return list(csv.DictReader(f, delimiter="\t"))
+
+
+def joblog_ids(root):
+    with open(os.path.join(root, "joblog.tsv")) as f:
+        return [line.rstrip("\n").split(" ")[-1] for line in list(f)[1:]]
+
+
+class Axes(unittest.TestCase):
+    def test_log_range_is_geometric_and_rounded_to_three_digits(self):
+        values = spec.axis_values({"log": [0.002, 0.1], "count": 6}, "t")
+        self.assertEqual(values, [0.002, 0.00437, 0.00956, 0.0209, 0.0457, 0.1])
+        ratios = [b / a for a, b in zip(values, values[1:])]
+        for r in ratios:
+            self.assertAlmostEqual(r, (0.1 / 0.002) ** 0.2, delta=0.01)
+
+    def test_integer_range_is_inclusive_and_linear_spacing_is_even(self):
+        self.assertEqual(spec.axis_values({"range": [1, 7], "step": 3}, "t"), [1, 4, 7])
+        self.assertEqual(spec.axis_values({"linear": [0.5, 0.56], "count": 4}, "t"), [0.5, 0.52, 0.54, 0.56])
+
+    def test_bad_axes_name_the_key(self):
+        cases = [({"log": [0, 1], "count": 3}, "0 < first < last"), ({"log": [1, 2]}, "count"),
+                 ({"range": [3, 1]}, "first <= last"), ([], "at least one value"), ([1, 1], "repeated"),
+                 ({"lin": [1, 2]}, "exactly one of")]
+        for axis, message in cases:
+            with self.assertRaises(spec.CampaignError) as e:
+                spec.axis_values(axis, "c.toml: axes.rate")
+            self.assertIn("axes.rate", str(e.exception))
+            self.assertIn(message, str(e.exception))
+
+    def test_ids_are_readable_and_ordered(self):
+        values = {"run.rate": 0.01, "particles.generator.seed": 3, "run.flow": "shear",
+                  "particles.generator.size_ratio": 1.4, "particles.generator.phi": 0.54, "physics.mu": 0.5}
+        self.assertEqual(spec.run_id(values), "phi0.54_ratio1.4_shear_rate0.01_mu0.5_seed3")
+
+    def test_groups_are_a_union_of_products(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = write(tmp, "c.toml", SWEEP.format(root=tmp, base=BASE, strain=0.1, transient=0.05))
+            c = spec.load_campaign(path)
+            self.assertEqual(len(c.runs), 9)
+            self.assertEqual(len({r.id for r in c.runs}), 9)
+            bad = next(r for r in c.runs if r.id == FAILING)
+            self.assertEqual(bad.scene["numerics"]["max_overlap"], 1e-6)
+            self.assertEqual(bad.scene["numerics"]["threads"], 1)
+            self.assertEqual(bad.scene["particles"]["generator"]["n"], 50)
+            self.assertNotIn("max_overlap", next(r for r in c.runs if r.id != FAILING).scene.get("numerics", {}))
+
+    def test_toml_round_trip(self):
+        import tomllib
+        scene = {"run": {"flow": "shear", "rate": 0.0437}, "particles": {"generator": {"aspect": [5, 5, 2]}},
+                 "physics": {"repulsion": True, "kn": "auto"}, "output": {"dir": 'a "b"'}}
+        self.assertEqual(tomllib.loads(spec.to_toml(scene)), scene)
+
+
+class Expand(unittest.TestCase):
+    def test_an_invalid_scene_leaves_nothing_written(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            root = os.path.join(tmp, "out")
+            r = campaign("expand", small_campaign(tmp, "bad.toml", root, "flow = [\"shear\"]\nrate = [0.02]\nphi = [0.5, 0.8]\n"))
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn("1 of 2 expanded scenes are invalid; nothing written", r.stderr)
+            self.assertRegex(r.stderr, r"phi0.8_shear_rate0.02: .*particles.generator.phi = 0.8 is out of range")
+            self.assertFalse(os.path.exists(root))
+
+    def test_a_flow_that_is_not_a_flow_is_refused(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = campaign("expand", small_campaign(tmp, "bad.toml", tmp + "/out", "flow = [\"shaer\"]\n"))
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("axes.flow: 'shaer' is not a flow", r.stderr)
+
+
+class LocalCampaign(unittest.TestCase):
+    """One campaign, run here: expand, run (one failure), rerun (skips), aggregate."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="suspflow_campaign_test_")
+        cls.root = os.path.join(cls.tmp, "sweep")
+        path = write(cls.tmp, "sweep.toml", SWEEP.format(root=cls.root, base=BASE, strain=0.1, transient=0.05))
+        cls.expand = campaign("expand", path)
+        cls.first = campaign("run", cls.root, "--jobs", "2")
+        cls.mtimes = {row["id"]: os.path.getmtime(os.path.join(cls.root, row["run_dir"], "summary.json"))
+                      for row in manifest(cls.root) if row["id"] != FAILING}
+        cls.second = campaign("run", cls.root, "--jobs", "2")
+        cls.status = campaign("status", cls.root)
+        cls.aggregate = campaign("aggregate", cls.root)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_manifest_lists_every_run_with_its_scene_and_folder(self):
+        self.assertEqual(self.expand.returncode, 0, self.expand.stderr)
+        rows = manifest(self.root)
+        self.assertEqual(len(rows), 9)
+        for row in rows:
+            self.assertTrue(os.path.isfile(os.path.join(self.root, row["scene"])))
+            self.assertTrue(os.path.isdir(os.path.join(self.root, row["run_dir"])))
+        rates = sorted({float(r["run.rate"]) for r in rows})
+        self.assertEqual(rates, [0.01, 0.04])
+        self.assertEqual(rows[0]["numerics.max_overlap"], "-")
+
+    def test_a_failure_is_listed_with_its_log_and_does_not_stop_the_others(self):
+        self.assertEqual(self.first.returncode, 1)
+        log = os.path.join(self.root, "logs", f"{FAILING}.log")
+        self.assertIn(f"failed: {FAILING}: numerical failure; log {log}", self.first.stdout)
+        with open(log) as f:
+            self.assertIn("exceeds numerics.max_overlap", f.read())
+        self.assertEqual(len(self.mtimes), 8)  # every other run has its summary
+        self.assertRegex(self.first.stderr, r"campaign: 8/9 done, 1 failed, 0 interrupted, 0 running, 0 to go")
+
+    def test_a_second_run_skips_finished_and_failed_runs(self):
+        self.assertIn("8 complete, 0 to run", self.second.stderr)
+        self.assertIn("1 failed earlier", self.second.stderr)
+        for row in manifest(self.root):
+            if row["id"] != FAILING:
+                path = os.path.join(self.root, row["run_dir"], "summary.json")
+                self.assertEqual(os.path.getmtime(path), self.mtimes[row["id"]])
+        self.assertEqual(self.status.returncode, 1)
+        self.assertIn("9 runs: 8 complete, 1 failed", self.status.stdout)
+
+    def test_aggregate_makes_the_table_and_the_figures(self):
+        self.assertEqual(self.aggregate.returncode, 0, self.aggregate.stderr)
+        out = os.path.join(self.root, "aggregate")
+        with open(os.path.join(out, "table.tsv")) as f:
+            rows = list(csv.DictReader(f, delimiter="\t"))
+        # 4 points of the first group (2 seeds each), the failing point with its max_overlap split.
+        self.assertEqual(len(rows), 5)
+        for q in ("kappa", "lambda0", "lambda3", "angle", "pressure", "contacts_per_particle"):
+            for s in ("mean", "std", "sem"):
+                self.assertIn(f"{q}_{s}", rows[0])
+        good = [r for r in rows if r["numerics.max_overlap"] == "-"]
+        self.assertEqual(sorted(int(r["runs"]) for r in good), [2, 2, 2, 2])
+        bad = next(r for r in rows if r["numerics.max_overlap"] == "1e-06")
+        self.assertEqual((bad["runs"], bad["failed"]), ("0", "1"))
+        for r in good:  # sem = std / sqrt(M), from the runs' own summaries
+            self.assertAlmostEqual(float(r["kappa_sem"]), float(r["kappa_std"]) / math.sqrt(2), places=6)
+        figures = os.path.join(out, "max_overlap_base", "figures")
+        self.assertTrue(os.path.getsize(os.path.join(figures, "kappa_vs_rate.png")) > 1000)
+
+    def test_z_retry_failed_reruns_only_the_failed_run(self):
+        r = campaign("run", self.root, "--jobs", "2", "--retry-failed")
+        self.assertEqual(r.returncode, 1)
+        self.assertEqual(joblog_ids(self.root), [FAILING])
+
+
+class InterruptAndResume(unittest.TestCase):
+    def test_an_interrupted_campaign_resumes_from_the_checkpoint(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            root = os.path.join(tmp, "long")
+            path = small_campaign(tmp, "long.toml", root, "flow = [\"shear\"]\nrate = [0.02]\nseed = [1]\n", 1.0, 0.5)
+            self.assertEqual(campaign("expand", path).returncode, 0)
+            rid = "shear_rate0.02_seed1"
+            checkpoint = os.path.join(root, "runs", rid, "checkpoint.bin")
+            proc = subprocess.Popen([CAMPAIGN, "run", root], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                    text=True, env=ENV)
+            deadline = time.time() + 60
+            while not os.path.exists(checkpoint) and time.time() < deadline:
+                time.sleep(0.1)
+            proc.send_signal(signal.SIGTERM)
+            out, _ = proc.communicate(timeout=60)
+            self.assertEqual(proc.returncode, 1)
+            self.assertIn(f"interrupted: {rid}: interrupted (checkpointed; resumes)", out)
+            self.assertFalse(os.path.exists(os.path.join(root, "runs", rid, "summary.json")))
+            r = campaign("run", root)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            with open(os.path.join(root, "logs", f"{rid}.log")) as f:
+                log = f.read()
+            self.assertRegex(log, r"resuming from .*checkpoint.bin at strain 0\.[1-9]")
+            self.assertEqual(log.count("=== exit"), 2)
+
+
+class SlurmScript(unittest.TestCase):
+    """The array script without a cluster (tests/slurm/ submits it for real)."""
+
+    def test_array_packs_the_runs_left_and_asks_for_a_warning(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            root = os.path.join(tmp, "s")
+            path = small_campaign(tmp, "s.toml", root, "flow = [\"shear\", \"extension\"]\nrate = {range = [1, 4]}\nseed = [1]\n")
+            self.assertEqual(campaign("expand", path).returncode, 0)
+            os.makedirs(os.path.join(root, "runs", "shear_rate1_seed1"), exist_ok=True)
+            write(os.path.join(root, "runs", "shear_rate1_seed1"), "summary.json", "{}")
+            r = campaign("slurm", root, "--runs-per-task", "3", "--time", "2:00:00", "--warn", "120",
+                         "--partition", "short")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(root, "slurm", "array.sh")) as f:
+                script = f.read()
+            for line in ("#SBATCH --array=0-2", "#SBATCH --cpus-per-task=3", "#SBATCH --ntasks=1",
+                         "#SBATCH --signal=B:USR1@120", "#SBATCH --time=2:00:00", "#SBATCH --partition=short"):
+                self.assertIn(line, script)
+            run_list = re.search(r"^list=(\S+)$", script, re.M).group(1)
+            with open(run_list) as f:
+                ids = f.read().split()
+            self.assertEqual(len(ids), 7)
+            self.assertNotIn("shear_rate1_seed1", ids)
+            self.assertEqual(subprocess.run(["bash", "-n", os.path.join(root, "slurm", "array.sh")]).returncode, 0)
+            # The array-size cap packs more runs per task instead.
+            r = campaign("slurm", root, "--runs-per-task", "1", "--max-array", "2")
+            self.assertIn("7 runs, 4 per array task", r.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
