@@ -87,7 +87,8 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     cli.add_flag("--resume", resume,
                  "continue the run in its folder from checkpoint.bin (nothing to do if summary.json exists; "
                  "starts afresh there if it has no checkpoint)");
-    cli.add_flag("--check", check, "validate the scene and its configuration file, print one line and exit");
+    cli.add_flag("--check", check,
+                 "validate the scene and its configuration file (or the generator's box), print one line and exit");
     cli.add_flag("--print-schedule", print_schedule, "print the step graph (Graphviz dot) and exit");
     cli.footer("Exit status: 0 complete (or already complete), 2 bad input, 3 other error, 4 numerical failure "
                "(last good checkpoint written), 75 interrupted by SIGINT/SIGTERM/SIGUSR1 (checkpoint written; "
@@ -125,7 +126,7 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     const std::string summary = scene.output.dir + "/summary.json";
     if (check) {
         try {
-            if (scene.particles.config) engine::read_configuration(*scene.particles.config);
+            engine::check_scene_configuration(scene);
         } catch (const engine::Error& e) {
             std::cerr << program_name << ": " << e.what() << '\n';
             return 2;

@@ -63,6 +63,11 @@ std::array<double, 3> edges_for(const std::array<double, 3>& aspect, double volu
     return {aspect[0] * scale, aspect[1] * scale, aspect[2] * scale};
 }
 
+double relaxation_skin(double thinnest, double a_big)
+{
+    return std::min(skin_default, 0.99 * (thinnest / 2 - 2 * a_big));
+}
+
 void validate(const GeneratorSpec& s, double interaction_range)
 {
     auto bad = [](const std::string& what) { throw Error("particle generator: " + what); };
@@ -356,9 +361,25 @@ std::array<double, 3> packing_box(const GeneratorSpec& spec)
     return edges_for(spec.aspect, solid / spec.phi);
 }
 
-Configuration generate_packing(const GeneratorSpec& spec, double interaction_range)
+void check_generator(const GeneratorSpec& spec, double interaction_range)
 {
     validate(spec, interaction_range);
+    const auto edges = packing_box(spec);
+    const double volume = edges[0] * edges[1] * edges[2];
+    const double thinnest = *std::min_element(edges.begin(), edges.end());
+    if (thinnest < 2.0 * interaction_range) refuse_thin_box(spec, edges, volume, interaction_range);
+
+    // The relaxation needs a unique nearest image within its neighbour range.
+    const double a_big = (spec.size_ratio == 1.0 ? 1.0 : spec.size_ratio) * (1 + inflation);
+    if (!(relaxation_skin(thinnest, a_big) >= 0.05))
+        throw Error("particle generator: box " + fmt(edges[0], 3) + " x " + fmt(edges[1], 3) +
+                    " x " + fmt(edges[2], 3) + " a is too small to generate in; expected every "
+                    "edge >= " + fmt(4 * a_big + 0.1, 3) + " a (more particles or a thicker aspect)");
+}
+
+Configuration generate_packing(const GeneratorSpec& spec, double interaction_range)
+{
+    check_generator(spec, interaction_range);
     const int n = spec.n;
     const double beta = spec.size_ratio;
     const bool mono = beta == 1.0;
@@ -368,17 +389,9 @@ Configuration generate_packing(const GeneratorSpec& spec, double interaction_ran
     std::vector<double> radius(static_cast<std::size_t>(n), 1.0);
     for (int i = n1; i < n; ++i) radius[static_cast<std::size_t>(i)] = beta;
     const auto edges = packing_box(spec);
-    const double volume = edges[0] * edges[1] * edges[2];
     const double thinnest = *std::min_element(edges.begin(), edges.end());
-    if (thinnest < 2.0 * interaction_range) refuse_thin_box(spec, edges, volume, interaction_range);
-
-    // The relaxation needs a unique nearest image within its neighbour range.
     const double a_big = (mono ? 1.0 : beta) * (1 + inflation);
-    const double skin = std::min(skin_default, 0.99 * (thinnest / 2 - 2 * a_big));
-    if (!(skin >= 0.05))
-        throw Error("particle generator: box " + fmt(edges[0], 3) + " x " + fmt(edges[1], 3) +
-                    " x " + fmt(edges[2], 3) + " a is too small to generate in; expected every "
-                    "edge >= " + fmt(4 * a_big + 0.1, 3) + " a (more particles or a thicker aspect)");
+    const double skin = relaxation_skin(thinnest, a_big);
 
     // Random centres in the box, then relax the overlaps of slightly inflated spheres until
     // the true surfaces keep a gap of at least inflation * (a_i + a_j) / 2.

@@ -13,6 +13,10 @@ namespace engine {
 // Deterministic for a given seed; max overlap below 1e-3 a for phi up to 0.60 or more.
 Configuration generate_packing(const GeneratorSpec& spec, double interaction_range);
 
+// The checks generate_packing makes before it relaxes anything (parameters, box edges against
+// the interaction range): what `--check` runs.  Throws engine::Error like generate_packing.
+void check_generator(const GeneratorSpec& spec, double interaction_range);
+
 // Species numbers from the volume fractions (physics.md 12): N1 small spheres of radius 1 and
 // N2 = N - N1 large ones of radius size_ratio, N1 = round(N b^3 (1-x) / (b^3 (1-x) + x)) with
 // b = size_ratio and x = large_volume_fraction; monodisperse (b = 1) is N1 = N.  Throws

@@ -61,8 +61,17 @@ void check_state(const World& world, const Scene& scene)
             std::ostringstream m;
             m.precision(6);
             m << "overlap " << fraction << " of the smaller radius in " << pair_name(world, k)
-              << " exceeds numerics.max_overlap = " << limit
-              << " (contacts too soft for this rate: raise physics.kn or lower numerics.disp_max)";
+              << " exceeds numerics.max_overlap = " << limit;
+            // Above frictional jamming the contact network can only flow by overlapping, so a
+            // stiffer kn postpones the stop but does not prevent it.
+            double solid = 0;
+            for (Eigen::Index c = 0; c < p.radius.size(); ++c) solid += p.radius[c] * p.radius[c] * p.radius[c];
+            const double phi = 4.0 / 3.0 * 3.14159265358979 * solid / world.cell.volume();
+            if (scene.physics.mu_static > 0 && phi > 0.58)
+                m << " (phi = " << phi << " is above frictional jamming, about 0.58 at mu >= 0.5: the network flows only by"
+                  << " overlapping; lower phi or physics.mu)";
+            else
+                m << " (contacts too soft for this rate: raise physics.kn or lower numerics.disp_max)";
             fail(world, m.str());
         }
     }

@@ -41,6 +41,17 @@ double scene_interaction_range(const Scene& scene, double largest_radius)
     return (2.0 + scene.physics.lub_max_gap) * largest_radius + scene.numerics.skin;
 }
 
+void check_scene_configuration(const Scene& scene)
+{
+    if (scene.particles.config) {
+        read_configuration(*scene.particles.config);
+        return;
+    }
+    if (!scene.particles.generator) throw Error(scene.source + ": no particles (set particles.config or [particles.generator])");
+    const auto& g = *scene.particles.generator;
+    check_generator(g, scene_interaction_range(scene, g.size_ratio));
+}
+
 Configuration scene_configuration(const Scene& scene)
 {
     if (scene.particles.config) return read_configuration(*scene.particles.config);

@@ -14,6 +14,10 @@ void setup_world(World& world, const Scene& scene, const Configuration& config);
 // The configuration of a scene: read from particles.config or generated.
 Configuration scene_configuration(const Scene& scene);
 
+// Validates what scene_configuration would use without generating: reads the configuration
+// file, or checks the generator's parameters and box (apps' --check).
+void check_scene_configuration(const Scene& scene);
+
 // The largest interaction range of a scene's particles plus the Verlet skin (a).
 double scene_interaction_range(const Scene& scene, double largest_radius);
 

@@ -50,8 +50,10 @@ CASES = [
                                                  "output.checkpoint_interval": 10}, "run"),
     ("rate 10, extension", "extension", {"run.rate": 10}, "run"),
     ("phi 0.62, extension", "extension", {"particles.generator.phi": 0.62}, "stops"),
-    ("phi 0.62, kn 1e5", "shear", {"particles.generator.phi": 0.62, "physics.kn": 1e5}, "run"),
-    ("phi 0.62, kn 1e5, extension", "extension", {"particles.generator.phi": 0.62, "physics.kn": 1e5}, "run"),
+    ("phi 0.62, kn 1e5", "shear", {"particles.generator.phi": 0.62, "physics.kn": 1e5}, "stops"),
+    ("phi 0.62, kn 1e5, extension", "extension", {"particles.generator.phi": 0.62, "physics.kn": 1e5}, "stops"),
+    ("phi 0.62, mu 0", "shear", {"particles.generator.phi": 0.62, "physics.mu": 0}, "run"),
+    ("phi 0.62, mu 0, extension", "extension", {"particles.generator.phi": 0.62, "physics.mu": 0}, "run"),
 ]
 
 

@@ -84,6 +84,13 @@ add_test(NAME app_shear_rejects_the_bad_input_corpus
             ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_inputs)
 set_tests_properties(app_shear_rejects_the_bad_input_corpus PROPERTIES TIMEOUT 120
     ENVIRONMENT "OMP_THREAD_LIMIT=1;OPENBLAS_NUM_THREADS=1")
+add_test(NAME app_check_refuses_a_box_thinner_than_the_interaction_range
+    COMMAND suspflow-shear --check --set particles.generator.n=2)
+set_tests_properties(app_check_refuses_a_box_thinner_than_the_interaction_range PROPERTIES
+    WILL_FAIL TRUE)
+add_test(NAME app_check_names_the_smallest_n
+    COMMAND sh -c "$<TARGET_FILE:suspflow-shear> --check --set particles.generator.n=2 2>&1; test $? -eq 2")
+set_tests_properties(app_check_names_the_smallest_n PROPERTIES PASS_REGULAR_EXPRESSION "use more particles, N >= 26")
 add_test(NAME app_shear_prints_its_schedule COMMAND suspflow-shear --print-schedule
     --set particles.generator.n=100 --set particles.generator.aspect=[1,1,1])
 set_tests_properties(app_shear_prints_its_schedule PROPERTIES
