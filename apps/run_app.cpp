@@ -1,5 +1,6 @@
 #include "apps/run_app.hpp"
 
+#include "engine/checkpoint.hpp"
 #include "engine/configuration.hpp"
 #include "engine/error.hpp"
 #include "engine/interrupt.hpp"
@@ -154,7 +155,10 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
 
         engine::Configuration config_data;
         try {
-            config_data = engine::scene_configuration(scene);   // a bad configuration is bad input
+            // A resumed run takes its particles from the checkpoint: no packing to regenerate.
+            config_data = resume && engine::has_checkpoint(scene.output.dir)
+                               ? engine::checkpoint_configuration(scene.output.dir)
+                               : engine::scene_configuration(scene);   // a bad configuration is bad input
         } catch (const engine::Error& e) {
             std::cerr << program_name << ": " << e.what() << '\n';
             return 2;

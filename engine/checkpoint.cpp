@@ -352,6 +352,7 @@ std::string checkpoint_scene_key(const Scene& scene)
     s.output.dir = "";
     s.output.overwrite = false;
     s.numerics.threads = 0;
+    s.output.checkpoint_interval = 0;
     return scene_to_toml(s);
 }
 
@@ -384,8 +385,16 @@ std::string serialize_checkpoint(const World& world, const LoopState& loop, cons
     return out;
 }
 
-void parse_checkpoint(const std::string& bytes, const std::string& source, const std::string& scene_key, World& world,
-                      LoopState& loop)
+namespace {
+
+struct Verified {
+    std::uint64_t n = 0, n_pairs = 0;
+    const char* payload = nullptr;
+    std::size_t size = 0;
+};
+
+// The header's checks: magic, version, sizes, checksum of the payload.
+Verified verify(const std::string& bytes, const std::string& source)
 {
     BinaryReader head(bytes.data(), std::min(bytes.size(), header_size), source);
     head.section("header");
@@ -397,25 +406,95 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
         head.fail("format version " + std::to_string(version) + "; this build reads version " +
                   std::to_string(checkpoint_format_version));
     head.get<std::uint32_t>();
-    const auto n = head.get<std::uint64_t>(), n_pairs = head.get<std::uint64_t>();
+    Verified v;
+    v.n = head.get<std::uint64_t>();
+    v.n_pairs = head.get<std::uint64_t>();
     const auto payload_size = head.get<std::uint64_t>(), checksum = head.get<std::uint64_t>();
     if (payload_size != bytes.size() - header_size)
         head.fail("payload of " + std::to_string(bytes.size() - header_size) + " bytes where the header says " +
                   std::to_string(payload_size) + " (truncated file?)");
-    const char* payload = bytes.data() + header_size;
-    if (fnv1a64(payload, payload_size) != checksum) head.fail("checksum mismatch: the file is corrupted");
-    if (n < 2 || n > max_entries || n_pairs > max_entries) head.fail("sizes " + std::to_string(n) + " particles");
+    v.payload = bytes.data() + header_size;
+    v.size = payload_size;
+    if (fnv1a64(v.payload, v.size) != checksum) head.fail("checksum mismatch: the file is corrupted");
+    if (v.n < 2 || v.n > max_entries || v.n_pairs > max_entries) head.fail("sizes " + std::to_string(v.n) + " particles");
+    return v;
+}
 
-    BinaryReader r(payload, payload_size, source);
+std::string read_whole(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return {};
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// Calls `use(bytes, path)` on checkpoint.bin, then on checkpoint.prev.bin if the first is
+// missing or `use` throws a damage error; returns the path used.
+template <class Use>
+std::string with_loadable_checkpoint(const std::string& dir, Use use)
+{
+    std::string errors;
+    for (const std::string name : {"checkpoint.bin", "checkpoint.prev.bin"}) {
+        const std::string path = dir + "/" + name;
+        if (!fs::exists(path)) {
+            errors += (errors.empty() ? "" : "; ") + path + ": missing";
+            continue;
+        }
+        try {
+            use(read_whole(path), path);
+            return path;
+        } catch (const Error& e) {
+            // Another scene is not damage: the previous checkpoint belongs to the same run.
+            if (std::string(e.what()).find("written for another scene") != std::string::npos) throw;
+            errors += (errors.empty() ? "" : "; ") + std::string(e.what());
+        }
+    }
+    throw Error("no checkpoint in " + dir + " loads: " + errors);
+}
+
+}  // namespace
+
+void parse_checkpoint(const std::string& bytes, const std::string& source, const std::string& scene_key, World& world,
+                      LoopState& loop)
+{
+    const Verified v = verify(bytes, source);
+    BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
     const std::string stored = r.get_string();
     if (stored != scene_key)
         throw Error(source + ": written for another scene (" + first_difference(stored, scene_key) +
                     "); resume with the scene of that run or start a new run folder");
-    get_world(r, world, n, n_pairs);
+    get_world(r, world, v.n, v.n_pairs);
     get_loop(r, loop);
     r.expect_tag("END.");
     if (!r.done()) r.fail("bytes after the end marker");
+}
+
+Configuration checkpoint_configuration(const std::string& dir)
+{
+    Configuration config;
+    with_loadable_checkpoint(dir, [&](const std::string& bytes, const std::string& path) {
+        const Verified v = verify(bytes, path);
+        BinaryReader r(v.payload, v.size, path);
+        r.expect_tag("SCEN");
+        r.get_string();
+        r.expect_tag("CLOK");
+        for (int k = 0; k < 2; ++k) r.get<double>();
+        r.get<std::int64_t>();
+        r.expect_tag("CELL");
+        components::Cell cell;
+        get_cell(r, cell);
+        r.expect_tag("PART");
+        Eigen::Matrix3Xd position;
+        r.get_matrix(position, 3, static_cast<std::int64_t>(v.n));
+        r.get_matrix(config.radius, static_cast<std::int64_t>(v.n), 1);
+        config.lx = cell.lx;
+        config.ly = cell.ly;
+        config.lz = cell.lz;
+        config.position.setZero(3, static_cast<Eigen::Index>(v.n));   // placeholders: the load overwrites them
+    });
+    return config;
 }
 
 void write_checkpoint(const std::string& dir, const std::string& bytes)
@@ -444,30 +523,13 @@ bool has_checkpoint(const std::string& dir)
 
 std::string load_checkpoint(const std::string& dir, const std::string& scene_key, World& world, LoopState& loop)
 {
-    std::string errors;
-    for (const std::string name : {"checkpoint.bin", "checkpoint.prev.bin"}) {
-        const std::string path = dir + "/" + name;
-        std::ifstream in(path, std::ios::binary);
-        if (!in) {
-            errors += (errors.empty() ? "" : "; ") + path + ": missing";
-            continue;
-        }
-        std::ostringstream ss;
-        ss << in.rdbuf();
-        try {
-            World candidate = world;
-            LoopState state;
-            parse_checkpoint(ss.str(), path, scene_key, candidate, state);
-            world = std::move(candidate);
-            loop = std::move(state);
-            return path;
-        } catch (const Error& e) {
-            // Another scene is not damage: the previous checkpoint belongs to the same run.
-            if (std::string(e.what()).find("written for another scene") != std::string::npos) throw;
-            errors += (errors.empty() ? "" : "; ") + std::string(e.what());
-        }
-    }
-    throw Error("no checkpoint in " + dir + " loads: " + errors);
+    return with_loadable_checkpoint(dir, [&](const std::string& bytes, const std::string& path) {
+        World candidate = world;
+        LoopState state;
+        parse_checkpoint(bytes, path, scene_key, candidate, state);
+        world = std::move(candidate);
+        loop = std::move(state);
+    });
 }
 
 }  // namespace engine

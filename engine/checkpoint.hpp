@@ -12,6 +12,7 @@
 // and the new file is renamed into place, so a crash at any moment leaves one that loads.
 #pragma once
 
+#include "engine/configuration.hpp"
 #include "engine/run_output.hpp"
 #include "engine/scene.hpp"
 #include "engine/world.hpp"
@@ -39,7 +40,7 @@ struct LoopState {
 };
 
 // The scene as the checkpoint records it: the resolved TOML with the keys that cannot change
-// the trajectory (run folder, overwrite, thread count) neutralised.
+// the trajectory (run folder, overwrite, thread count, checkpoint cadence) neutralised.
 std::string checkpoint_scene_key(const Scene& scene);
 
 std::string serialize_checkpoint(const World& world, const LoopState& loop, const std::string& scene_key);
@@ -56,6 +57,10 @@ bool has_checkpoint(const std::string& dir);
 // truncation) when neither loads, and when the checkpoint was written for another scene
 // (naming the first line that differs).  Returns the path it loaded.
 std::string load_checkpoint(const std::string& dir, const std::string& scene_key, World& world, LoopState& loop);
+
+// The box and radii of the newest loadable checkpoint in `dir` as a configuration (positions
+// are placeholders), so a resumed run builds its World without regenerating the packing.
+Configuration checkpoint_configuration(const std::string& dir);
 
 // Parses one checkpoint file's bytes into world and loop (tests; `source` names it in errors).
 void parse_checkpoint(const std::string& bytes, const std::string& source, const std::string& scene_key, World& world,
