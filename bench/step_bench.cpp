@@ -1,7 +1,8 @@
 // step_bench.cpp: one full predictor-corrector step (issue 3 item 10) at phi = 0.54, rate 0.02,
 // from a contact-free random start, both flows, 1 and 2 threads.  Counters: steps/s,
 // particle_steps/s, strain/s, and seconds per step of every system and solver phase.
-// Args: N, flow (0 shear, 1 extension), threads, solver (0 direct, 1 pcg: the scene default).
+// Args: N, flow (0 shear, 1 extension), threads, solver (0 direct, 1 pcg: the scene default,
+// 2 block-Jacobi).
 #include "bench/bench_support.hpp"
 #include "engine/world_setup.hpp"
 #include "systems/schedule.hpp"
@@ -33,6 +34,11 @@ int blas_threads()
 {
     const char* v = std::getenv("SUSPFLOW_BENCH_BLAS_THREADS");
     return v ? std::max(1, std::atoi(v)) : 1;
+}
+
+engine::Solver solver_of(long k)
+{
+    return k == 0 ? engine::Solver::direct : k == 1 ? engine::Solver::pcg : engine::Solver::block_jacobi;
 }
 
 void run_steps(benchmark::State& state, int n, bool shear, engine::Solver solver)
@@ -79,28 +85,29 @@ void full_step(benchmark::State& state)
 {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(2)));
     run_steps(state, static_cast<int>(state.range(0)), state.range(1) == 0,
-              state.range(3) == 0 ? engine::Solver::direct : engine::Solver::pcg);
+              solver_of(state.range(3)));
 }
 
-// Scaling with N (issue 5 item 6): default settings (pcg), shear, one thread, fixed step counts.
+// Scaling with N (issue 5 item 6): default settings with the pcg or the block-Jacobi solver,
+// shear, one thread, fixed step counts.
 void scaling_step(benchmark::State& state)
 {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
-    run_steps(state, static_cast<int>(state.range(0)), true, engine::Solver::pcg);
+    run_steps(state, static_cast<int>(state.range(0)), true, solver_of(state.range(1)));
 }
 
 }  // namespace
 
 BENCHMARK(full_step)
-    ->ArgNames({"N", "ext", "threads", "pcg"})
-    ->ArgsProduct({{500, 2000, 8000}, {0, 1}, {1, 2}, {0, 1}})
+    ->ArgNames({"N", "ext", "threads", "solver"})
+    ->ArgsProduct({{500, 2000, 8000}, {0, 1}, {1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);
 
-BENCHMARK(scaling_step)->ArgName("N")->Arg(500)->Iterations(200)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(scaling_step)->ArgName("N")->Arg(2000)->Iterations(60)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(scaling_step)->ArgName("N")->Arg(8000)->Iterations(15)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(scaling_step)->ArgName("N")->Arg(32000)->Iterations(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{500}, {1, 2}})->Iterations(200)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{2000}, {1, 2}})->Iterations(60)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{8000}, {1, 2}})->Iterations(15)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{32000}, {1, 2}})->Iterations(4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

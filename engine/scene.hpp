@@ -17,7 +17,7 @@ enum class LubricationModel { none, normal, tangential };
 enum class Integrator { predictor_corrector, euler };
 enum class RepulsionPrefactor { derjaguin, unit };
 enum class Ordering { automatic, amd, metis, cholmod };   // cholmod: CHOLMOD's own default choice
-enum class Solver { direct, pcg };
+enum class Solver { direct, pcg, block_jacobi };
 
 struct GeneratorSpec {
     int n = 2000;                      // number of particles, >= 2 (physics.md 14)
@@ -58,8 +58,9 @@ struct NumericsSpec {
     double skin = 0.4;                 // Verlet skin (a), > 0
     int threads = 0;                   // 0 = all cores
     Ordering ordering = Ordering::automatic;
-    Solver solver = Solver::pcg;       // direct: factorise every solve; pcg: CG preconditioned by an older factor
-    double solver_tolerance = 1e-10;   // pcg: relative residual ||R x - b|| / ||b||, 0 < tol <= 1e-3
+    Solver solver = Solver::pcg;       // direct: factorise every solve; pcg: CG preconditioned by an older factor;
+                                       // block_jacobi: CG preconditioned by the diagonal blocks (large N)
+    double solver_tolerance = 1e-10;   // pcg, block_jacobi: relative residual ||R x - b|| / ||b||, 0 < tol <= 1e-3
     int refactor_iterations = 8;       // pcg: refactorise after a solve needing more iterations, 1..1000
     bool elide = true;                 // drop what the scene cannot need (rotations without torques)
     double max_overlap = 0.1;          // stop when a contact overlap exceeds this fraction of the smaller radius, (0, 1]

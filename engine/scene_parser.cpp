@@ -186,7 +186,8 @@ const Choices<Integrator> integrator_names{{"predictor-corrector", Integrator::p
                                            {"euler", Integrator::euler}};
 const Choices<Ordering> ordering_names{
     {"auto", Ordering::automatic}, {"amd", Ordering::amd}, {"metis", Ordering::metis}, {"cholmod", Ordering::cholmod}};
-const Choices<Solver> solver_names{{"direct", Solver::direct}, {"pcg", Solver::pcg}};
+const Choices<Solver> solver_names{
+    {"direct", Solver::direct}, {"pcg", Solver::pcg}, {"block-jacobi", Solver::block_jacobi}};
 
 template <class E>
 std::string one_of(const Choices<E>& choices)

@@ -19,6 +19,12 @@ def medians(path):
     return rows
 
 
+def solver_name(parts):
+    # "solver:k" (0 direct, 1 pcg, 2 block-jacobi); older files name it "pcg:k".
+    k = parts.get("solver", parts.get("pcg", "0"))
+    return {"0": "direct", "1": "pcg", "2": "block-jacobi"}[k]
+
+
 def step_table(rows):
     systems = ["solve_predictor", "solve_corrector", "lubrication", "contacts", "repulsion",
                "pair_update_predictor", "pair_update_corrector", "neighbours", "stress",
@@ -30,7 +36,7 @@ def step_table(rows):
         ms = b["real_time"] if b["time_unit"] == "ms" else b["real_time"] * 1e-6
         c = lambda k: 1e3 * b.get("s/step:" + k, 0.0)
         print(f"| {parts['N']} | {'extension' if parts['ext'] == '1' else 'shear'} | {parts['threads']} | "
-              f"{'pcg' if parts.get('pcg') == '1' else 'direct'} | {ms:.1f} | "
+              f"{solver_name(parts)} | {ms:.1f} | "
               f"{b['steps/s']:.2f} | {b['strain/s']:.3g} | {b['particle_steps/s']:.3g} | "
               f"{b.get('factorisations/step', 2.0):.2f} | {b.get('pcg_iterations/solve', 0.0):.1f} | {c('factorise'):.1f} | "
               f"{c('triangular'):.2f} | {c('pcg_other'):.2f} | {c('assemble'):.2f} | {c('lubrication'):.2f} | "

@@ -120,8 +120,17 @@ void Solve::build_pattern(engine::World& world)
     lin.values.assign(lin.row_index.size(), 0.0);
     lin.rhs.setZero(static_cast<Eigen::Index>(dofs), 3);
     lin.solution.setZero(static_cast<Eigen::Index>(dofs), 3);
+    built_version_ = lin.pattern_version;
+    if (block_jacobi())
+        rows_.build(lin);   // no factor wanted: analysis only if a solve ever falls back
+    else
+        analyse(world);
+}
 
-    // Symbolic analysis (ordering, elimination tree, supernodes) for this pattern.
+// Symbolic analysis (ordering, elimination tree, supernodes) for the current pattern.
+void Solve::analyse(engine::World& world)
+{
+    auto& lin = world.linear;
     auto& cm = *cholmod_;
     if (cm.factor) cholmod_free_factor(&cm.factor, &cm.common);
     cholmod_sparse a = view_sparse(lin);
@@ -131,7 +140,7 @@ void Solve::build_pattern(engine::World& world)
     if (!cm.factor || cm.common.status < CHOLMOD_OK)
         throw engine::Error("solve: CHOLMOD symbolic analysis failed (status " + std::to_string(cm.common.status) + ")");
     lin.analyses += 1;
-    built_version_ = lin.pattern_version;
+    analysed_version_ = lin.pattern_version;
 }
 
 void Solve::assemble(engine::World& world)
@@ -214,6 +223,7 @@ void Solve::factorise(engine::World& world)
 {
     auto& lin = world.linear;
     auto& cm = *cholmod_;
+    if (analysed_version_ != lin.pattern_version) analyse(world);
     cholmod_sparse a = view_sparse(lin);
     const auto t0 = std::chrono::steady_clock::now();
     cholmod_factorize(&a, cm.factor, &cm.common);
@@ -247,6 +257,7 @@ void Solve::restore(engine::World& world)
     const Eigen::MatrixXd solution = lin.solution;
     factor_current_ = false;
     built_version_ = ~std::uint64_t{0};
+    analysed_version_ = ~std::uint64_t{0};
     const bool kept = options_.solver == engine::Solver::pcg && !lin.factored_values.empty() &&
                       lin.factored_version == lin.pattern_version;
     if (kept) {
@@ -277,9 +288,22 @@ void Solve::apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
     std::copy_n(static_cast<const double*>(cm.x->x), b.size(), x.data());
 }
 
-// y = R x with the current values (serial, so bitwise reproducible).
+// z = M^-1 r: the stored factor (pcg) or the inverse diagonal blocks (block-Jacobi).
+void Solve::precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z)
+{
+    if (block_jacobi())
+        jacobi_.apply(r, z);
+    else
+        apply_factor(r, z);
+}
+
+// y = R x with the current values (bitwise reproducible: serial, or by rows in a fixed order).
 void Solve::multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y)
 {
+    if (block_jacobi() && rows_.version() == lin.pattern_version) {
+        rows_.multiply(x, y);
+        return;
+    }
     auto& cm = *cholmod_;
     cholmod_sparse a = view_sparse(lin);
     y.setZero(x.rows(), x.cols());
@@ -326,7 +350,8 @@ void Solve::solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::
 }
 
 // Conjugate gradients on every column at once (each with its own step lengths), preconditioned
-// by the stored factor.  Returns the iterations, or -1 when some column did not converge.
+// by the stored factor or the diagonal blocks.  Returns the iterations, or -1 when some column
+// did not converge.
 int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
 {
     auto& lin = world.linear;
@@ -347,13 +372,14 @@ int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::Matr
     if (!any) return 0;
     const auto t_solve = [&](const Eigen::MatrixXd& in, Eigen::MatrixXd& out) {
         const auto t0 = std::chrono::steady_clock::now();
-        apply_factor(in, out);
+        precondition(in, out);
         lin.seconds_solve += since(t0);
     };
+    const int max_iterations = block_jacobi() ? options_.block_jacobi_max_iterations : options_.max_iterations;
     t_solve(r, z);
     p = z;
     for (Eigen::Index c = 0; c < m; ++c) rz[c] = r.col(c).dot(z.col(c));
-    for (int it = 1; it <= options_.max_iterations; ++it) {
+    for (int it = 1; it <= max_iterations; ++it) {
         multiply(lin, p, q);
         any = false;
         for (Eigen::Index c = 0; c < m; ++c) {
@@ -385,6 +411,39 @@ int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::Matr
     return -1;
 }
 
+// The pcg or block-Jacobi solve, warm-started from the last split solution or the last total
+// velocity; a solve that does not converge falls back to a factorisation.
+void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split)
+{
+    auto& lin = world.linear;
+    const Eigen::Index dofs = b.rows();
+    if (split)
+        x = lin.warm_split.rows() == dofs ? lin.warm_split : Eigen::MatrixXd::Zero(dofs, 3);
+    else
+        x = lin.warm_total.size() == dofs ? Eigen::MatrixXd(lin.warm_total) : Eigen::MatrixXd::Zero(dofs, 1);
+    auto t0 = std::chrono::steady_clock::now();
+    const double solve_before = lin.seconds_solve;
+    if (block_jacobi()) {
+        rows_.fill(lin);
+        const auto tp = std::chrono::steady_clock::now();
+        jacobi_.compute(lin);
+        lin.seconds_solve += since(tp);   // building the preconditioner counts with applying it
+    }
+    const int iterations = solve_pcg(world, b, x);
+    lin.seconds_pcg += since(t0) - (lin.seconds_solve - solve_before);   // preconditioner counted apart
+    lin.pcg_solves += 1;
+    if (iterations < 0) {
+        lin.pcg_fallbacks += 1;
+        lin.pcg_iterations += static_cast<std::uint64_t>(block_jacobi() ? options_.block_jacobi_max_iterations
+                                                                          : options_.max_iterations);
+        solve_direct(world, b, x);
+        return;
+    }
+    lin.pcg_iterations += static_cast<std::uint64_t>(iterations);
+    lin.last_iterations = iterations;
+    lin.refactor_next = !block_jacobi() && iterations > options_.refactor_iterations;
+}
+
 void Solve::solve(engine::World& world, bool split)
 {
     auto t0 = std::chrono::steady_clock::now();
@@ -397,30 +456,11 @@ void Solve::solve(engine::World& world, bool split)
     const Eigen::Index dofs = lin.rhs.rows();
     Eigen::MatrixXd b = split ? lin.rhs : Eigen::MatrixXd(lin.rhs.rowwise().sum());
     Eigen::MatrixXd x;
-    const bool pcg = options_.solver == engine::Solver::pcg && factor_current_ && !lin.refactor_next;
-    if (pcg) {
-        // Warm start: the last split solution, or the last total velocity.
-        if (split)
-            x = lin.warm_split.rows() == dofs ? lin.warm_split : Eigen::MatrixXd::Zero(dofs, 3);
-        else
-            x = lin.warm_total.size() == dofs ? Eigen::MatrixXd(lin.warm_total) : Eigen::MatrixXd::Zero(dofs, 1);
-        t0 = std::chrono::steady_clock::now();
-        const double solve_before = lin.seconds_solve;
-        const int iterations = solve_pcg(world, b, x);
-        lin.seconds_pcg += since(t0) - (lin.seconds_solve - solve_before);   // triangular solves counted apart
-        lin.pcg_solves += 1;
-        if (iterations < 0) {
-            lin.pcg_fallbacks += 1;
-            lin.pcg_iterations += static_cast<std::uint64_t>(options_.max_iterations);
-            solve_direct(world, b, x);
-        } else {
-            lin.pcg_iterations += static_cast<std::uint64_t>(iterations);
-            lin.last_iterations = iterations;
-            lin.refactor_next = iterations > options_.refactor_iterations;
-        }
-    } else {
+    const bool iterate = block_jacobi() || (options_.solver == engine::Solver::pcg && factor_current_ && !lin.refactor_next);
+    if (iterate)
+        solve_iteratively(world, b, x, split);
+    else
         solve_direct(world, b, x);
-    }
     lin.last_residual = relative_residual(lin, b, x);
 
     if (split) {

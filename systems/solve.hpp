@@ -6,13 +6,16 @@
 // (4) solve for the three right-hand sides (strain, contact, repulsion) at once, or for their
 // sum when no stress is wanted.  The pcg path skips (3): conjugate gradients preconditioned by
 // the latest factor of an earlier matrix, warm-started from the last solution; it refactorises
-// when an iteration count passes a threshold (or the pattern changed).
+// when an iteration count passes a threshold (or the pattern changed).  The block-Jacobi path
+// never factorises: conjugate gradients preconditioned by the particles' diagonal blocks, with a
+// parallel mat-vec (block_jacobi.hpp), falling back to a factorisation only if it fails.
 // Reads pair list, resistance, loads, radii; writes the linear system and the velocities.
 #pragma once
 
 #include "engine/access.hpp"
 #include "engine/scene.hpp"
 #include "engine/world.hpp"
+#include "systems/block_jacobi.hpp"
 
 #include <memory>
 #include <string_view>
@@ -27,6 +30,7 @@ struct SolveOptions {
     double tolerance = 1e-10;          // pcg: relative residual per right-hand side
     int refactor_iterations = 8;       // pcg: refactorise after a solve that needed more
     int max_iterations = 60;           // pcg: give up and factorise beyond this
+    int block_jacobi_max_iterations = 5000;   // block_jacobi: the same
 };
 
 class Solve {
@@ -67,11 +71,18 @@ private:
     std::uint64_t built_version_ = ~std::uint64_t{0};
     std::vector<std::int32_t> column_pairs_start_, column_pairs_;  // per particle j: pairs (i, j), i ascending
     bool factor_current_ = false;     // the factor holds numeric values of some matrix of this pattern
+    std::uint64_t analysed_version_ = ~std::uint64_t{0};
+    FullRows rows_;                   // block-Jacobi path: the whole matrix by rows
+    DiagonalBlockInverse jacobi_;     // block-Jacobi path: the preconditioner
 
     void build_pattern(engine::World& world);
+    void analyse(engine::World& world);
+    bool block_jacobi() const { return options_.solver == engine::Solver::block_jacobi; }
     void factorise(engine::World& world);
     void solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     int solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);   // -1: not converged
+    void solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split);
+    void precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z);
     void apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     void multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y);
     void check_finite(const engine::World& world, const Eigen::VectorXd& v) const;

@@ -30,6 +30,7 @@ suspflow_test_binary(systems_tests
     systems/neighbours_test.cpp
     systems/solve_test.cpp
     systems/solve_pcg_test.cpp
+    systems/solve_block_jacobi_test.cpp
     systems/microstructure_test.cpp
     systems/reference_steps_test.cpp
     systems/reference_t0_test.cpp

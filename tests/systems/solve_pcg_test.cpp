@@ -5,6 +5,7 @@
 // factorised, and a frictional trajectory follows the direct one.
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
+#include "tests/support/solver_comparison.hpp"
 #include "tests/support/report.hpp"
 
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@ namespace {
 
 using engine::FlowType;
 using test_support::flow_name;
+using test_support::direct_velocities;
 using test_support::sci;
 
 double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
@@ -33,18 +35,6 @@ const engine::Configuration& contacts_configuration()
 {
     static const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     return config;
-}
-
-// The velocities of a direct solve (fresh factor) of the world's current matrix.
-Eigen::Matrix3Xd direct_velocities(const engine::World& world)
-{
-    engine::World copy = world;
-    systems::SolveOptions options;
-    options.rotations = world.linear.dofs_per_particle == 6;
-    options.solver = engine::Solver::direct;
-    systems::Solve direct(options);
-    direct(copy);
-    return copy.particles.velocity_na;
 }
 
 TEST(SolvePcg, EqualsTheDirectSolveOfTheSameMatrixWhenPreconditionedByAnOlderFactor)
@@ -77,29 +67,15 @@ TEST(SolvePcg, EqualsTheDirectSolveOfTheSameMatrixWhenPreconditionedByAnOlderFac
 
 TEST(SolvePcg, TighterToleranceTakesMoreIterationsAndGivesSmallerErrors)
 {
-    int previous_iterations = -1;
-    double previous_error = 1e300;
-    std::string record;
-    for (const double tol : {1e-4, 1e-7, 1e-10, 1e-13}) {
-        SCOPED_TRACE("tolerance " + sci(tol));
+    RecordProperty("tolerance_iterations_error", test_support::check_tolerance_sweep([](double tol) {
         auto sim = test_support::make_simulation(pcg_scene(FlowType::shear, tol, 1000), contacts_configuration());
         auto& w = sim->world;
         w.integrator.next_stop = 1e300;
         sim->program->evaluate(w);
         for (int k = 0; k < 3; ++k) sim->program->step(w);
         sim->program->evaluate(w);
-        const auto& lin = w.linear;
-        ASSERT_EQ(lin.pcg_fallbacks, 0u);
-        EXPECT_LE(lin.last_residual, tol);
-        EXPECT_GE(lin.last_iterations, previous_iterations);
-        const double err = relative(w.particles.velocity_na, direct_velocities(w));
-        EXPECT_LT(err, previous_error) << lin.last_iterations << " iterations";
-        previous_iterations = lin.last_iterations;
-        previous_error = err;
-        record += sci(tol) + ":" + std::to_string(lin.last_iterations) + "/" + sci(err) + " ";
-    }
-    EXPECT_LE(previous_error, 1e-10);
-    RecordProperty("tolerance_iterations_error", record);
+        return sim;
+    }));
 }
 
 TEST(SolvePcg, RefactorisationThresholdSetsHowOftenTheMatrixIsFactorised)
@@ -133,24 +109,9 @@ TEST(SolvePcg, RefactorisationThresholdSetsHowOftenTheMatrixIsFactorised)
 
 TEST(SolvePcg, FrictionalTrajectoryFollowsTheDirectPath)
 {
-    for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
-        SCOPED_TRACE(flow_name(flow));
-        auto direct_scene = pcg_scene(flow);
-        direct_scene.numerics.solver = engine::Solver::direct;
-        auto a = test_support::make_simulation(pcg_scene(flow), contacts_configuration());
-        auto b = test_support::make_simulation(direct_scene, contacts_configuration());
-        for (auto* s : {a.get(), b.get()}) {
-            s->world.integrator.next_stop = 1e300;
-            for (int k = 0; k < 40; ++k) s->program->step(s->world);
-            s->program->evaluate(s->world);
-        }
-        EXPECT_GT(a->world.linear.pcg_solves, 70u);
-        const double dx = (a->world.particles.position - b->world.particles.position).cwiseAbs().maxCoeff();
-        const double ds = (a->world.stress.total() - b->world.stress.total()).norm() / b->world.stress.total().norm();
-        EXPECT_LE(dx, 1e-10);
-        EXPECT_LE(ds, 1e-8);
-        RecordProperty(std::string("position_stress_difference_") + flow_name(flow), sci(dx) + " " + sci(ds));
-    }
+    RecordProperty("position_stress_difference",
+                   test_support::check_follows_direct([](FlowType flow) { return pcg_scene(flow); }, contacts_configuration(),
+                                                      [](const engine::World& w) { EXPECT_GT(w.linear.pcg_solves, 70u); }));
 }
 
 }  // namespace

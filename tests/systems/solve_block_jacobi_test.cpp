@@ -1,0 +1,160 @@
+// solve_block_jacobi_test.cpp: the block-Jacobi solve path (issue 5 item 6): conjugate gradients
+// preconditioned by the particles' diagonal blocks, with no factorisation.  Its row-major
+// mat-vec equals the stored triangle's symmetric product, its answer equals the direct solve of
+// the same matrix to the tolerance asked for, a frictional trajectory follows the direct one,
+// the result is bitwise the same on 1 and 2 threads, and a solve that fails falls back to a
+// factorisation.
+#include "systems/block_jacobi.hpp"
+#include "systems/solve.hpp"
+#include "tests/support/reference_world.hpp"
+#include "tests/support/solver_comparison.hpp"
+#include "tests/support/report.hpp"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cstring>
+#include <string>
+
+namespace {
+
+using engine::FlowType;
+using test_support::flow_name;
+using test_support::direct_velocities;
+using test_support::sci;
+
+double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
+
+engine::Scene jacobi_scene(FlowType flow, double tolerance = 1e-10)
+{
+    auto scene = test_support::reference_scene(flow, 0.05);
+    scene.numerics.solver = engine::Solver::block_jacobi;
+    scene.numerics.solver_tolerance = tolerance;
+    scene.numerics.fixed_dt = 1e-5;
+    return scene;
+}
+
+const engine::Configuration& contacts_configuration()
+{
+    static const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    return config;
+}
+
+// A world a few steps into a frictional run, its matrix assembled (contacts, lubrication, springs).
+std::unique_ptr<test_support::Simulation> stepped(FlowType flow, double tolerance = 1e-10, int steps = 5)
+{
+    auto sim = test_support::make_simulation(jacobi_scene(flow, tolerance), contacts_configuration());
+    sim->world.integrator.next_stop = 1e300;
+    for (int k = 0; k < steps; ++k) sim->program->step(sim->world);
+    sim->program->evaluate(sim->world);
+    return sim;
+}
+
+TEST(SolveBlockJacobi, RowMatVecEqualsTheSymmetricProductOfTheStoredTriangle)
+{
+    auto sim = stepped(FlowType::shear);
+    const auto& lin = sim->world.linear;
+    systems::FullRows rows;
+    rows.build(lin);
+    rows.fill(lin);
+    Eigen::MatrixXd x = Eigen::MatrixXd::Random(lin.rhs.rows(), 3), y;
+    rows.multiply(x, y);
+    for (int c = 0; c < 3; ++c) {
+        const Eigen::VectorXd expected = systems::symmetric_multiply(lin, x.col(c));
+        EXPECT_LE((y.col(c) - expected).norm() / expected.norm(), 1e-14) << "column " << c;
+    }
+}
+
+TEST(SolveBlockJacobi, DiagonalBlockInverseUndoesEachBlock)
+{
+    auto sim = stepped(FlowType::extension);
+    const auto& lin = sim->world.linear;
+    systems::DiagonalBlockInverse inverse;
+    inverse.compute(lin);
+    const Eigen::MatrixXd dense = systems::dense_matrix(lin);
+    const int d = lin.dofs_per_particle;
+    Eigen::MatrixXd r = Eigen::MatrixXd::Random(lin.rhs.rows(), 1), z;
+    inverse.apply(r, z);
+    double worst = 0;
+    for (Eigen::Index k = 0; k < dense.rows() / d; ++k) {
+        const Eigen::VectorXd back = dense.block(k * d, k * d, d, d) * z.middleRows(k * d, d);
+        worst = std::max(worst, (back - r.middleRows(k * d, d)).norm() / r.middleRows(k * d, d).norm());
+    }
+    EXPECT_LE(worst, 1e-12);
+}
+
+TEST(SolveBlockJacobi, EqualsTheDirectSolveWithoutAnyFactorisation)
+{
+    for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
+        SCOPED_TRACE(flow_name(flow));
+        auto sim = stepped(flow);
+        const auto& w = sim->world;
+        const auto& lin = w.linear;
+        EXPECT_EQ(lin.factorisations, 0u);
+        EXPECT_EQ(lin.analyses, 0u);
+        EXPECT_EQ(lin.pcg_fallbacks, 0u);
+        EXPECT_EQ(lin.pcg_solves, 11u);   // 5 steps of two stages, and the split solve
+        EXPECT_LE(lin.last_residual, 1e-10);
+        for (int c = 0; c < 3; ++c) {
+            const Eigen::VectorXd b = lin.rhs.col(c);
+            const double res = (systems::symmetric_multiply(lin, lin.solution.col(c)) - b).norm() / b.norm();
+            EXPECT_LE(res, 1e-10) << "rhs column " << c;
+        }
+        const double err = relative(w.particles.velocity_na, direct_velocities(w));
+        EXPECT_LE(err, 1e-8);
+        RecordProperty(std::string("iterations_error_") + flow_name(flow), std::to_string(lin.last_iterations) + " " + sci(err));
+    }
+}
+
+TEST(SolveBlockJacobi, TighterToleranceTakesMoreIterationsAndGivesSmallerErrors)
+{
+    RecordProperty("tolerance_iterations_error",
+                   test_support::check_tolerance_sweep([](double tol) { return stepped(FlowType::shear, tol, 3); }));
+}
+
+TEST(SolveBlockJacobi, FrictionalTrajectoryFollowsTheDirectPath)
+{
+    RecordProperty("position_stress_difference",
+                   test_support::check_follows_direct([](FlowType flow) { return jacobi_scene(flow); }, contacts_configuration(),
+                                                      [](const engine::World& w) { EXPECT_EQ(w.linear.factorisations, 0u); }));
+}
+
+TEST(SolveBlockJacobi, BitwiseTheSameOnOneAndTwoThreads)
+{
+    systems::set_blas_threads(1);
+    auto run = [](int threads) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+        auto scene = jacobi_scene(FlowType::shear);
+        scene.numerics.fixed_dt.reset();   // the adaptive step: a rounding would show in dt too
+        auto sim = test_support::make_simulation(scene, contacts_configuration());
+        sim->world.integrator.next_stop = 1e300;
+        for (int k = 0; k < 20; ++k) sim->program->step(sim->world);
+        sim->program->evaluate(sim->world);
+        return std::make_pair(Eigen::Matrix3Xd(sim->world.particles.position), Eigen::Matrix3d(sim->world.stress.total()));
+    };
+    const auto one = run(1), two = run(2);
+    EXPECT_EQ(std::memcmp(one.first.data(), two.first.data(), sizeof(double) * static_cast<std::size_t>(one.first.size())), 0);
+    EXPECT_EQ(std::memcmp(one.second.data(), two.second.data(), sizeof(double) * 9), 0);
+}
+
+TEST(SolveBlockJacobi, ASolveThatDoesNotConvergeFallsBackToAFactorisation)
+{
+    auto sim = stepped(FlowType::shear);
+    engine::World w = sim->world;
+    w.linear.warm_split.resize(0, 0);   // a cold start: two iterations cannot reach the tolerance
+    w.linear.warm_total.resize(0);
+    systems::SolveOptions options;
+    options.rotations = w.linear.dofs_per_particle == 6;
+    options.solver = engine::Solver::block_jacobi;
+    options.block_jacobi_max_iterations = 2;
+    systems::Solve solve(options);
+    const auto before = w.linear;
+    solve(w);
+    EXPECT_EQ(w.linear.pcg_fallbacks - before.pcg_fallbacks, 1u);
+    EXPECT_EQ(w.linear.analyses - before.analyses, 1u);
+    EXPECT_EQ(w.linear.factorisations - before.factorisations, 1u);
+    EXPECT_LE(w.linear.last_residual, 1e-12);
+    EXPECT_LE(relative(w.particles.velocity_na, direct_velocities(sim->world)), 1e-12);
+}
+
+}  // namespace
