@@ -12,42 +12,64 @@ namespace systems {
 
 namespace {
 
-constexpr std::size_t row_grain = 384;   // 64 particles of 6 dofs: tens of blocks on 2 threads at N = 500
+constexpr std::size_t particle_grain = 64;   // tens of blocks on 2 threads at N = 500
 
 }  // namespace
 
 void FullRows::build(const components::Linear& lin)
 {
-    const auto n = static_cast<int>(lin.col_ptr.size() - 1);
-    const auto upper = lin.row_index.size();
-    std::vector<int> count(static_cast<std::size_t>(n) + 1, 0);
-    for (int c = 0; c < n; ++c)
-        for (int k = lin.col_ptr[static_cast<std::size_t>(c)]; k < lin.col_ptr[static_cast<std::size_t>(c) + 1]; ++k) {
-            const int r = lin.row_index[static_cast<std::size_t>(k)];
-            count[static_cast<std::size_t>(r)]++;
-            if (r != c) count[static_cast<std::size_t>(c)]++;
+    const int d = lin.dofs_per_particle;
+    const int dd = d * d;
+    d_ = d;
+    const std::size_t n = lin.upper_count.size();
+    // Block pattern: pair (i, j), i < j, gives block (i, j) in row i and (j, i) in row j.
+    std::vector<int> count(n, 1);
+    auto upper_particle = [&](std::size_t j, int rank) {
+        return lin.row_index[static_cast<std::size_t>(lin.col_ptr[j * static_cast<std::size_t>(d)] + d * rank)] / d;
+    };
+    for (std::size_t j = 0; j < n; ++j)
+        for (int rank = 0; rank < lin.upper_count[j]; ++rank) {
+            count[static_cast<std::size_t>(upper_particle(j, rank))]++;
+            count[j]++;
         }
-    row_ptr_.assign(static_cast<std::size_t>(n) + 1, 0);
-    for (int r = 0; r < n; ++r) row_ptr_[static_cast<std::size_t>(r) + 1] = row_ptr_[static_cast<std::size_t>(r)] + count[static_cast<std::size_t>(r)];
-    col_.assign(static_cast<std::size_t>(row_ptr_.back()), 0);
-    val_.assign(col_.size(), 0.0);
-    direct_.assign(upper, 0);
-    mirror_.assign(upper, -1);
-    // Columns in ascending order, rows ascending within each: every row then receives its
-    // columns in ascending order (those below the diagonal from its own column first).
-    std::vector<int> next(row_ptr_.begin(), row_ptr_.end() - 1);
-    for (int c = 0; c < n; ++c)
-        for (int k = lin.col_ptr[static_cast<std::size_t>(c)]; k < lin.col_ptr[static_cast<std::size_t>(c) + 1]; ++k) {
-            const int r = lin.row_index[static_cast<std::size_t>(k)];
-            const int at = next[static_cast<std::size_t>(r)]++;
-            col_[static_cast<std::size_t>(at)] = c;
-            direct_[static_cast<std::size_t>(k)] = at;
-            if (r != c) {
-                const int m = next[static_cast<std::size_t>(c)]++;
-                col_[static_cast<std::size_t>(m)] = r;
-                mirror_[static_cast<std::size_t>(k)] = m;
+    block_ptr_.assign(n + 1, 0);
+    for (std::size_t k = 0; k < n; ++k) block_ptr_[k + 1] = block_ptr_[k] + count[k];
+    block_col_.assign(static_cast<std::size_t>(block_ptr_.back()), 0);
+    val_.assign(block_col_.size() * static_cast<std::size_t>(dd), 0.0);
+    direct_.assign(lin.values.size(), 0);
+    mirror_.assign(lin.values.size(), -1);
+    // Block columns j in ascending order: every block row receives its columns in ascending
+    // order (those below the diagonal and the diagonal from its own column first).
+    std::vector<int> next(block_ptr_.begin(), block_ptr_.end() - 1);
+    std::vector<int> above, below;   // per rank of column j: block (i, j) and block (j, i)
+    for (std::size_t j = 0; j < n; ++j) {
+        const int upper = lin.upper_count[j];
+        above.resize(static_cast<std::size_t>(upper));
+        below.resize(static_cast<std::size_t>(upper));
+        for (int rank = 0; rank < upper; ++rank) {
+            const int i = upper_particle(j, rank);
+            above[static_cast<std::size_t>(rank)] = next[static_cast<std::size_t>(i)]++;
+            block_col_[static_cast<std::size_t>(above[static_cast<std::size_t>(rank)])] = static_cast<int>(j);
+            below[static_cast<std::size_t>(rank)] = next[j]++;
+            block_col_[static_cast<std::size_t>(below[static_cast<std::size_t>(rank)])] = i;
+        }
+        const int diagonal = next[j]++;
+        block_col_[static_cast<std::size_t>(diagonal)] = static_cast<int>(j);
+        for (int b = 0; b < d; ++b) {
+            const int start = lin.col_ptr[j * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)];
+            for (int rank = 0; rank < upper; ++rank)
+                for (int a = 0; a < d; ++a) {   // entry (d i + a, d j + b)
+                    const auto k = static_cast<std::size_t>(start + d * rank + a);
+                    direct_[k] = above[static_cast<std::size_t>(rank)] * dd + a * d + b;
+                    mirror_[k] = below[static_cast<std::size_t>(rank)] * dd + b * d + a;
+                }
+            for (int a = 0; a <= b; ++a) {   // entry (d j + a, d j + b)
+                const auto k = static_cast<std::size_t>(start + d * upper + a);
+                direct_[k] = diagonal * dd + a * d + b;
+                mirror_[k] = a == b ? -1 : diagonal * dd + b * d + a;
             }
         }
+    }
     version_ = lin.pattern_version;
 }
 
@@ -62,22 +84,34 @@ void FullRows::fill(const components::Linear& lin)
     });
 }
 
-void FullRows::multiply(const Eigen::MatrixXd& x, Eigen::MatrixXd& y) const
+template <int D>
+void FullRows::multiply_blocks(const Eigen::MatrixXd& x, Eigen::MatrixXd& y) const
 {
-    const auto n = static_cast<std::size_t>(row_ptr_.size() - 1);
-    y.resize(x.rows(), x.cols());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, row_grain), [&](const tbb::blocked_range<std::size_t>& range) {
+    using Block = Eigen::Matrix<double, D, D, Eigen::RowMajor>;
+    using Segment = Eigen::Matrix<double, D, 1>;
+    const std::size_t n = block_ptr_.size() - 1;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, particle_grain), [&](const tbb::blocked_range<std::size_t>& range) {
         for (Eigen::Index c = 0; c < x.cols(); ++c) {
             const double* xc = x.col(c).data();
             double* yc = y.col(c).data();
-            for (std::size_t r = range.begin(); r != range.end(); ++r) {
-                double sum = 0;
-                for (int k = row_ptr_[r]; k < row_ptr_[r + 1]; ++k)
-                    sum += val_[static_cast<std::size_t>(k)] * xc[col_[static_cast<std::size_t>(k)]];
-                yc[r] = sum;
+            for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                Segment sum = Segment::Zero();
+                for (int q = block_ptr_[k]; q < block_ptr_[k + 1]; ++q)
+                    sum.noalias() += Eigen::Map<const Block>(val_.data() + static_cast<std::size_t>(q) * D * D) *
+                                     Eigen::Map<const Segment>(xc + static_cast<std::size_t>(block_col_[static_cast<std::size_t>(q)]) * D);
+                Eigen::Map<Segment>(yc + k * D) = sum;
             }
         }
     });
+}
+
+void FullRows::multiply(const Eigen::MatrixXd& x, Eigen::MatrixXd& y) const
+{
+    y.resize(x.rows(), x.cols());
+    if (d_ == 6)
+        multiply_blocks<6>(x, y);
+    else
+        multiply_blocks<3>(x, y);
 }
 
 void DiagonalBlockInverse::compute(const components::Linear& lin)

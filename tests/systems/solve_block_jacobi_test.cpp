@@ -50,19 +50,45 @@ std::unique_ptr<test_support::Simulation> stepped(FlowType flow, double toleranc
     return sim;
 }
 
+// Squeeze-only lubrication without friction: no torque, so 3 unknowns per particle (elided).
+engine::Scene translational_scene(FlowType flow)
+{
+    auto scene = jacobi_scene(flow);
+    scene.physics.lubrication = engine::LubricationModel::normal;
+    scene.physics.mu_static = 0;
+    scene.physics.mu_dynamic = 0;
+    return scene;
+}
+
 TEST(SolveBlockJacobi, RowMatVecEqualsTheSymmetricProductOfTheStoredTriangle)
 {
-    auto sim = stepped(FlowType::shear);
-    const auto& lin = sim->world.linear;
-    systems::FullRows rows;
-    rows.build(lin);
-    rows.fill(lin);
-    Eigen::MatrixXd x = Eigen::MatrixXd::Random(lin.rhs.rows(), 3), y;
-    rows.multiply(x, y);
-    for (int c = 0; c < 3; ++c) {
-        const Eigen::VectorXd expected = systems::symmetric_multiply(lin, x.col(c));
-        EXPECT_LE((y.col(c) - expected).norm() / expected.norm(), 1e-14) << "column " << c;
+    for (const int dofs : {6, 3}) {
+        SCOPED_TRACE(std::to_string(dofs) + " dofs per particle");
+        const auto scene = dofs == 6 ? jacobi_scene(FlowType::shear) : translational_scene(FlowType::shear);
+        auto sim = test_support::make_simulation(scene, contacts_configuration());
+        sim->world.integrator.next_stop = 1e300;
+        for (int k = 0; k < 3; ++k) sim->program->step(sim->world);
+        const auto& lin = sim->world.linear;
+        ASSERT_EQ(lin.dofs_per_particle, dofs);
+        systems::FullRows rows;
+        rows.build(lin);
+        rows.fill(lin);
+        Eigen::MatrixXd x = Eigen::MatrixXd::Random(lin.rhs.rows(), 3), y;
+        rows.multiply(x, y);
+        for (int c = 0; c < 3; ++c) {
+            const Eigen::VectorXd expected = systems::symmetric_multiply(lin, x.col(c));
+            EXPECT_LE((y.col(c) - expected).norm() / expected.norm(), 1e-14) << "column " << c;
+        }
     }
+}
+
+TEST(SolveBlockJacobi, TranslationalTrajectoryFollowsTheDirectPath)
+{
+    RecordProperty("position_stress_difference",
+                   test_support::check_follows_direct(translational_scene, contacts_configuration(), [](const engine::World& w) {
+                       EXPECT_EQ(w.linear.dofs_per_particle, 3);
+                       EXPECT_EQ(w.linear.factorisations, 0u);
+                   }));
 }
 
 TEST(SolveBlockJacobi, DiagonalBlockInverseUndoesEachBlock)
