@@ -2,6 +2,7 @@
 """bench_table.py: markdown tables of Google Benchmark JSON output (medians of repetitions).
 
 usage: bench_table.py step_bench.json [neighbours_bench.json]
+       bench_table.py --scaling scaling.json [more.json ...]   (scaling_step rows; fitted exponents)
 """
 import json
 import math
@@ -52,7 +53,49 @@ def generic_table(rows):
         print(f"| {name} | {b['real_time']:.3g} {b['time_unit']} | {counters} |")
 
 
+def fitted_exponent(ns, costs):
+    """Least-squares slope of log(cost) against log(N)."""
+    xs = [math.log(n) for n in ns]
+    ys = [math.log(c) for c in costs]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+
+
+def scaling_table(rows):
+    """scaling_step rows: cost per unit strain = time per step / strain per step; peak memory is
+    the process's, so run each solver in its own process for its memory."""
+    print("| N | solver | ms per step | strain per step | s per unit strain | factorisations per step | "
+          "iterations per solve | peak memory (MB) | memory per particle (kB) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    by_solver = {}
+    for name, b in rows.items():
+        if not name.startswith("scaling_step"):
+            continue
+        parts = dict(p.split(":") for p in name.split("/")[1:] if p.count(":") == 1)
+        n = int(parts["N"])
+        ms = b["real_time"] if b["time_unit"] == "ms" else b["real_time"] * 1e-6
+        cost = 1e-3 * ms / b["strain_per_step"]
+        solver = solver_name(parts)
+        by_solver.setdefault(solver, []).append((n, cost))
+        print(f"| {n} | {solver} | {ms:.1f} | {b['strain_per_step']:.3g} | {cost:.4g} | "
+              f"{b['factorisations/step']:.2f} | {b['pcg_iterations/solve']:.1f} | {b['peak_rss_MB']:.0f} | "
+              f"{1024 * b['peak_rss_MB'] / n:.0f} |")
+    print()
+    for solver, points in by_solver.items():
+        points.sort()
+        ns, costs = [p[0] for p in points], [p[1] for p in points]
+        spans = [f"{ns[0]}-{ns[-1]}: {fitted_exponent(ns, costs):.2f}"]
+        spans += [f"{ns[k]}-{ns[k + 1]}: {fitted_exponent(ns[k:k + 2], costs[k:k + 2]):.2f}" for k in range(len(ns) - 1)]
+        print(f"* {solver}: fitted exponent of cost per unit strain, " + ", ".join(spans))
+
+
 if __name__ == "__main__":
+    if sys.argv[1] == "--scaling":
+        merged = {}
+        for path in sys.argv[2:]:
+            merged.update(medians(path))
+        scaling_table(merged)
+        sys.exit(0)
     step_table(medians(sys.argv[1]))
     if len(sys.argv) > 2:
         print()
