@@ -5,10 +5,11 @@
 #   bias: to strain BIAS_STRAIN; time-averaged kappa against the tight reference, with sems
 # then scripts/accuracy_trade.py writes the table and the Pareto plot.  Environment knobs:
 #   PHASE=all|traj|bias RATE=0.02 TRAJ_STRAIN=0.2 BIAS_STRAIN=5 JOBS=2 OUT=runs/trade BUILD=build
+#   ONLY="name ..." (run only these settings; the table still reads every run in OUT)
 set -eu
 cd "$(dirname "$0")/.."
 PHASE="${PHASE:-all}"; RATE="${RATE:-0.02}"; TRAJ_STRAIN="${TRAJ_STRAIN:-0.2}"; BIAS_STRAIN="${BIAS_STRAIN:-5}"
-JOBS="${JOBS:-2}"; OUT="${OUT:-runs/trade}"; BUILD="${BUILD:-build}"
+JOBS="${JOBS:-2}"; OUT="${OUT:-runs/trade}"; BUILD="${BUILD:-build}"; ONLY="${ONLY:-}"
 CONFIG="${CONFIG:-tests/reference/conf_N500_phi054.txt}"
 export OPENBLAS_NUM_THREADS=1 OMP_THREAD_LIMIT=1
 mkdir -p "$OUT"
@@ -27,6 +28,8 @@ euler_5e-4|numerics.integrator="euler" numerics.disp_max=5e-4
 direct|numerics.solver="direct"
 pcg_tol_1e-6|numerics.solver_tolerance=1e-6
 pcg_tol_1e-8|numerics.solver_tolerance=1e-8
+block_jacobi|numerics.solver="block-jacobi"
+block_jacobi_tol_1e-6|numerics.solver="block-jacobi" numerics.solver_tolerance=1e-6
 refactor_4|numerics.refactor_iterations=4
 refactor_16|numerics.refactor_iterations=16
 lub_max_gap_0.25|physics.lub_max_gap=0.25
@@ -41,7 +44,7 @@ LIST
 # The bias phase skips the knobs that leave the equations unchanged (solver path at a tight
 # tolerance, refactorisation threshold, skin): their trajectory error shows they agree to 1e-9.
 bias_worthy() {
-    case "$1" in direct|pcg_tol_1e-8|refactor_*|skin_*) return 1 ;; *) return 0 ;; esac
+    case "$1" in direct|pcg_tol_1e-8|block_jacobi|refactor_*|skin_*) return 1 ;; *) return 0 ;; esac
 }
 
 run_phase() {  # phase strain
@@ -49,6 +52,7 @@ run_phase() {  # phase strain
     : > "$jobs"
     settings | while IFS='|' read -r name overrides; do
         if [ "$1" = bias ] && ! bias_worthy "$name"; then continue; fi
+        if [ -n "$ONLY" ] && ! echo " $ONLY " | grep -q " $name "; then continue; fi
         echo "$name|$overrides" >> "$jobs"
     done
     # shellcheck disable=SC2016
