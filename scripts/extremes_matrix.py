@@ -54,6 +54,17 @@ CASES = [
     ("phi 0.62, kn 1e5, extension", "extension", {"particles.generator.phi": 0.62, "physics.kn": 1e5}, "stops"),
     ("phi 0.62, mu 0", "shear", {"particles.generator.phi": 0.62, "physics.mu": 0}, "run"),
     ("phi 0.62, mu 0, extension", "extension", {"particles.generator.phi": 0.62, "physics.mu": 0}, "run"),
+    # The block-Jacobi solver at the cases that stiffen the matrix most.
+    ("block-jacobi, phi 0.62, mu 0", "shear", {"numerics.solver": '"block-jacobi"', "particles.generator.phi": 0.62,
+                                               "physics.mu": 0}, "run"),
+    ("block-jacobi, kn 1e6", "shear", {"numerics.solver": '"block-jacobi"', "physics.kn": 1e6}, "run"),
+    ("block-jacobi, delta 1e-5", "shear", {"numerics.solver": '"block-jacobi"', "physics.lub_regularisation": 1e-5}, "run"),
+    ("block-jacobi, rate 10", "shear", {"numerics.solver": '"block-jacobi"', "run.rate": 10}, "run"),
+    ("block-jacobi, size ratio 4, extension", "extension", {"numerics.solver": '"block-jacobi"',
+                                                            "particles.generator.size_ratio": 4, "particles.generator.n": 800,
+                                                            "particles.generator.aspect": "[5,5,5]"}, "run"),
+    ("block-jacobi, N 32000", "shear", {"numerics.solver": '"block-jacobi"', "particles.generator.n": 32000,
+                                        "run.strain": 2e-4, "output.interval": 1e-4}, "run"),
 ]
 
 
@@ -93,7 +104,8 @@ def run_case(build, root, name, flow, overrides, expect):
     overlap = summary["max_overlap_whole_run"]
     residual = summary["max_residual_sampled"]
     row.update(steps=summary["steps"], dt_min=min(dts) if dts else float("nan"), dt_max=max(dts) if dts else float("nan"),
-               overlap=overlap, kappa=summary["kappa"]["mean"], residual=residual)
+               overlap=overlap, kappa=summary["kappa"]["mean"], residual=residual,
+               iterations=summary["pcg_iterations"] / max(summary["pcg_solves"], 1), fallbacks=summary["pcg_fallbacks"])
     problems = []
     if not finite:
         problems.append("non-finite output")
@@ -113,12 +125,14 @@ def fmt(x, spec):
 
 
 def table(rows):
-    out = ["| case | outcome | steps | dt range (strain) | max overlap (a) | kappa/eta0 | max residual | wall s |",
-           "|---|---|---|---|---|---|---|---|"]
+    out = ["| case | outcome | steps | dt range (strain) | max overlap (a) | kappa/eta0 | max residual | "
+           "iterations per solve (fallbacks) | wall s |",
+           "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         dt = f"{fmt(r.get('dt_min'), '.2g')} – {fmt(r.get('dt_max'), '.2g')}" if "steps" in r else "–"
+        iterations = f"{fmt(r.get('iterations'), '.1f')} ({r['fallbacks']})" if "fallbacks" in r else "–"
         out.append(f"| {r['case']} | {r['outcome']} | {r.get('steps', '–')} | {dt} | {fmt(r.get('overlap'), '.3g')} | "
-                   f"{fmt(r.get('kappa'), '.4g')} | {fmt(r.get('residual'), '.2g')} | {r['wall']:.1f} |")
+                   f"{fmt(r.get('kappa'), '.4g')} | {fmt(r.get('residual'), '.2g')} | {iterations} | {r['wall']:.1f} |")
     return "\n".join(out) + "\n"
 
 

@@ -75,10 +75,12 @@ Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stop
     return {state_bytes(r->world), result.steps, static_cast<double>(r->world.cell.remaps)};
 }
 
-void expect_same_run(FlowType flow, double rate, double strain, const std::string& name, double stop_before)
+void expect_same_run(FlowType flow, double rate, double strain, const std::string& name, double stop_before,
+                     engine::Solver solver = engine::Solver::pcg)
 {
     engine::Scene whole = test_support::small_run_scene(flow, rate, strain, name + "_whole");
     engine::Scene parts = test_support::small_run_scene(flow, rate, strain, name + "_parts");
+    whole.numerics.solver = parts.numerics.solver = solver;
     const Outcome a = run_whole(whole);
 
     // A random step in the part of the run before `stop_before` (and after the first output).
@@ -113,6 +115,12 @@ TEST(CheckpointResume, ShearInterruptedAtARandomStepRepeatsTheRunBitwise)
 TEST(CheckpointResume, ExtensionInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
 {
     expect_same_run(FlowType::extension, 0.02, 2.0, "resume_extension", 1.85);
+}
+
+// The block-Jacobi solver carries only its warm starts from step to step.
+TEST(CheckpointResume, BlockJacobiShearInterruptedAtARandomStepRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_block_jacobi", 0.3, engine::Solver::block_jacobi);
 }
 
 class CheckpointFormat : public ::testing::Test {
