@@ -8,7 +8,7 @@ add_library(suspflow_systems
     pair_update.cpp
     repulsion.cpp
     schedule.cpp
-    block_jacobi.cpp
+    shared/block_jacobi.cpp
     solve.cpp
     stress.cpp
 )

@@ -15,7 +15,7 @@
 #include "engine/access.hpp"
 #include "engine/scene.hpp"
 #include "engine/world.hpp"
-#include "systems/block_jacobi.hpp"
+#include "systems/shared/block_jacobi.hpp"
 
 #include <memory>
 #include <string_view>

@@ -4,7 +4,7 @@
 // the same matrix to the tolerance asked for, a frictional trajectory follows the direct one,
 // the result is bitwise the same on 1 and 2 threads, and a solve that fails falls back to a
 // factorisation.
-#include "systems/block_jacobi.hpp"
+#include "systems/shared/block_jacobi.hpp"
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
 #include "tests/support/solver_comparison.hpp"

@@ -1,4 +1,4 @@
-#include "systems/block_jacobi.hpp"
+#include "systems/shared/block_jacobi.hpp"
 
 #include "engine/error.hpp"
 
