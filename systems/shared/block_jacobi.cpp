@@ -12,58 +12,36 @@ namespace systems {
 
 namespace {
 
-constexpr std::size_t particle_grain = 64;   // tens of blocks on 2 threads at N = 500
+constexpr std::size_t particle_grain = 64;   // tens of blocks on 2 threads at N = 500 (preconditioner)
 
 }  // namespace
 
-void FullRows::build(const components::Linear& lin)
+void SymmetricBlocks::build(const components::Linear& lin)
 {
     const int d = lin.dofs_per_particle;
     const int dd = d * d;
     d_ = d;
     const std::size_t n = lin.upper_count.size();
-    // Block pattern: pair (i, j), i < j, gives block (i, j) in row i and (j, i) in row j.
-    std::vector<int> count(n, 1);
-    auto upper_particle = [&](std::size_t j, int rank) {
-        return lin.row_index[static_cast<std::size_t>(lin.col_ptr[j * static_cast<std::size_t>(d)] + d * rank)] / d;
-    };
-    for (std::size_t j = 0; j < n; ++j)
-        for (int rank = 0; rank < lin.upper_count[j]; ++rank) {
-            count[static_cast<std::size_t>(upper_particle(j, rank))]++;
-            count[j]++;
-        }
     block_ptr_.assign(n + 1, 0);
-    for (std::size_t k = 0; k < n; ++k) block_ptr_[k + 1] = block_ptr_[k] + count[k];
-    block_col_.assign(static_cast<std::size_t>(block_ptr_.back()), 0);
-    val_.assign(block_col_.size() * static_cast<std::size_t>(dd), 0.0);
+    for (std::size_t j = 0; j < n; ++j) block_ptr_[j + 1] = block_ptr_[j] + lin.upper_count[j] + 1;
+    block_row_.assign(static_cast<std::size_t>(block_ptr_.back()), 0);
+    val_.assign(block_row_.size() * static_cast<std::size_t>(dd), 0.0);
     direct_.assign(lin.values.size(), 0);
     mirror_.assign(lin.values.size(), -1);
-    // Block columns j in ascending order: every block row receives its columns in ascending
-    // order (those below the diagonal and the diagonal from its own column first).
-    std::vector<int> next(block_ptr_.begin(), block_ptr_.end() - 1);
-    std::vector<int> above, below;   // per rank of column j: block (i, j) and block (j, i)
     for (std::size_t j = 0; j < n; ++j) {
         const int upper = lin.upper_count[j];
-        above.resize(static_cast<std::size_t>(upper));
-        below.resize(static_cast<std::size_t>(upper));
-        for (int rank = 0; rank < upper; ++rank) {
-            const int i = upper_particle(j, rank);
-            above[static_cast<std::size_t>(rank)] = next[static_cast<std::size_t>(i)]++;
-            block_col_[static_cast<std::size_t>(above[static_cast<std::size_t>(rank)])] = static_cast<int>(j);
-            below[static_cast<std::size_t>(rank)] = next[j]++;
-            block_col_[static_cast<std::size_t>(below[static_cast<std::size_t>(rank)])] = i;
-        }
-        const int diagonal = next[j]++;
-        block_col_[static_cast<std::size_t>(diagonal)] = static_cast<int>(j);
+        const int first = block_ptr_[j];
+        const int diagonal = first + upper;
+        for (int rank = 0; rank < upper; ++rank)
+            block_row_[static_cast<std::size_t>(first + rank)] =
+                lin.row_index[static_cast<std::size_t>(lin.col_ptr[j * static_cast<std::size_t>(d)] + d * rank)] / d;
+        block_row_[static_cast<std::size_t>(diagonal)] = static_cast<int>(j);
         for (int b = 0; b < d; ++b) {
             const int start = lin.col_ptr[j * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)];
             for (int rank = 0; rank < upper; ++rank)
-                for (int a = 0; a < d; ++a) {   // entry (d i + a, d j + b)
-                    const auto k = static_cast<std::size_t>(start + d * rank + a);
-                    direct_[k] = above[static_cast<std::size_t>(rank)] * dd + a * d + b;
-                    mirror_[k] = below[static_cast<std::size_t>(rank)] * dd + b * d + a;
-                }
-            for (int a = 0; a <= b; ++a) {   // entry (d j + a, d j + b)
+                for (int a = 0; a < d; ++a)   // entry (d i + a, d j + b) of block (i, j)
+                    direct_[static_cast<std::size_t>(start + d * rank + a)] = (first + rank) * dd + a * d + b;
+            for (int a = 0; a <= b; ++a) {   // entry (d j + a, d j + b): the diagonal block is stored whole
                 const auto k = static_cast<std::size_t>(start + d * upper + a);
                 direct_[k] = diagonal * dd + a * d + b;
                 mirror_[k] = a == b ? -1 : diagonal * dd + b * d + a;
@@ -73,7 +51,7 @@ void FullRows::build(const components::Linear& lin)
     version_ = lin.pattern_version;
 }
 
-void FullRows::fill(const components::Linear& lin)
+void SymmetricBlocks::fill(const components::Linear& lin)
 {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lin.values.size(), 4096), [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t k = range.begin(); k != range.end(); ++k) {
@@ -85,29 +63,38 @@ void FullRows::fill(const components::Linear& lin)
 }
 
 template <int D>
-void FullRows::multiply_blocks(const Eigen::MatrixXd& x, Eigen::MatrixXd& y) const
+void SymmetricBlocks::multiply_blocks(const Eigen::MatrixXd& x, Eigen::MatrixXd& y) const
 {
     using Block = Eigen::Matrix<double, D, D, Eigen::RowMajor>;
     using Segment = Eigen::Matrix<double, D, 1>;
     const std::size_t n = block_ptr_.size() - 1;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, particle_grain), [&](const tbb::blocked_range<std::size_t>& range) {
-        for (Eigen::Index c = 0; c < x.cols(); ++c) {
-            const double* xc = x.col(c).data();
-            double* yc = y.col(c).data();
-            for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                Segment sum = Segment::Zero();
-                for (int q = block_ptr_[k]; q < block_ptr_[k + 1]; ++q)
-                    sum.noalias() += Eigen::Map<const Block>(val_.data() + static_cast<std::size_t>(q) * D * D) *
-                                     Eigen::Map<const Segment>(xc + static_cast<std::size_t>(block_col_[static_cast<std::size_t>(q)]) * D);
-                Eigen::Map<Segment>(yc + k * D) = sum;
+    tbb::parallel_for(0, chunks, [&](int c) {
+        Eigen::MatrixXd& part = partial_[c];
+        part.setZero(x.rows(), x.cols());
+        const std::size_t begin = n * static_cast<std::size_t>(c) / chunks, end = n * static_cast<std::size_t>(c + 1) / chunks;
+        for (Eigen::Index col = 0; col < x.cols(); ++col) {
+            const double* xc = x.col(col).data();
+            double* yc = part.col(col).data();
+            for (std::size_t j = begin; j != end; ++j) {
+                const Eigen::Map<const Segment> xj(xc + j * D);
+                const int diagonal = block_ptr_[j + 1] - 1;
+                Segment sum = Eigen::Map<const Block>(val_.data() + static_cast<std::size_t>(diagonal) * D * D) * xj;
+                for (int q = block_ptr_[j]; q < diagonal; ++q) {
+                    const Eigen::Map<const Block> b(val_.data() + static_cast<std::size_t>(q) * D * D);
+                    const std::size_t i = static_cast<std::size_t>(block_row_[static_cast<std::size_t>(q)]) * D;
+                    Eigen::Map<Segment>(yc + i).noalias() += b * xj;
+                    sum.noalias() += b.transpose() * Eigen::Map<const Segment>(xc + i);
+                }
+                Eigen::Map<Segment>(yc + j * D) += sum;
             }
         }
     });
+    y = partial_[0];
+    for (int c = 1; c < chunks; ++c) y += partial_[c];
 }
 
-void FullRows::multiply(const Eigen::MatrixXd& x, Eigen::MatrixXd& y) const
+void SymmetricBlocks::multiply(const Eigen::MatrixXd& x, Eigen::MatrixXd& y) const
 {
-    y.resize(x.rows(), x.cols());
     if (d_ == 6)
         multiply_blocks<6>(x, y);
     else

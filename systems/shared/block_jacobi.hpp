@@ -1,6 +1,6 @@
 // block_jacobi.hpp: what the block-Jacobi solve path needs beside the stored upper triangle of R
-// (issue 5 item 6): a copy of the whole symmetric matrix by block rows, so that the mat-vec runs
-// in parallel over particles with a fixed order within each row (bitwise the same on any thread count),
+// (issue 5 item 6): a block copy of the upper triangle, so that the mat-vec runs as small dense
+// products in a fixed order (bitwise the same on any thread count),
 // and the inverses of the particles' diagonal blocks, the preconditioner.  Work and memory are
 // linear in N, with no factorisation: the path for large N, where a sparse Cholesky factor of the
 // 3D pair network fills faster than N.
@@ -14,10 +14,9 @@
 
 namespace systems {
 
-class FullRows {
+class SymmetricBlocks {
 public:
-    // Rebuild the block-row pattern and the map from the upper triangle's entries (pattern
-    // changes only).
+    // Rebuild the block pattern and the map from the upper triangle's entries (pattern changes only).
     void build(const components::Linear& linear);
     // Copy the current values (every solve).
     void fill(const components::Linear& linear);
@@ -26,14 +25,18 @@ public:
     std::uint64_t version() const { return version_; }
 
 private:
-    // Particle k's block row: blocks block_ptr_[k] .. block_ptr_[k+1]-1, block columns ascending
-    // (its pairs and itself), each a d x d row-major block in val_: one index per block, so the
-    // mat-vec reads little beyond the values and runs as small dense products.
+    // Particle j's block column: its upper pairs' blocks (i, j), i < j, then its diagonal block,
+    // each a d x d row-major block in val_ with one index per block.  Each block is read once
+    // per mat-vec and used for both (i, j) and (j, i): half the memory traffic of storing both.
+    // The particles are cut into a fixed number of chunks, each adding into its own copy of y,
+    // summed in a fixed order: bitwise the same on any thread count.
+    static constexpr int chunks = 2;
     int d_ = 6;
-    std::vector<int> block_ptr_, block_col_;
+    std::vector<int> block_ptr_, block_row_;
     std::vector<double> val_;
     std::vector<int> direct_;        // per upper entry: its position in val_
-    std::vector<int> mirror_;        // per upper entry: the position of its transpose (-1: on the diagonal)
+    std::vector<int> mirror_;        // per upper entry: the position of its transpose (-1: none stored)
+    mutable Eigen::MatrixXd partial_[chunks];
     std::uint64_t version_ = ~std::uint64_t{0};
     template <int D>
     void multiply_blocks(const Eigen::MatrixXd& x, Eigen::MatrixXd& y) const;

@@ -1,5 +1,5 @@
 // solve_block_jacobi_test.cpp: the block-Jacobi solve path (issue 5 item 6): conjugate gradients
-// preconditioned by the particles' diagonal blocks, with no factorisation.  Its row-major
+// preconditioned by the particles' diagonal blocks, with no factorisation.  Its block
 // mat-vec equals the stored triangle's symmetric product, its answer equals the direct solve of
 // the same matrix to the tolerance asked for, a frictional trajectory follows the direct one,
 // the result is bitwise the same on 1 and 2 threads, and a solve that fails falls back to a
@@ -60,7 +60,7 @@ engine::Scene translational_scene(FlowType flow)
     return scene;
 }
 
-TEST(SolveBlockJacobi, RowMatVecEqualsTheSymmetricProductOfTheStoredTriangle)
+TEST(SolveBlockJacobi, BlockMatVecEqualsTheSymmetricProductOfTheStoredTriangle)
 {
     for (const int dofs : {6, 3}) {
         SCOPED_TRACE(std::to_string(dofs) + " dofs per particle");
@@ -70,7 +70,7 @@ TEST(SolveBlockJacobi, RowMatVecEqualsTheSymmetricProductOfTheStoredTriangle)
         for (int k = 0; k < 3; ++k) sim->program->step(sim->world);
         const auto& lin = sim->world.linear;
         ASSERT_EQ(lin.dofs_per_particle, dofs);
-        systems::FullRows rows;
+        systems::SymmetricBlocks rows;
         rows.build(lin);
         rows.fill(lin);
         Eigen::MatrixXd x = Eigen::MatrixXd::Random(lin.rhs.rows(), 3), y;
