@@ -17,7 +17,7 @@ enum class LubricationModel { none, normal, tangential };
 enum class Integrator { predictor_corrector, euler };
 enum class RepulsionPrefactor { derjaguin, unit };
 enum class Ordering { automatic, amd, metis, cholmod };   // cholmod: CHOLMOD's own default choice
-enum class Solver { direct, pcg, block_jacobi };
+enum class Solver { direct, pcg, block_jacobi, automatic };
 
 struct GeneratorSpec {
     int n = 2000;                      // number of particles, >= 2 (physics.md 14)
@@ -59,9 +59,12 @@ struct NumericsSpec {
     int threads = 0;                   // 0 = all cores
     Ordering ordering = Ordering::automatic;
     Solver solver = Solver::pcg;       // direct: factorise every solve; pcg: CG preconditioned by an older factor;
-                                       // block_jacobi: CG preconditioned by the diagonal blocks (large N)
+                                       // block_jacobi: CG preconditioned by the diagonal blocks (large N);
+                                       // automatic: block_jacobi, or pcg until the next neighbour rebuild
+                                       // once a block-Jacobi solve needs more than switch_iterations
     double solver_tolerance = 1e-10;   // pcg, block_jacobi: relative residual ||R x - b|| / ||b||, 0 < tol <= 1e-3
     int refactor_iterations = 8;       // pcg: refactorise after a solve needing more iterations, 1..1000
+    int switch_iterations = 200;       // automatic: the block-Jacobi iterations that switch to pcg, 1..5000
     bool elide = true;                 // drop what the scene cannot need (rotations without torques)
     double max_overlap = 0.1;          // stop when a contact overlap exceeds this fraction of the smaller radius, (0, 1]
 };

@@ -187,7 +187,7 @@ const Choices<Integrator> integrator_names{{"predictor-corrector", Integrator::p
 const Choices<Ordering> ordering_names{
     {"auto", Ordering::automatic}, {"amd", Ordering::amd}, {"metis", Ordering::metis}, {"cholmod", Ordering::cholmod}};
 const Choices<Solver> solver_names{
-    {"direct", Solver::direct}, {"pcg", Solver::pcg}, {"block-jacobi", Solver::block_jacobi}};
+    {"direct", Solver::direct}, {"pcg", Solver::pcg}, {"block-jacobi", Solver::block_jacobi}, {"auto", Solver::automatic}};
 
 template <class E>
 std::string one_of(const Choices<E>& choices)
@@ -619,7 +619,7 @@ void read_numerics(const Context& ctx, Scene& s)
     const Section n(ctx, ctx.root.get_as<toml::table>("numerics"), "numerics");
     auto& nu = s.numerics;
     n.allow({"integrator", "disp_max", "dt_min", "dt_max", "fixed_dt", "skin", "threads", "ordering", "solver",
-             "solver_tolerance", "refactor_iterations", "elide", "max_overlap"});
+             "solver_tolerance", "refactor_iterations", "switch_iterations", "elide", "max_overlap"});
     set_if(n.choice("integrator", integrator_names), nu.integrator);
     set_if(n.number("disp_max", open_closed(0, 0.1)), nu.disp_max);
     set_if(n.number("dt_min", ge(0)), nu.dt_min);
@@ -633,6 +633,7 @@ void read_numerics(const Context& ctx, Scene& s)
     set_if(n.choice("solver", solver_names), nu.solver);
     set_if(n.number("solver_tolerance", open_closed(0, 1e-3)), nu.solver_tolerance);
     if (const auto k = n.integer("refactor_iterations", {1, 1000})) nu.refactor_iterations = static_cast<int>(*k);
+    if (const auto k = n.integer("switch_iterations", {1, 5000})) nu.switch_iterations = static_cast<int>(*k);
     set_if(n.boolean("elide"), nu.elide);
     set_if(n.number("max_overlap", open_closed(0, 1)), nu.max_overlap);
 }
@@ -823,6 +824,7 @@ std::string scene_to_toml(const Scene& s)
     o << "solver = " << str(name_of(solver_names, n.solver)) << "\n";
     o << "solver_tolerance = " << number17(n.solver_tolerance) << "\n";
     o << "refactor_iterations = " << n.refactor_iterations << "\n";
+    o << "switch_iterations = " << n.switch_iterations << "\n";
     o << "elide = " << (n.elide ? "true" : "false") << "\n";
     o << "max_overlap = " << number17(n.max_overlap) << "\n";
 

@@ -55,6 +55,7 @@ public:
         so.solver = scene.numerics.solver;
         so.tolerance = scene.numerics.solver_tolerance;
         so.refactor_iterations = scene.numerics.refactor_iterations;
+        so.switch_iterations = scene.numerics.switch_iterations;
         solve_ = Solve(so);
 
         stress_.volume = world.cell.volume();

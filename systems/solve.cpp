@@ -121,8 +121,8 @@ void Solve::build_pattern(engine::World& world)
     lin.rhs.setZero(static_cast<Eigen::Index>(dofs), 3);
     lin.solution.setZero(static_cast<Eigen::Index>(dofs), 3);
     built_version_ = lin.pattern_version;
-    if (block_jacobi())
-        rows_.build(lin);   // no factor wanted: analysis only if a solve ever falls back
+    if (uses_jacobi())
+        rows_.build(lin);   // no factor wanted yet: analysis only if a solve falls back
     else
         analyse(world);
 }
@@ -243,7 +243,7 @@ void Solve::factorise(engine::World& world)
     }
     factor_current_ = true;
     lin.refactor_next = false;
-    if (options_.solver == engine::Solver::pcg) {
+    if (keeps_factor()) {
         lin.factored_values = lin.values;
         lin.factored_version = lin.pattern_version;
     }
@@ -258,7 +258,7 @@ void Solve::restore(engine::World& world)
     factor_current_ = false;
     built_version_ = ~std::uint64_t{0};
     analysed_version_ = ~std::uint64_t{0};
-    const bool kept = options_.solver == engine::Solver::pcg && !lin.factored_values.empty() &&
+    const bool kept = keeps_factor() && !lin.factored_values.empty() &&
                       lin.factored_version == lin.pattern_version;
     if (kept) {
         std::vector<double> values = lin.factored_values;
@@ -288,10 +288,17 @@ void Solve::apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
     std::copy_n(static_cast<const double*>(cm.x->x), b.size(), x.data());
 }
 
+// The iterations a solve may take before it falls back to a factorisation.
+int Solve::iteration_limit() const
+{
+    if (!jacobi_now_) return options_.max_iterations;
+    return options_.solver == engine::Solver::automatic ? options_.switch_iterations : options_.block_jacobi_max_iterations;
+}
+
 // z = M^-1 r: the stored factor (pcg) or the inverse diagonal blocks (block-Jacobi).
 void Solve::precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z)
 {
-    if (block_jacobi())
+    if (jacobi_now_)
         jacobi_.apply(r, z);
     else
         apply_factor(r, z);
@@ -300,7 +307,7 @@ void Solve::precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z)
 // y = R x with the current values (bitwise reproducible: serial, or by rows in a fixed order).
 void Solve::multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y)
 {
-    if (block_jacobi() && rows_.version() == lin.pattern_version) {
+    if (jacobi_now_ && rows_.version() == lin.pattern_version) {   // filled for this solve
         rows_.multiply(x, y);
         return;
     }
@@ -375,7 +382,7 @@ int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::Matr
         precondition(in, out);
         lin.seconds_solve += since(t0);
     };
-    const int max_iterations = block_jacobi() ? options_.block_jacobi_max_iterations : options_.max_iterations;
+    const int max_iterations = iteration_limit();
     t_solve(r, z);
     p = z;
     for (Eigen::Index c = 0; c < m; ++c) rz[c] = r.col(c).dot(z.col(c));
@@ -413,7 +420,7 @@ int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::Matr
 
 // The pcg or block-Jacobi solve, warm-started from the last split solution or the last total
 // velocity; a solve that does not converge falls back to a factorisation.
-void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split)
+void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split, bool jacobi)
 {
     auto& lin = world.linear;
     const Eigen::Index dofs = b.rows();
@@ -423,7 +430,8 @@ void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Ei
         x = lin.warm_total.size() == dofs ? Eigen::MatrixXd(lin.warm_total) : Eigen::MatrixXd::Zero(dofs, 1);
     auto t0 = std::chrono::steady_clock::now();
     const double solve_before = lin.seconds_solve;
-    if (block_jacobi()) {
+    jacobi_now_ = jacobi;
+    if (jacobi) {
         rows_.fill(lin);
         const auto tp = std::chrono::steady_clock::now();
         jacobi_.compute(lin);
@@ -434,14 +442,13 @@ void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Ei
     lin.pcg_solves += 1;
     if (iterations < 0) {
         lin.pcg_fallbacks += 1;
-        lin.pcg_iterations += static_cast<std::uint64_t>(block_jacobi() ? options_.block_jacobi_max_iterations
-                                                                          : options_.max_iterations);
-        solve_direct(world, b, x);
+        lin.pcg_iterations += static_cast<std::uint64_t>(iteration_limit());
+        solve_direct(world, b, x);   // automatic: the factor it leaves serves the next solves
         return;
     }
     lin.pcg_iterations += static_cast<std::uint64_t>(iterations);
     lin.last_iterations = iterations;
-    lin.refactor_next = !block_jacobi() && iterations > options_.refactor_iterations;
+    lin.refactor_next = !jacobi && iterations > options_.refactor_iterations;
 }
 
 void Solve::solve(engine::World& world, bool split)
@@ -456,9 +463,16 @@ void Solve::solve(engine::World& world, bool split)
     const Eigen::Index dofs = lin.rhs.rows();
     Eigen::MatrixXd b = split ? lin.rhs : Eigen::MatrixXd(lin.rhs.rowwise().sum());
     Eigen::MatrixXd x;
-    const bool iterate = block_jacobi() || (options_.solver == engine::Solver::pcg && factor_current_ && !lin.refactor_next);
-    if (iterate)
-        solve_iteratively(world, b, x, split);
+    // block_jacobi always; automatic while no factor of this pattern is kept (none yet, or a
+    // neighbour rebuild since); then, and for pcg, the kept factor unless it is due for renewal.
+    jacobi_now_ = false;
+    const bool has_factor = factor_current_ && lin.factored_version == lin.pattern_version;
+    const bool jacobi = options_.solver == engine::Solver::block_jacobi ||
+                        (options_.solver == engine::Solver::automatic && !has_factor);
+    if (jacobi)
+        solve_iteratively(world, b, x, split, true);
+    else if (keeps_factor() && factor_current_ && !lin.refactor_next)
+        solve_iteratively(world, b, x, split, false);
     else
         solve_direct(world, b, x);
     lin.last_residual = relative_residual(lin, b, x);

@@ -8,7 +8,9 @@
 // the latest factor of an earlier matrix, warm-started from the last solution; it refactorises
 // when an iteration count passes a threshold (or the pattern changed).  The block-Jacobi path
 // never factorises: conjugate gradients preconditioned by the particles' diagonal blocks, with a
-// parallel mat-vec (block_jacobi.hpp), falling back to a factorisation only if it fails.
+// parallel mat-vec (block_jacobi.hpp), falling back to a factorisation only if it fails.  The
+// automatic path starts every pattern with block-Jacobi and, once a solve needs more than
+// switch_iterations, factorises and goes on like pcg until the next neighbour rebuild.
 // Reads pair list, resistance, loads, radii; writes the linear system and the velocities.
 #pragma once
 
@@ -31,6 +33,7 @@ struct SolveOptions {
     int refactor_iterations = 8;       // pcg: refactorise after a solve that needed more
     int max_iterations = 60;           // pcg: give up and factorise beyond this
     int block_jacobi_max_iterations = 5000;   // block_jacobi: the same
+    int switch_iterations = 200;       // automatic: block-Jacobi beyond this factorises and goes on with pcg
 };
 
 class Solve {
@@ -77,12 +80,15 @@ private:
 
     void build_pattern(engine::World& world);
     void analyse(engine::World& world);
-    bool block_jacobi() const { return options_.solver == engine::Solver::block_jacobi; }
+    bool jacobi_now_ = false;         // the solve under way is a block-Jacobi one
+    bool keeps_factor() const { return options_.solver == engine::Solver::pcg || options_.solver == engine::Solver::automatic; }
+    bool uses_jacobi() const { return options_.solver == engine::Solver::block_jacobi || options_.solver == engine::Solver::automatic; }
     void factorise(engine::World& world);
     void solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     int solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);   // -1: not converged
-    void solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split);
+    void solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split, bool jacobi);
     void precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z);
+    int iteration_limit() const;
     void apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     void multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y);
     void check_finite(const engine::World& world, const Eigen::VectorXd& v) const;

@@ -81,6 +81,7 @@ void expect_same_run(FlowType flow, double rate, double strain, const std::strin
     engine::Scene whole = test_support::small_run_scene(flow, rate, strain, name + "_whole");
     engine::Scene parts = test_support::small_run_scene(flow, rate, strain, name + "_parts");
     whole.numerics.solver = parts.numerics.solver = solver;
+    whole.numerics.switch_iterations = parts.numerics.switch_iterations = 50;
     const Outcome a = run_whole(whole);
 
     // A random step in the part of the run before `stop_before` (and after the first output).
@@ -115,6 +116,12 @@ TEST(CheckpointResume, ShearInterruptedAtARandomStepRepeatsTheRunBitwise)
 TEST(CheckpointResume, ExtensionInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
 {
     expect_same_run(FlowType::extension, 0.02, 2.0, "resume_extension", 1.85);
+}
+
+// The automatic solver switches from block-Jacobi to the factor within the run (switch 50).
+TEST(CheckpointResume, AutomaticSolverInterruptedAtARandomStepRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_automatic", 0.3, engine::Solver::automatic);
 }
 
 // The block-Jacobi solver carries only its warm starts from step to step.

@@ -184,3 +184,42 @@ TEST(SolveBlockJacobi, ASolveThatDoesNotConvergeFallsBackToAFactorisation)
 }
 
 }  // namespace
+
+namespace {
+
+// The automatic path: block-Jacobi until a solve needs more than `switch_iterations`, then the
+// factor (pcg) until the next neighbour rebuild.  At rate 0.05 on this configuration a
+// block-Jacobi solve takes about 190 iterations.
+engine::Scene automatic_scene(FlowType flow, int switch_iterations)
+{
+    auto scene = jacobi_scene(flow);
+    scene.numerics.solver = engine::Solver::automatic;
+    scene.numerics.switch_iterations = switch_iterations;
+    return scene;
+}
+
+TEST(SolveAutomatic, StaysWithBlockJacobiWhileItConvergesWithinTheSwitch)
+{
+    auto sim = test_support::make_simulation(automatic_scene(FlowType::shear, 5000), contacts_configuration());
+    sim->world.integrator.next_stop = 1e300;
+    for (int k = 0; k < 5; ++k) sim->program->step(sim->world);
+    const auto& lin = sim->world.linear;
+    EXPECT_EQ(lin.factorisations, 0u);
+    EXPECT_EQ(lin.analyses, 0u);
+    EXPECT_GT(lin.pcg_iterations, 100u * lin.pcg_solves);   // block-Jacobi counts
+}
+
+TEST(SolveAutomatic, SwitchesToTheFactorWhenBlockJacobiNeedsMoreAndFollowsTheDirectPath)
+{
+    RecordProperty("position_stress_difference",
+                   test_support::check_follows_direct([](FlowType flow) { return automatic_scene(flow, 50); },
+                                                      contacts_configuration(), [](const engine::World& w) {
+                                                          const auto& lin = w.linear;
+                                                          EXPECT_GE(lin.factorisations, 1u);
+                                                          EXPECT_GE(lin.pcg_fallbacks, 1u);   // the switches
+                                                          EXPECT_LE(lin.pcg_fallbacks, lin.analyses);   // one per pattern at most
+                                                          EXPECT_LE(lin.last_iterations, 20);   // pcg after the switch
+                                                      }));
+}
+
+}  // namespace
