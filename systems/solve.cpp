@@ -122,7 +122,7 @@ void Solve::build_pattern(engine::World& world)
     lin.solution.setZero(static_cast<Eigen::Index>(dofs), 3);
     built_version_ = lin.pattern_version;
     if (uses_jacobi())
-        rows_.build(lin);   // no factor wanted yet: analysis only if a solve falls back
+        blocks_.build(lin);   // no factor wanted yet: analysis only if a solve falls back
     else
         analyse(world);
 }
@@ -304,11 +304,11 @@ void Solve::precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z)
         apply_factor(r, z);
 }
 
-// y = R x with the current values (bitwise reproducible: serial, or by rows in a fixed order).
+// y = R x with the current values (bitwise reproducible: serial, or blocks in fixed chunks).
 void Solve::multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y)
 {
-    if (jacobi_now_ && rows_.version() == lin.pattern_version) {   // filled for this solve
-        rows_.multiply(x, y);
+    if (jacobi_now_ && blocks_.version() == lin.pattern_version) {   // filled for this solve
+        blocks_.multiply(x, y);
         return;
     }
     auto& cm = *cholmod_;
@@ -432,7 +432,7 @@ void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Ei
     const double solve_before = lin.seconds_solve;
     jacobi_now_ = jacobi;
     if (jacobi) {
-        rows_.fill(lin);
+        blocks_.fill(lin);
         const auto tp = std::chrono::steady_clock::now();
         jacobi_.compute(lin);
         lin.seconds_solve += since(tp);   // building the preconditioner counts with applying it

@@ -75,7 +75,7 @@ private:
     std::vector<std::int32_t> column_pairs_start_, column_pairs_;  // per particle j: pairs (i, j), i ascending
     bool factor_current_ = false;     // the factor holds numeric values of some matrix of this pattern
     std::uint64_t analysed_version_ = ~std::uint64_t{0};
-    SymmetricBlocks rows_;            // block-Jacobi path: the matrix as dense blocks
+    SymmetricBlocks blocks_;          // block-Jacobi path: the matrix as dense blocks
     DiagonalBlockInverse jacobi_;     // block-Jacobi path: the preconditioner
 
     void build_pattern(engine::World& world);
