@@ -319,17 +319,20 @@ void Solve::multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::M
     cholmod_sdmult(&a, 0, one, zero, &xd, &yd, &cm.common);
 }
 
-// A non-finite velocity must stop the run before it moves any particle (style.md 9).
-void Solve::check_finite(const engine::World& world, const Eigen::VectorXd& v) const
+// A non-finite force or velocity must stop the run before it moves any particle (style.md 9).
+// The forces are checked before solving: an iterative solve would take an infinite residual
+// target as met and return its warm start.
+void Solve::check_finite(const engine::World& world, const Eigen::MatrixXd& v, bool forces) const
 {
     if (v.allFinite()) return;
     Eigen::Index k = 0;
-    while (k < v.size() && std::isfinite(v[k])) ++k;
+    while (k < v.rows() && v.row(k).allFinite()) ++k;
     const int d = world.linear.dofs_per_particle;
-    throw engine::NumericalFailure("solve: non-finite " + std::string(k % d < 3 ? "velocity" : "angular velocity") +
-                                   " of particle " + std::to_string(k / d) + " at step " +
-                                   std::to_string(world.clock.step) + ", strain " + std::to_string(world.clock.time) +
-                                   " (a force, a radius or the matrix is not finite)");
+    const bool linear = k % d < 3;
+    const std::string what = forces ? (linear ? "force" : "torque") : (linear ? "velocity" : "angular velocity");
+    throw engine::NumericalFailure("solve: non-finite " + what + " of particle " + std::to_string(k / d) +
+                                   " at step " + std::to_string(world.clock.step) + ", strain " +
+                                   std::to_string(world.clock.time) + " (a force, a radius or the matrix is not finite)");
 }
 
 double Solve::relative_residual(components::Linear& lin, const Eigen::MatrixXd& b, const Eigen::MatrixXd& x)
@@ -461,6 +464,7 @@ void Solve::solve(engine::World& world, bool split)
     lin.seconds_assemble += since(t0) - (lin.seconds_analyse - analyse_before);   // analysis counted apart
 
     const Eigen::Index dofs = lin.rhs.rows();
+    check_finite(world, lin.rhs, true);
     Eigen::MatrixXd b = split ? lin.rhs : Eigen::MatrixXd(lin.rhs.rowwise().sum());
     Eigen::MatrixXd x;
     // block_jacobi always; automatic while no factor of this pattern is kept (none yet, or a
@@ -485,7 +489,7 @@ void Solve::solve(engine::World& world, bool split)
         lin.solution.col(0) = x.col(0);
     }
     lin.warm_total = lin.solution.rowwise().sum();
-    check_finite(world, lin.warm_total);
+    check_finite(world, lin.warm_total, false);
 
     // Total non-affine velocities.
     const int d = lin.dofs_per_particle;

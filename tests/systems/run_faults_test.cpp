@@ -1,6 +1,6 @@
 // run_faults_test.cpp: failures are loud and safe.  Each fault is injected after a step of a
 // real run (or arises from the scene): a NaN position, a NaN contact force, a negative radius
-// that makes the factorisation fail, a non-finite velocity from the solve, and an overlap
+// that makes the factorisation fail, a non-finite force given to any solver, and an overlap
 // beyond numerics.max_overlap from contacts far too soft.  The run must stop with a
 // NumericalFailure naming the step, strain, particle(s) and quantity, and leave a checkpoint
 // of the last good state that loads, is finite, and lies before the failure.
@@ -84,20 +84,32 @@ TEST(RunFaults, FailedFactorisationStopsTheRunNamingTheParticle)
     expect_last_good_checkpoint(scene, at);
 }
 
-TEST(RunFaults, NonFiniteSolutionIsRefusedBeforeAnyParticleMoves)
+TEST(RunFaults, NonFiniteForceIsRefusedByEverySolverBeforeAnyParticleMoves)
 {
-    auto scene = test_support::small_run_scene(FlowType::shear, 0.05, 0.1, "fault_solution");
-    auto r = test_support::setup_run(scene);
-    r->program->initialise(r->world);
-    r->world.interactions.load_strain(0, 4) = std::numeric_limits<double>::infinity();
-    systems::Solve solve;
-    try {
-        solve(r->world);
-        ADD_FAILURE() << "a non-finite right-hand side gave a velocity";
-    } catch (const engine::NumericalFailure& e) {
-        expect_contains(e.what(), {"non-finite", "of particle", "step 0"});
+    for (const auto solver : {engine::Solver::direct, engine::Solver::pcg, engine::Solver::block_jacobi,
+                              engine::Solver::automatic}) {
+        SCOPED_TRACE(static_cast<int>(solver));
+        auto scene = test_support::small_run_scene(FlowType::shear, 0.05, 0.1, "fault_solution");
+        auto r = test_support::setup_run(scene);
+        r->program->initialise(r->world);
+        auto& w = r->world;
+        systems::SolveOptions options;
+        options.solver = solver;
+        systems::Solve solve(options);
+        solve(w);   // a clean solve first: pcg and auto then iterate on the kept factor or blocks
+        ASSERT_EQ(w.linear.dofs_per_particle, 6);
+        const Eigen::Matrix3Xd before = w.particles.velocity_na;
+        w.interactions.load_strain(4, 0) = std::numeric_limits<double>::infinity();   // a torque of pair 0's i
+        try {
+            solve(w);
+            ADD_FAILURE() << "a non-finite right-hand side gave a velocity";
+        } catch (const engine::NumericalFailure& e) {
+            const std::string particle = "of particle " + std::to_string(w.pairs.i[0]);
+            expect_contains(e.what(), {"non-finite torque", particle.c_str(), "step 0"});
+        }
+        EXPECT_EQ(w.particles.velocity_na, before);
+        fs::remove_all(scene.output.dir);
     }
-    fs::remove_all(scene.output.dir);
 }
 
 TEST(RunFaults, OverlapBeyondTheLimitStopsTheRunNamingBothParticles)
