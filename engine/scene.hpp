@@ -58,11 +58,11 @@ struct NumericsSpec {
     double skin = 0.4;                 // Verlet skin (a), > 0
     int threads = 0;                   // 0 = all cores
     Ordering ordering = Ordering::automatic;
-    Solver solver = Solver::pcg;       // direct: factorise every solve; pcg: CG preconditioned by an older factor;
+    Solver solver = Solver::automatic; // direct: factorise every solve; pcg: CG preconditioned by an older factor;
                                        // block_jacobi: CG preconditioned by the diagonal blocks (large N);
                                        // automatic: block_jacobi, or pcg until the next neighbour rebuild
                                        // once a block-Jacobi solve needs more than switch_iterations
-    double solver_tolerance = 1e-10;   // pcg, block_jacobi: relative residual ||R x - b|| / ||b||, 0 < tol <= 1e-3
+    double solver_tolerance = 1e-6;    // pcg, block_jacobi: relative residual ||R x - b|| / ||b||, 0 < tol <= 1e-3
     int refactor_iterations = 8;       // pcg: refactorise after a solve needing more iterations, 1..1000
     int switch_iterations = 200;       // automatic: the block-Jacobi iterations that switch to pcg, 1..5000
     bool elide = true;                 // drop what the scene cannot need (rotations without torques)

@@ -14,7 +14,7 @@ CONFIG="${CONFIG:-tests/reference/conf_N500_phi054.txt}"
 export OPENBLAS_NUM_THREADS=1 OMP_THREAD_LIMIT=1
 mkdir -p "$OUT"
 
-# name | scene overrides (the defaults: predictor-corrector, disp_max 1e-3, pcg 1e-10 / 8,
+# name | scene overrides (the defaults: predictor-corrector, disp_max 1e-3, solver auto at 1e-6,
 # lub_max_gap 0.5, skin 0.4, kn automatic).  "reference" is the tight run every other is compared with.
 settings() {
 cat <<'LIST'
@@ -26,12 +26,14 @@ disp_max_4e-3|numerics.disp_max=4e-3
 euler_1e-3|numerics.integrator="euler"
 euler_5e-4|numerics.integrator="euler" numerics.disp_max=5e-4
 direct|numerics.solver="direct"
-pcg_tol_1e-6|numerics.solver_tolerance=1e-6
-pcg_tol_1e-8|numerics.solver_tolerance=1e-8
-block_jacobi|numerics.solver="block-jacobi"
-block_jacobi_tol_1e-6|numerics.solver="block-jacobi" numerics.solver_tolerance=1e-6
-refactor_4|numerics.refactor_iterations=4
-refactor_16|numerics.refactor_iterations=16
+pcg_tol_1e-6|numerics.solver="pcg"
+pcg_tol_1e-8|numerics.solver="pcg" numerics.solver_tolerance=1e-8
+pcg_tol_1e-10|numerics.solver="pcg" numerics.solver_tolerance=1e-10
+block_jacobi_tol_1e-6|numerics.solver="block-jacobi"
+block_jacobi_tol_1e-10|numerics.solver="block-jacobi" numerics.solver_tolerance=1e-10
+auto_tol_1e-8|numerics.solver_tolerance=1e-8
+refactor_4|numerics.solver="pcg" numerics.refactor_iterations=4
+refactor_16|numerics.solver="pcg" numerics.refactor_iterations=16
 lub_max_gap_0.25|physics.lub_max_gap=0.25
 lub_max_gap_1|physics.lub_max_gap=1.0
 skin_0.2|numerics.skin=0.2
@@ -41,10 +43,11 @@ kn_1e5|physics.kn=1e5
 LIST
 }
 
-# The bias phase skips the knobs that leave the equations unchanged (solver path at a tight
+# The bias phase skips the knobs that leave the equations unchanged (solver path and
 # tolerance, refactorisation threshold, skin): their trajectory error shows they agree to 1e-9.
+# pcg_tol_1e-10 stays in it: it was the default before auto at 1e-6.
 bias_worthy() {
-    case "$1" in direct|pcg_tol_1e-8|block_jacobi|refactor_*|skin_*) return 1 ;; *) return 0 ;; esac
+    case "$1" in direct|pcg_tol_1e-6|pcg_tol_1e-8|block_jacobi_*|auto_*|refactor_*|skin_*) return 1 ;; *) return 0 ;; esac
 }
 
 run_phase() {  # phase strain

@@ -3,7 +3,8 @@
 
 Each case changes one thing from a base scene (N = 200, phi = 0.54, rate 0.02, mu = 1, strain
 0.2) and must finish with finite stresses, the largest overlap below 0.1 of the smaller radius
-and every sampled solver residual below 1e-8; a case the scene validation refuses must say
+and every sampled solver residual at most twice the scene's solver_tolerance (the true
+residual of a CG solve may drift a little from the recurrence it stops on); a case the scene validation refuses must say
 why (exit 2 with a message).  Writes a markdown table (case, outcome, steps, dt range, max
 overlap, kappa, residual, wall) to --out (default: stdout) and exits 1 if a case fails.
 
@@ -17,6 +18,7 @@ import shutil
 import subprocess
 import sys
 import time
+import tomllib
 
 BASE = {"particles.generator.n": 200, "run.rate": 0.02, "run.strain": 0.2, "output.interval": 0.005,
         "output.microstructure": "false", "output.snapshot_interval": 0}
@@ -111,8 +113,10 @@ def run_case(build, root, name, flow, overrides, expect):
         problems.append("non-finite output")
     if not overlap < 0.1:   # in units of the small radius a
         problems.append("overlap >= 0.1 a")
-    if not residual < 1e-8:
-        problems.append("residual >= 1e-8")
+    with open(os.path.join(folder, "scene.toml"), "rb") as f:
+        tolerance = tomllib.load(f)["numerics"]["solver_tolerance"]
+    if not residual <= 2 * tolerance:
+        problems.append(f"residual > 2 x solver_tolerance = {2 * tolerance:.2g}")
     if expect != "run":
         problems.append(f"finished but was expected to be {expect}")
     row["outcome"] = "ok" if not problems else "FAILED: " + ", ".join(problems)

@@ -28,8 +28,8 @@ struct SolveOptions {
     double drag = 1.0;                 // c_sd
     bool rotations = true;             // false: 3 dofs per particle (no torque couples)
     engine::Ordering ordering = engine::Ordering::automatic;
-    engine::Solver solver = engine::Solver::pcg;
-    double tolerance = 1e-10;          // pcg: relative residual per right-hand side
+    engine::Solver solver = engine::Solver::automatic;
+    double tolerance = 1e-6;           // pcg, block_jacobi: relative residual per right-hand side
     int refactor_iterations = 8;       // pcg: refactorise after a solve that needed more
     int max_iterations = 60;           // pcg: give up and factorise beyond this
     int block_jacobi_max_iterations = 5000;   // block_jacobi: the same

@@ -100,6 +100,7 @@ engine::Scene squeeze_only_frictionless_scene(FlowType flow)
     scene.physics.lubrication = engine::LubricationModel::normal;
     scene.physics.mu_static = 0;
     scene.physics.mu_dynamic = 0;
+    scene.numerics.solver = engine::Solver::direct;   // both paths factorise: they agree to round-off
     return scene;
 }
 
@@ -134,7 +135,8 @@ TEST(Solve, CholmodSolutionEqualsDenseLltSolveOfIndependentlyAssembledSystemForF
     for (const double ratio : {1.0, 1.4}) {
         for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
             SCOPED_TRACE(std::string(flow_name(flow)) + " size ratio " + std::to_string(ratio));
-            const auto scene = test_support::reference_scene(flow, 0.05);
+            auto scene = test_support::reference_scene(flow, 0.05);
+            scene.numerics.solver = engine::Solver::direct;   // the factorisation itself, not an iteration
             const auto config = packing(ratio == 1.0 ? 40 : 60, 0.5, ratio, 7, scene);
             auto sim = test_support::make_simulation(scene, config);
             sim->program->evaluate(sim->world);
@@ -270,6 +272,7 @@ TEST(Solve, SqueezeOnlyFrictionlessSceneSolvesThreeDofsAndMatchesTheSixDofPath)
 
         engine::World w6 = w3;
         systems::SolveOptions options;
+        options.solver = engine::Solver::direct;
         options.rotations = true;
         systems::Solve solve6(options);
         solve6(w6);
@@ -318,7 +321,6 @@ TEST(Solve, ElidedRotationsGiveTheSixDofTrajectoryTo1e10)
         SCOPED_TRACE(flow_name(flow));
         auto scene = squeeze_only_frictionless_scene(flow);
         scene.numerics.fixed_dt = 1e-4;
-        scene.numerics.solver = engine::Solver::direct;   // the elision alone
         auto full = scene;
         full.numerics.elide = false;
         auto a = test_support::make_simulation(scene, reference);
