@@ -4,7 +4,9 @@ Shared by scripts/suspflow-analyze (the table) and scripts/figures.py (the paper
 A run folder holds summary.json (finished run) and scene.toml; a folder with scene.toml but
 no summary.json is a failed (or unfinished) run. Bad input raises AnalysisError, whose
 message names the file; the command-line tools turn it into one line and exit status 2.
+A table may be stored compressed (name.tsv.gz, as scripts/campaign_archive.py keeps them).
 """
+import gzip
 import json
 import math
 import os
@@ -63,13 +65,17 @@ def read_summary(path):
     return summary
 
 
+def _open_text(path):
+    return gzip.open(path, "rt") if path.endswith(".gz") else open(path)
+
+
 def read_timeseries(path, warn=sys.stderr):
     """timeseries.tsv as {column name: numpy array}.
 
     A run killed while writing (kill -9, power loss) can leave one torn last line without its
     newline: it is dropped with a warning; a damaged line anywhere else is an error."""
     try:
-        with open(path) as f:
+        with _open_text(path) as f:
             text = f.read()
         lines = text.split("\n")
         if lines[-1] != "":
@@ -79,7 +85,7 @@ def read_timeseries(path, warn=sys.stderr):
         data = np.array([[float(x) for x in l.split("\t")] for l in lines[1:]], ndmin=2)
         if data.size and data.shape[1] != len(names):
             raise ValueError(f"{data.shape[1]} columns, header has {len(names)}")
-    except (OSError, IndexError, ValueError) as e:
+    except (OSError, EOFError, IndexError, ValueError) as e:
         raise AnalysisError(f"cannot read {path}: {e}") from None
     return {name: data[:, i] if data.size else np.array([]) for i, name in enumerate(names)}
 
@@ -88,7 +94,7 @@ def read_pair_distribution(path):
     """(meta, g): meta from the '# bin = .. range = ..' line, g[r2 bin, r1 bin]."""
     meta = {}
     try:
-        with open(path) as f:
+        with _open_text(path) as f:
             for line in f:
                 if line.startswith("#"):
                     for k, v in re.findall(r"(\w+)\s*=\s*([^\s=]+)", line[1:]):
@@ -97,7 +103,7 @@ def read_pair_distribution(path):
                         except ValueError:
                             pass
         g = np.loadtxt(path, comments="#", ndmin=2)
-    except (OSError, ValueError) as e:
+    except (OSError, EOFError, ValueError) as e:
         raise AnalysisError(f"cannot read {path}: {e}") from None
     if "bin" not in meta or "range" not in meta:
         raise AnalysisError(f"cannot read {path}: no '# bin = .. range = ..' line")
@@ -135,7 +141,9 @@ class Run:
         return float(v["mean"]), float(sem) if _number(sem) else math.nan
 
     def path(self, name):
-        return os.path.join(self.folder, name)
+        """The file of this run, or its compressed copy when only that exists."""
+        plain = os.path.join(self.folder, name)
+        return plain if os.path.exists(plain) or not os.path.exists(plain + ".gz") else plain + ".gz"
 
 
 class Point:

@@ -153,7 +153,7 @@ class LocalCampaign(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="suspflow_campaign_test_")
         cls.root = os.path.join(cls.tmp, "sweep")
-        path = write(cls.tmp, "sweep.toml", SWEEP.format(root=cls.root, base=BASE, strain=0.1, transient=0.05))
+        path = cls.path = write(cls.tmp, "sweep.toml", SWEEP.format(root=cls.root, base=BASE, strain=0.1, transient=0.05))
         cls.expand = campaign("expand", path)
         cls.first = campaign("run", cls.root, "--jobs", "2")
         cls.mtimes = {row["id"]: os.path.getmtime(os.path.join(cls.root, row["run_dir"], "summary.json"))
@@ -214,6 +214,46 @@ class LocalCampaign(unittest.TestCase):
             self.assertAlmostEqual(float(r["kappa_sem"]), float(r["kappa_std"]) / math.sqrt(2), places=6)
         figures = os.path.join(out, "max_overlap_base", "figures")
         self.assertTrue(os.path.getsize(os.path.join(figures, "kappa_vs_rate.png")) > 1000)
+
+    def test_archive_keeps_the_results_and_restore_puts_them_back_for_the_same_scenes_only(self):
+        dest = os.path.join(self.tmp, "archive")
+        r = campaign("archive", self.root, dest)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("8 finished runs archived", r.stdout)
+        self.assertEqual(sorted(os.listdir(dest)), sorted(self.mtimes))
+        run = next(iter(self.mtimes))
+        files = set(os.listdir(os.path.join(dest, run)))
+        self.assertLessEqual({"summary.json", "scene.toml", "campaign_scene.toml"}, files)
+        self.assertFalse({"checkpoint.bin", "timeseries.tsv", "pair_distribution_lab.tsv"} & files)
+        self.assertIn("0 finished runs archived in", campaign("archive", self.root, dest).stdout)   # nothing new
+        # The archive is a folder of run folders: the analysis reads it as it reads the runs.
+        analyse = lambda *folders: subprocess.run([os.path.join(SCRIPTS, "suspflow-analyze"), *folders],
+                                                  capture_output=True, text=True, env=ENV).stdout
+        finished = [os.path.join(self.root, "runs", rid) for rid in self.mtimes]
+        self.assertEqual(analyse(dest), analyse(*finished))
+
+        fresh = os.path.join(self.tmp, "fresh")
+        self.assertEqual(campaign("expand", self.path, "--root", fresh).returncode, 0)
+        r = campaign("restore", fresh, dest)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("8 runs restored", r.stdout)
+        self.assertIn("9 runs: 8 complete, 1 pending", campaign("status", fresh).stdout)
+        for rid in self.mtimes:
+            for name in ("summary.json", "pair_distribution_lab.tsv", "contact_angles.tsv"):
+                a, b = (os.path.join(top, "runs", rid, name) for top in (self.root, fresh))
+                if os.path.exists(a):
+                    with open(a, "rb") as fa, open(b, "rb") as fb:
+                        self.assertEqual(fa.read(), fb.read(), f"{rid}/{name}")
+        self.assertIn("0 runs restored", campaign("restore", fresh, dest).stdout)
+
+        # Another scene (a longer strain) is not these results: refused, nothing restored.
+        other = os.path.join(self.tmp, "other")
+        longer = write(self.tmp, "longer.toml", SWEEP.format(root=other, base=BASE, strain=0.2, transient=0.05))
+        self.assertEqual(campaign("expand", longer).returncode, 0)
+        r = campaign("restore", other, dest)
+        self.assertEqual(r.returncode, 2)
+        self.assertRegex(r.stderr, r"the scenes of 8 archived runs differ from those of .*other.*nothing restored")
+        self.assertIn("9 runs: 9 pending", campaign("status", other).stdout)
 
     def test_z_retry_failed_reruns_only_the_failed_run(self):
         r = campaign("run", self.root, "--jobs", "2", "--retry-failed")
