@@ -294,3 +294,52 @@ def markdown_table(points):
             "n/a" if math.isnan(st["std"]) else f"{st['std']:.2g}")
         lines.append(f"| {' | '.join(_fmt(x) for x in p.key)} | {kappa} | {len(p.runs)} | {len(p.failed)} |")
     return "\n".join(lines)
+
+
+def _pm(point, q, digits=".3g"):
+    if point is None or q not in point.stats:
+        return "–"
+    err = point.error(q)
+    return f"{point.mean(q):{digits}}" + ("" if math.isnan(err) else f" ± {err:.2g}")
+
+
+def flow_pairs(points):
+    """(shear point or None, extension point or None) per (phi, size_ratio, rate, n), sorted."""
+    pairs = {}
+    for p in points:
+        if p.flow in ("shear", "extension"):
+            pairs.setdefault((p.phi, p.size_ratio, p.rate, p.n), {})[p.flow] = p
+    return [(pairs[k].get("shear"), pairs[k].get("extension"))
+            for k in sorted(pairs, key=lambda k: tuple((x is None, x) for x in k))]
+
+
+def extension_over_shear(shear, ext):
+    """kappa_ext / kappa_shear and its standard error from the two means' sems (nan where a
+    point has one run or lacks kappa)."""
+    if shear is None or ext is None or "kappa" not in shear.stats or "kappa" not in ext.stats:
+        return math.nan, math.nan
+    ks, ke = shear.stats["kappa"], ext.stats["kappa"]
+    ratio = ke["mean"] / ks["mean"]
+    return ratio, ratio * math.hypot(ke["sem"] / ke["mean"], ks["sem"] / ks["mean"])
+
+
+def flow_comparison_table(points):
+    """Shear beside extension at each (phi, a2/a1, rate): the table the paper's section 3 reads.
+    ± is the std over runs (the run's block sem when it is alone); the ratio's ± is its
+    standard error; eps_dot kappa/p and eps_dot lambda0/p are extension's (p in eta0 eps_dot)."""
+    lines = ["| phi | a2/a1 | rate | runs (shear, ext) | kappa shear | kappa ext | ext/shear | Z shear | Z ext "
+             "| angle shear (deg) | angle ext (deg) | eps kappa/p ext | eps lambda0/p ext |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for shear, ext in flow_pairs(points):
+        any_point = shear or ext
+        ratio, err = extension_over_shear(shear, ext)
+        over_p = lambda q: (f"{ext.mean(q) / ext.mean('pressure'):.3g}"
+                            if ext is not None and q in ext.stats and "pressure" in ext.stats else "–")
+        cells = [_fmt(any_point.phi), _fmt(any_point.size_ratio), _fmt(any_point.rate),
+                 f"{len(shear.runs) if shear else 0}, {len(ext.runs) if ext else 0}",
+                 _pm(shear, "kappa"), _pm(ext, "kappa"),
+                 "–" if math.isnan(ratio) else f"{ratio:.3f}" + ("" if math.isnan(err) else f" ± {err:.2g}"),
+                 _pm(shear, "contacts_per_particle", ".2g"), _pm(ext, "contacts_per_particle", ".2g"),
+                 _pm(shear, "angle", ".2f"), _pm(ext, "angle", ".2f"), over_p("kappa"), over_p("lambda0")]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)

@@ -130,6 +130,32 @@ class Analyze(unittest.TestCase):
         self.assertEqual(self.row("shear", 1.4, 0.1)["eta_E_mean"], "n/a")
         self.assertEqual(self.row("shear", 1.0, 0.02)["order_mean"], "n/a")  # older summary format
 
+    def test_flows_table_puts_shear_beside_extension_with_their_ratio(self):
+        result = run(ANALYZE, "--flows", FIXTURE)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        lines = [l.split(" | ") for l in result.stdout.strip().splitlines()[2:]]
+        by_point = {(float(c[1]), float(c[2])): c for c in ([x.strip("| ") for x in l] for l in lines)}
+        points = independent_points()
+        checked = 0
+        for (flow, ratio, rate), entry in points.items():
+            other = points.get(("extension", ratio, rate))
+            if flow != "shear" or other is None:
+                continue
+            ks = [s["kappa"]["mean"] for s in entry["runs"]]
+            ke = [s["kappa"]["mean"] for s in other["runs"]]
+            mean = lambda v: sum(v) / len(v)
+            sem = lambda v: math.sqrt(sum((x - mean(v)) ** 2 for x in v) / (len(v) - 1) / len(v))
+            expected = mean(ke) / mean(ks)
+            error = expected * math.hypot(sem(ke) / mean(ke), sem(ks) / mean(ks))
+            cells = by_point[(ratio, rate)]
+            self.assertEqual(cells[3], f"{len(ks)}, {len(ke)}")
+            value, err = cells[6].split(" ± ")
+            self.assertAlmostEqual(float(value), expected, places=3)
+            self.assertAlmostEqual(float(err), error, delta=0.05 * error)   # printed to 2 digits
+            checked += 1
+        self.assertEqual(checked, 3)   # a2/a1 = 1.4 at rates 0.005, 0.02, 0.1
+        self.assertEqual(by_point[(1.0, 0.02)][5], "–")   # shear only: no extension, no ratio
+
     def test_json_matches_tsv(self):
         with open(self.json) as f:
             table = json.load(f)
