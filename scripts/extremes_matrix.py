@@ -29,7 +29,10 @@ BASE = {"particles.generator.n": 200, "run.rate": 0.02, "run.strain": 0.2, "outp
 CASES = [
     ("phi 0.40", "shear", {"particles.generator.phi": 0.40}, "run"),
     ("phi 0.58", "shear", {"particles.generator.phi": 0.58}, "run"),
-    ("phi 0.62", "shear", {"particles.generator.phi": 0.62}, "run"),
+    # Frictional phi 0.62 is above jamming (about 0.58 at mu >= 0.5): the overlaps grow with
+    # strain whatever kn is, so these run to strain 0.5, well past the 0.1 a limit (at 0.2 they
+    # ended within a few percent of it, on either side as the trajectory changed).
+    ("phi 0.62", "shear", {"particles.generator.phi": 0.62, "run.strain": 0.5}, "stops"),
     ("rate 1e-4", "shear", {"run.rate": 1e-4}, "run"),
     ("rate 10", "shear", {"run.rate": 10}, "run"),
     ("kn 1e2", "shear", {"physics.kn": 1e2}, "stops"),
@@ -51,9 +54,9 @@ CASES = [
                                                  "run.strain": 200, "run.rate": 0.01, "output.interval": 0.5,
                                                  "output.checkpoint_interval": 10}, "run"),
     ("rate 10, extension", "extension", {"run.rate": 10}, "run"),
-    ("phi 0.62, extension", "extension", {"particles.generator.phi": 0.62}, "stops"),
-    ("phi 0.62, kn 1e5", "shear", {"particles.generator.phi": 0.62, "physics.kn": 1e5}, "stops"),
-    ("phi 0.62, kn 1e5, extension", "extension", {"particles.generator.phi": 0.62, "physics.kn": 1e5}, "stops"),
+    ("phi 0.62, extension", "extension", {"particles.generator.phi": 0.62, "run.strain": 0.5}, "stops"),
+    ("phi 0.62, kn 1e5", "shear", {"particles.generator.phi": 0.62, "physics.kn": 1e5, "run.strain": 0.5}, "stops"),
+    ("phi 0.62, kn 1e5, extension", "extension", {"particles.generator.phi": 0.62, "physics.kn": 1e5, "run.strain": 0.5}, "stops"),
     ("phi 0.62, mu 0", "shear", {"particles.generator.phi": 0.62, "physics.mu": 0}, "run"),
     ("phi 0.62, mu 0, extension", "extension", {"particles.generator.phi": 0.62, "physics.mu": 0}, "run"),
     # The block-Jacobi solver at the cases that stiffen the matrix most.
