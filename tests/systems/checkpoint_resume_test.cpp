@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <random>
@@ -84,9 +85,10 @@ void expect_same_run(FlowType flow, double rate, double strain, const std::strin
     whole.numerics.switch_iterations = parts.numerics.switch_iterations = 50;
     const Outcome a = run_whole(whole);
 
-    // A random step in the part of the run before `stop_before` (and after the first output).
+    // A random step in the part of the run before `stop_before` (and after the first output),
+    // and before the last step: a stop requested after the last step finds the run complete.
     std::mt19937 rng(test_seed());
-    const long last = static_cast<long>(stop_before / strain * static_cast<double>(a.steps));
+    const long last = std::min(static_cast<long>(stop_before / strain * static_cast<double>(a.steps)), a.steps - 1);
     const long stop_step = std::uniform_int_distribution<long>(a.steps / 20 + 1, std::max(last, a.steps / 20 + 2))(rng);
     std::cout << name << ": interrupted after step " << stop_step << " of " << a.steps << '\n';
     double stopped_at = 0;
