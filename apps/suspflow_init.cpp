@@ -20,8 +20,8 @@
 
 namespace {
 
-// Verlet skin assumed for the thin-box check: the default numerics.skin (engine/scene.hpp).
-constexpr double typical_skin = 0.4;
+// Verlet skin assumed for the thin-box check: the default numerics.skin.
+const double typical_skin = engine::NumericsSpec{}.skin;
 
 // "5:5:1" -> {5, 5, 1}; every entry a positive finite number.
 std::array<double, 3> parse_aspect(const std::string& text)
@@ -79,8 +79,8 @@ int main(int argc, char** argv)
     app.add_option("--seed", spec.seed, "random seed")->capture_default_str();
     app.add_option("--out", out, "configuration file to write")->required();
     app.add_option("--lub-max-gap", lub_max_gap,
-                   "h_max of the runs this configuration is for; with the default skin 0.4 it "
-                   "sets the interaction range (2 + h_max) * size_ratio + 0.4 a that the "
+                   "h_max of the runs this configuration is for; with the default skin 0.2 it "
+                   "sets the interaction range (2 + h_max) * size_ratio + 0.2 a that the "
                    "thinnest box edge must hold twice")
         ->capture_default_str();
     app.add_option("--threads", threads, "worker threads (0: all cores)")->capture_default_str();

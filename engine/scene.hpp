@@ -55,7 +55,7 @@ struct NumericsSpec {
     double dt_min = 0.0;               // optional clamps on the adaptive step (strain)
     double dt_max = 0.0;               // 0 = no clamp
     std::optional<double> fixed_dt;    // constant step (tests); disables the adaptive rule
-    double skin = 0.4;                 // Verlet skin (a), > 0
+    double skin = 0.2;                 // Verlet skin (a), > 0; cheapest measured (docs/performance.md)
     int threads = 0;                   // 0 = all cores
     Ordering ordering = Ordering::automatic;
     Solver solver = Solver::automatic; // direct: factorise every solve; pcg: CG preconditioned by an older factor;

@@ -15,7 +15,7 @@ export OPENBLAS_NUM_THREADS=1 OMP_THREAD_LIMIT=1
 mkdir -p "$OUT"
 
 # name | scene overrides (the defaults: predictor-corrector, disp_max 1e-3, solver auto at 1e-6,
-# lub_max_gap 0.5, skin 0.4, kn automatic).  "reference" is the tight run every other is compared with.
+# lub_max_gap 0.5, skin 0.2, kn automatic).  "reference" is the tight run every other is compared with.
 settings() {
 cat <<'LIST'
 reference|numerics.disp_max=2.5e-4 numerics.solver="pcg" numerics.solver_tolerance=1e-13 numerics.refactor_iterations=8
@@ -36,7 +36,7 @@ refactor_4|numerics.solver="pcg" numerics.refactor_iterations=4
 refactor_16|numerics.solver="pcg" numerics.refactor_iterations=16
 lub_max_gap_0.25|physics.lub_max_gap=0.25
 lub_max_gap_1|physics.lub_max_gap=1.0
-skin_0.2|numerics.skin=0.2
+skin_0.4|numerics.skin=0.4
 skin_0.8|numerics.skin=0.8
 kn_3e4|physics.kn=3e4
 kn_1e5|physics.kn=1e5

@@ -48,7 +48,7 @@ struct Neighbours {
     static constexpr std::string_view name = "neighbours";
     static engine::Access access();
 
-    double skin = 0.4;         // Verlet skin (a)
+    double skin = 0.2;         // Verlet skin (a); the scene's numerics.skin
     double lub_max_gap = 0.5;  // h_max of the tracking range
     NeighbourBuildRecord last_build{};  // written by rebuild(), read by needs_rebuild()
     NeighbourScratch scratch{};

@@ -322,7 +322,7 @@ void Solve::multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::M
 // A non-finite force or velocity must stop the run before it moves any particle (style.md 9).
 // The forces are checked before solving: an iterative solve would take an infinite residual
 // target as met and return its warm start.
-void Solve::check_finite(const engine::World& world, const Eigen::MatrixXd& v, bool forces) const
+void Solve::check_finite(const engine::World& world, const Eigen::Ref<const Eigen::MatrixXd>& v, bool forces) const
 {
     if (v.allFinite()) return;
     Eigen::Index k = 0;

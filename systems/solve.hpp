@@ -91,7 +91,7 @@ private:
     int iteration_limit() const;
     void apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     void multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y);
-    void check_finite(const engine::World& world, const Eigen::MatrixXd& v, bool forces) const;
+    void check_finite(const engine::World& world, const Eigen::Ref<const Eigen::MatrixXd>& v, bool forces) const;
     double relative_residual(components::Linear& lin, const Eigen::MatrixXd& b, const Eigen::MatrixXd& x);
 };
 

@@ -91,7 +91,7 @@ set_tests_properties(app_check_refuses_a_box_thinner_than_the_interaction_range 
     WILL_FAIL TRUE)
 add_test(NAME app_check_names_the_smallest_n
     COMMAND sh -c "$<TARGET_FILE:suspflow-shear> --check --set particles.generator.n=2 2>&1; test $? -eq 2")
-set_tests_properties(app_check_names_the_smallest_n PROPERTIES PASS_REGULAR_EXPRESSION "use more particles, N >= 26")
+set_tests_properties(app_check_names_the_smallest_n PROPERTIES PASS_REGULAR_EXPRESSION "use more particles, N >= 21")
 add_test(NAME app_shear_prints_its_schedule COMMAND suspflow-shear --print-schedule
     --set particles.generator.n=100 --set particles.generator.aspect=[1,1,1])
 set_tests_properties(app_shear_prints_its_schedule PROPERTIES

@@ -182,6 +182,7 @@ TEST(Neighbours, RefusesACellTooSmallForTheCutoff)
 {
     World w = random_world(CellKind::lees_edwards, 30, false, 0.0, 1, 0.9);
     Neighbours nbrs;
+    nbrs.skin = 0.4;   // r_c + skin = 2.9 a: both cells below are too small for it
     EXPECT_THROW(nbrs.rebuild(w), engine::Error);
     World thin = random_world(CellKind::lees_edwards, 500, false, 0.0, 1, 0.2);   // Lz = 5.3 < 2 (r_c + skin)
     EXPECT_THROW(nbrs.rebuild(thin), engine::Error);
@@ -295,14 +296,14 @@ TEST(Neighbours, RebuildsWhenAParticleMovedMoreThanHalfTheSkin)
         const Eigen::Vector3d dir = Eigen::Vector3d(1, 2, -1).normalized();
 
         // Less than skin / 2: the list stays.
-        w.particles.position.col(7) = engine::wrap(w.cell, w.particles.position.col(7) + 0.19 * dir);
+        w.particles.position.col(7) = engine::wrap(w.cell, w.particles.position.col(7) + 0.475 * nbrs.skin * dir);
         nbrs(w);
         EXPECT_FALSE(w.neighbours.rebuilt_this_step);
         EXPECT_EQ(w.neighbours.rebuilds, 1u);
         EXPECT_EQ(w.linear.pattern_version, 1u);
 
         // More than skin / 2 in total since the build: rebuilt.
-        w.particles.position.col(7) = engine::wrap(w.cell, w.particles.position.col(7) + 0.02 * dir);
+        w.particles.position.col(7) = engine::wrap(w.cell, w.particles.position.col(7) + 0.05 * nbrs.skin * dir);
         nbrs(w);
         EXPECT_TRUE(w.neighbours.rebuilt_this_step);
         EXPECT_EQ(w.neighbours.rebuilds, 2u);
@@ -342,6 +343,7 @@ TEST(Neighbours, ListHoldsEveryPairWithinTrackingRangeUntilTheNextRebuild)
                          (affine ? " affine" : " at rest"));
             World w = random_world(kind, 500, affine, 0.0, 31);
             Neighbours nbrs;
+            nbrs.skin = 0.4;   // the rebuild-count bound below is for this skin and noise
             std::mt19937_64 rng(5);
             std::normal_distribution<double> noise(0.0, 0.01);
             const double dt = 0.015;
