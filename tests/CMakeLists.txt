@@ -100,6 +100,9 @@ set_tests_properties(app_shear_prints_its_schedule PROPERTIES
 # Workflow tools (scripts/suspflow-analyze, scripts/figures.py) on synthetic run folders.
 add_test(NAME analysis_and_figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
 set_tests_properties(analysis_and_figures PROPERTIES LABELS python ENVIRONMENT MPLBACKEND=Agg)
+# The figures behind the paper's claims (suspflow-analyze --claims) on constructed runs.
+add_test(NAME analysis_claims COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
+set_tests_properties(analysis_claims PROPERTIES LABELS python)
 
 # Campaigns (scripts/suspflow-campaign): expand, GNU parallel runs, resume, aggregate, the
 # Slurm script; real N = 50 runs of the built apps, about 20 s.

@@ -1,0 +1,135 @@
+#!/usr/bin/python3
+"""Tests of scripts/suspflow_claims.py (suspflow-analyze --claims) on constructed run folders
+whose every figure is known in closed form.
+
+    /usr/bin/python3 tests/python/test_claims.py
+"""
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCRIPTS = os.path.join(ROOT, "scripts")
+sys.path.insert(0, SCRIPTS)
+import suspflow_analysis as sa  # noqa: E402
+import suspflow_claims as sc  # noqa: E402
+
+RATES = [0.002, 0.01, 0.05, 0.1]
+KAPPA_SHEAR = [40.0, 30.0, 50.0, 80.0]   # the minimum at 0.01
+Z = [0.0, 0.0, 0.5, 2.0]                 # the network from 0.05
+EXT_OVER_SHEAR = 1.3
+KAPPA_OVER_P = 0.6
+ANGLE = {"shear": -1.0, "extension": 0.0}
+G_C = {"level": 0.2, "amplitude": 0.6, "axis_deg": 90.0}   # g_c = level (1 + amplitude cos 2(theta - axis))
+
+
+def write_run(top, flow, rate_index, seed):
+    """Seeds 1 and 2 sit at mean - 1 and mean + 1 (kappa scaled with the flow): std sqrt(2), sem 1."""
+    rate = RATES[rate_index]
+    folder = os.path.join(top, f"{flow}_rate{rate}_seed{seed}")
+    os.makedirs(folder)
+    offset = -1.0 if seed == 1 else 1.0
+    scale = EXT_OVER_SHEAR if flow == "extension" else 1.0
+    kappa = scale * (KAPPA_SHEAR[rate_index] + offset)
+    summary = {"flow": flow, "rate": rate, "n_particles": 500, "strain": 10,
+               "kappa": {"mean": kappa, "sem": 0.5},
+               "pressure": {"mean": kappa / KAPPA_OVER_P, "sem": 0.5},
+               "angle": {"mean": ANGLE[flow] + 0.5 * offset, "sem": 0.2},
+               "contacts_per_particle": {"mean": Z[rate_index], "sem": 0.01}}
+    with open(os.path.join(folder, "summary.json"), "w") as f:
+        json.dump(summary, f)
+    with open(os.path.join(folder, "scene.toml"), "w") as f:
+        f.write(f'[run]\nflow = "{flow}"\nrate = {rate}\nstrain = 10.0\n\n'
+                f"[particles.generator]\nn = 500\nphi = 0.54\nsize_ratio = 1.0\nseed = {seed}\n")
+    with open(os.path.join(folder, "contact_angles.tsv"), "w") as f:
+        f.write("# constructed\ntheta_deg\tg_c\tcount\n")
+        for k in range(72):
+            theta = -177.5 + 5.0 * k
+            g = G_C["level"] * (1 + G_C["amplitude"] * math.cos(2 * math.radians(theta - G_C["axis_deg"])))
+            f.write(f"{theta}\t{g:.12g}\t1\n")
+
+
+class Claims(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="suspflow_claims_test_")
+        for flow in ("shear", "extension"):
+            for i in range(len(RATES)):
+                for seed in (1, 2):
+                    write_run(cls.tmp, flow, i, seed)
+        cls.points = sa.load_points([cls.tmp])
+        cls.group = sc.groups(cls.points)[(0.54, 1.0, 500)]
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp)
+
+    def test_thickening_finds_the_minimum_the_rise_and_the_network_onset(self):
+        t = sc.thickening(self.group["shear"])
+        self.assertEqual(t["min_rate"], 0.01)
+        self.assertAlmostEqual(t["min"][0], 30.0)
+        self.assertAlmostEqual(t["min"][1], 1.0)           # sem over the two seeds
+        self.assertAlmostEqual(t["rise"], 80.0 / 30.0)
+        self.assertAlmostEqual(t["z"], 50.0 / math.sqrt(2))
+        self.assertEqual(t["onset"], 0.05)
+
+    def test_flow_ratio_below_and_above_thickening(self):
+        below = sc.ratio_points(self.group["shear"], self.group["extension"], True)
+        above = sc.ratio_points(self.group["shear"], self.group["extension"], False)
+        self.assertEqual([r for r, _, _ in below], [0.002, 0.01])
+        self.assertEqual([r for r, _, _ in above], [0.05, 0.1])
+        for (_, ratio, err), k in zip(below, KAPPA_SHEAR):
+            self.assertAlmostEqual(ratio, EXT_OVER_SHEAR)
+            self.assertAlmostEqual(err, EXT_OVER_SHEAR * math.sqrt(2) / k)   # sems 1 and 1.3
+        m, e = sc.weighted_mean([r for _, r, _ in below], [x for _, _, x in below])
+        self.assertAlmostEqual(m, EXT_OVER_SHEAR)
+        w = [(k / (EXT_OVER_SHEAR * math.sqrt(2))) ** 2 for k in KAPPA_SHEAR[:2]]
+        self.assertAlmostEqual(e, 1 / math.sqrt(sum(w)))
+
+    def test_weighted_mean_without_errors_is_the_plain_mean(self):
+        m, e = sc.weighted_mean([1.0, 2.0, 6.0], [math.nan, 1.0, 1.0])
+        self.assertAlmostEqual(m, 3.0)
+        self.assertTrue(math.isnan(e))
+
+    def test_second_harmonic_of_g_c_gives_its_amplitude_axis_and_integral(self):
+        a = sc.contact_anisotropy(self.group["extension"][0])
+        self.assertAlmostEqual(a["near"], 2 * math.pi * G_C["level"], places=9)
+        self.assertAlmostEqual(a["anisotropy"], G_C["amplitude"] / 2, places=9)
+        self.assertAlmostEqual(a["axis"], G_C["axis_deg"], places=6)
+
+    def test_report_through_the_command_line(self):
+        out = subprocess.run([sys.executable, os.path.join(SCRIPTS, "suspflow-analyze"), "--claims", self.tmp],
+                             capture_output=True, text=True, timeout=60)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        text = out.stdout
+        for heading in ("Thickening", "Flow-type dependence", "Reorientation angle", "eps_dot kappa / p",
+                        "chains to network"):
+            self.assertIn(heading, text)
+        self.assertIn("| 1.300 ± ", text)                                # the weighted ratio below thickening
+        # four points of -1 ± 0.5 (the sem over two seeds at -1.5 and -0.5): -1 ± 0.25
+        self.assertIn("| phi 0.54, a2/a1 1, N 500 | shear | -1.00 ± 0.25 | -4.0 |", text)
+        self.assertIn("| 0.6–0.6 | 0.6–0.6 | 1 |", text)
+        self.assertIn("| 0.30 | 90 |", text)
+
+    def test_a_corrupt_contact_table_is_named(self):
+        bad = tempfile.mkdtemp(prefix="suspflow_claims_bad_")
+        try:
+            write_run(bad, "shear", 0, 1)
+            path = os.path.join(bad, "shear_rate0.002_seed1", "contact_angles.tsv")
+            with open(path, "w") as f:
+                f.write("theta\tcount\n1\t2\n")
+            out = subprocess.run([sys.executable, os.path.join(SCRIPTS, "suspflow-analyze"), "--claims", bad],
+                                 capture_output=True, text=True, timeout=60)
+            self.assertEqual(out.returncode, 2)
+            self.assertIn(path, out.stderr)
+        finally:
+            shutil.rmtree(bad)
+
+
+if __name__ == "__main__":
+    unittest.main()
