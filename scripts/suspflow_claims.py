@@ -147,6 +147,18 @@ def report(points):
                        f"{', '.join(_f(x, '.3f') for _, x, _ in rs)} | {_pm((m, e), '.3f')} | "
                        f"{_f((m - 1) / e, '.1f')} |")
 
+    out += ["", "### Shear-induced order: the layer order parameter (systems/microstructure)", "",
+            "| group | regime | order, shear | order, extension |", "|---|---|---|---|"]
+    for key, flows in gs.items():
+        for below in (True, False):
+            cells = []
+            for flow in ("shear", "extension"):
+                vals = [_value(p, "order") for p in flows.get(flow, []) if "order" in p.stats
+                        and (p.mean("contacts_per_particle") < NETWORK_Z) == below]
+                cells.append(_pm(weighted_mean([v for v, _ in vals], [x for _, x in vals]), ".3f") if vals else "–")
+            if cells != ["–", "–"]:
+                out.append(f"| {_name(key)} | {'below' if below else 'above'} thickening | {cells[0]} | {cells[1]} |")
+
     out += ["", "### Reorientation angle (deg)", "",
             "| group | flow | weighted mean | (mean) / error | points within 2 errors of 0 | negative, positive |",
             "|---|---|---|---|---|---|"]

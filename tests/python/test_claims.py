@@ -25,6 +25,7 @@ Z = [0.0, 0.0, 0.5, 2.0]                 # the network from 0.05
 EXT_OVER_SHEAR = 1.3
 KAPPA_OVER_P = 0.6
 ANGLE = {"shear": -1.0, "extension": 0.0}
+ORDER = {"shear": [0.5, 0.5, 0.2, 0.2], "extension": [0.1, 0.1, 0.1, 0.1]}   # layered below thickening
 G_C = {"level": 0.2, "amplitude": 0.6, "axis_deg": 90.0}   # g_c = level (1 + amplitude cos 2(theta - axis))
 
 
@@ -40,7 +41,8 @@ def write_run(top, flow, rate_index, seed):
                "kappa": {"mean": kappa, "sem": 0.5},
                "pressure": {"mean": kappa / KAPPA_OVER_P, "sem": 0.5},
                "angle": {"mean": ANGLE[flow] + 0.5 * offset, "sem": 0.2},
-               "contacts_per_particle": {"mean": Z[rate_index], "sem": 0.01}}
+               "contacts_per_particle": {"mean": Z[rate_index], "sem": 0.01},
+               "order": {"mean": ORDER[flow][rate_index] + 0.01 * offset, "sem": 0.005}}
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump(summary, f)
     with open(os.path.join(folder, "scene.toml"), "w") as f:
@@ -114,6 +116,8 @@ class Claims(unittest.TestCase):
         # four points of -1 ± 0.5 (the sem over two seeds at -1.5 and -0.5): -1 ± 0.25
         self.assertIn("| phi 0.54, a2/a1 1, N 500 | shear | -1.00 ± 0.25 | -4.0 |", text)
         self.assertIn("| 0.6–0.6 | 0.6–0.6 | 1 |", text)
+        self.assertIn("| phi 0.54, a2/a1 1, N 500 | below thickening | 0.500 ± 0.0071 | 0.100 ± 0.0071 |", text)
+        self.assertIn("| phi 0.54, a2/a1 1, N 500 | above thickening | 0.200 ± 0.0071 | 0.100 ± 0.0071 |", text)
         self.assertIn("| 0.30 | 90 |", text)
 
     def test_a_corrupt_contact_table_is_named(self):
