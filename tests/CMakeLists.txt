@@ -28,6 +28,7 @@ suspflow_test_binary(systems_tests
     systems/isolated_sphere_test.cpp
     systems/integrate_test.cpp
     systems/neighbours_test.cpp
+    systems/skin_test.cpp
     systems/solve_test.cpp
     systems/solve_pcg_test.cpp
     systems/solve_block_jacobi_test.cpp
