@@ -118,84 +118,106 @@ def _name(key):
     return f"phi {_f(phi, 'g')}, a2/a1 {_f(ratio, 'g')}, N {n}"
 
 
+def _per_flow(gs):
+    """(group key, flow, points) with shear before extension."""
+    for key, flows in gs.items():
+        for flow, ps in sorted(flows.items(), reverse=True):
+            yield key, flow, ps
+
+
+def _per_regime(gs):
+    """(group key, flows, below, regime name) for below and above thickening."""
+    for key, flows in gs.items():
+        for below in (True, False):
+            yield key, flows, below, ("below" if below else "above") + " thickening"
+
+
+def _table(title, columns, rows, note=None):
+    head = ["", f"### {title}", ""] + ([note, ""] if note else [])
+    return head + ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)] + list(rows)
+
+
+def _thickening_rows(gs):
+    for key, flow, ps in _per_flow(gs):
+        t = thickening(ps)
+        yield (f"| {_name(key)} | {flow} | {_pm(t['low'])} | {_pm(t['min'])} ({_f(t['min_rate'], 'g')}) | "
+               f"{_pm(t['top'])} ({_f(t['top_rate'], 'g')}) | {_f(t['rise'])} | {_f(t['z'], '.1f')} | "
+               f"{_f(t['onset'], 'g') if t['onset'] is not None else 'none'} |")
+
+
+def _ratio_rows(gs):
+    for key, flows, below, regime in _per_regime(gs):
+        rs = ratio_points(flows.get("shear", []), flows.get("extension", []), below)
+        if rs:
+            m, e = weighted_mean([r for _, r, _ in rs], [x for _, _, x in rs])
+            yield (f"| {_name(key)} | {regime} | {', '.join(_f(r, 'g') for r, _, _ in rs)} | "
+                   f"{', '.join(_f(x, '.3f') for _, x, _ in rs)} | {_pm((m, e), '.3f')} | {_f((m - 1) / e, '.1f')} |")
+
+
+def _order_rows(gs):
+    for key, flows, below, regime in _per_regime(gs):
+        cells = []
+        for flow in ("shear", "extension"):
+            vals = [_value(p, "order") for p in flows.get(flow, [])
+                    if "order" in p.stats and (p.mean("contacts_per_particle") < NETWORK_Z) == below]
+            cells.append(_pm(weighted_mean([v for v, _ in vals], [x for _, x in vals]), ".3f") if vals else "–")
+        if cells != ["–", "–"]:
+            yield f"| {_name(key)} | {regime} | {cells[0]} | {cells[1]} |"
+
+
+def _angle_rows(gs):
+    for key, flow, ps in _per_flow(gs):
+        vals = [_value(p, "angle") for p in ps if "angle" in p.stats]
+        if vals:
+            m, e = weighted_mean([v for v, _ in vals], [x for _, x in vals])
+            near = sum(1 for v, x in vals if abs(v) <= 2 * x)
+            neg = sum(1 for v, _ in vals if v < 0)
+            yield (f"| {_name(key)} | {flow} | {_pm((m, e), '.2f')} | {_f(m / e, '.1f')} | "
+                   f"{near} of {len(vals)} | {neg}, {len(vals) - neg} |")
+
+
+def _pressure_rows(gs):
+    def span(xs):
+        return f"{min(xs):.3g}–{max(xs):.3g}" if xs else "–"
+    for key, flow, ps in _per_flow(gs):
+        pairs = [(p.mean("kappa") / p.mean("pressure"), p.mean("contacts_per_particle") >= NETWORK_Z)
+                 for p in ps if "kappa" in p.stats and "pressure" in p.stats]
+        if pairs:
+            values = [x for x, _ in pairs]
+            yield (f"| {_name(key)} | {flow} | {span([x for x, a in pairs if not a])} | "
+                   f"{span([x for x, a in pairs if a])} | {_f(max(values) / min(values))} |")
+
+
+def _contact_rows(gs):
+    for key, flow, ps in _per_flow(gs):
+        for p in ps:
+            a = contact_anisotropy(p)
+            if a is not None:
+                yield (f"| {_name(key)} | {flow} | {_f(p.rate, 'g')} | {_f(p.mean('contacts_per_particle'), '.2g')} | "
+                       f"{_f(a['near'], '.3g')} | {_f(a['anisotropy'], '.2f')} | {_f(a['axis'], '.0f')} |")
+
+
 def report(points):
     """Markdown: one table per claim."""
     gs = groups(points)
     out = [f"Groups: {len(gs)}; runs per point: "
-           + ", ".join(sorted({str(len(p.runs)) for p in points})) + f". Network: Z >= {NETWORK_Z}.", ""]
-
-    out += ["### Thickening in both flows", "",
-            "| group | flow | kappa at lowest rate | minimum (rate) | kappa at highest rate | top / minimum | (top - min) / error | network from rate |",
-            "|---|---|---|---|---|---|---|---|"]
-    for key, flows in gs.items():
-        for flow, ps in sorted(flows.items(), reverse=True):
-            t = thickening(ps)
-            out.append(f"| {_name(key)} | {flow} | {_pm(t['low'])} | {_pm(t['min'])} ({_f(t['min_rate'], 'g')}) | "
-                       f"{_pm(t['top'])} ({_f(t['top_rate'], 'g')}) | {_f(t['rise'])} | {_f(t['z'], '.1f')} | "
-                       f"{_f(t['onset'], 'g') if t['onset'] is not None else 'none'} |")
-
-    out += ["", "### Flow-type dependence: kappa_ext / kappa_shear", "",
-            "| group | regime | rates | ratios | weighted mean | (mean - 1) / error |", "|---|---|---|---|---|---|"]
-    for key, flows in gs.items():
-        for below in (True, False):
-            rs = ratio_points(flows.get("shear", []), flows.get("extension", []), below)
-            if not rs:
-                continue
-            m, e = weighted_mean([r for _, r, _ in rs], [x for _, _, x in rs])
-            out.append(f"| {_name(key)} | {'below' if below else 'above'} thickening | "
-                       f"{', '.join(_f(r, 'g') for r, _, _ in rs)} | "
-                       f"{', '.join(_f(x, '.3f') for _, x, _ in rs)} | {_pm((m, e), '.3f')} | "
-                       f"{_f((m - 1) / e, '.1f')} |")
-
-    out += ["", "### Shear-induced order: the layer order parameter (systems/microstructure)", "",
-            "| group | regime | order, shear | order, extension |", "|---|---|---|---|"]
-    for key, flows in gs.items():
-        for below in (True, False):
-            cells = []
-            for flow in ("shear", "extension"):
-                vals = [_value(p, "order") for p in flows.get(flow, []) if "order" in p.stats
-                        and (p.mean("contacts_per_particle") < NETWORK_Z) == below]
-                cells.append(_pm(weighted_mean([v for v, _ in vals], [x for _, x in vals]), ".3f") if vals else "–")
-            if cells != ["–", "–"]:
-                out.append(f"| {_name(key)} | {'below' if below else 'above'} thickening | {cells[0]} | {cells[1]} |")
-
-    out += ["", "### Reorientation angle (deg)", "",
-            "| group | flow | weighted mean | (mean) / error | points within 2 errors of 0 | negative, positive |",
-            "|---|---|---|---|---|---|"]
-    for key, flows in gs.items():
-        for flow, ps in sorted(flows.items(), reverse=True):
-            vals = [_value(p, "angle") for p in ps if "angle" in p.stats]
-            if not vals:
-                continue
-            m, e = weighted_mean([v for v, _ in vals], [x for _, x in vals])
-            near = sum(1 for v, x in vals if abs(v) <= 2 * x)
-            neg = sum(1 for v, _ in vals if v < 0)
-            out.append(f"| {_name(key)} | {flow} | {_pm((m, e), '.2f')} | {_f(m / e, '.1f')} | "
-                       f"{near} of {len(vals)} | {neg}, {len(vals) - neg} |")
-
-    out += ["", "### Pressure against eps_dot kappa: eps_dot kappa / p (p in eta0 eps_dot)", "",
-            "| group | flow | below thickening: min–max | above: min–max | all rates: max / min |", "|---|---|---|---|---|"]
-    for key, flows in gs.items():
-        for flow, ps in sorted(flows.items(), reverse=True):
-            pairs = [(p.mean("kappa") / p.mean("pressure"), p.mean("contacts_per_particle") >= NETWORK_Z)
-                     for p in ps if "kappa" in p.stats and "pressure" in p.stats]
-            if not pairs:
-                continue
-            span = lambda xs: f"{min(xs):.3g}–{max(xs):.3g}" if xs else "–"
-            allv = [x for x, _ in pairs]
-            out.append(f"| {_name(key)} | {flow} | {span([x for x, a in pairs if not a])} | "
-                       f"{span([x for x, a in pairs if a])} | {_f(max(allv) / min(allv))} |")
-
-    out += ["", "### Contact chains to network: g_c(theta)", "",
-            "Near contacts per particle (the integral of g_c), and the second-harmonic anisotropy of g_c "
-            "(0 isotropic, 1 all along one axis) with its axis, angle from d1 towards d2.", "",
-            "| group | flow | rate | Z | near contacts per particle | anisotropy | axis (deg) |", "|---|---|---|---|---|---|---|"]
-    for key, flows in gs.items():
-        for flow, ps in sorted(flows.items(), reverse=True):
-            for p in ps:
-                a = contact_anisotropy(p)
-                if a is None:
-                    continue
-                out.append(f"| {_name(key)} | {flow} | {_f(p.rate, 'g')} | {_f(p.mean('contacts_per_particle'), '.2g')} | "
-                           f"{_f(a['near'], '.3g')} | {_f(a['anisotropy'], '.2f')} | {_f(a['axis'], '.0f')} |")
+           + ", ".join(sorted({str(len(p.runs)) for p in points})) + f". Network: Z >= {NETWORK_Z}."]
+    out += _table("Thickening in both flows",
+                  ["group", "flow", "kappa at lowest rate", "minimum (rate)", "kappa at highest rate",
+                   "top / minimum", "(top - min) / error", "network from rate"], _thickening_rows(gs))
+    out += _table("Flow-type dependence: kappa_ext / kappa_shear",
+                  ["group", "regime", "rates", "ratios", "weighted mean", "(mean - 1) / error"], _ratio_rows(gs))
+    out += _table("Shear-induced order: the layer order parameter (systems/microstructure)",
+                  ["group", "regime", "order, shear", "order, extension"], _order_rows(gs))
+    out += _table("Reorientation angle (deg)",
+                  ["group", "flow", "weighted mean", "(mean) / error", "points within 2 errors of 0",
+                   "negative, positive"], _angle_rows(gs))
+    out += _table("Pressure against eps_dot kappa: eps_dot kappa / p (p in eta0 eps_dot)",
+                  ["group", "flow", "below thickening: min–max", "above: min–max", "all rates: max / min"],
+                  _pressure_rows(gs))
+    out += _table("Contact chains to network: g_c(theta)",
+                  ["group", "flow", "rate", "Z", "near contacts per particle", "anisotropy", "axis (deg)"],
+                  _contact_rows(gs),
+                  note="Near contacts per particle (the integral of g_c), and the second-harmonic anisotropy "
+                       "of g_c (0 isotropic, 1 all along one axis) with its axis, angle from d1 towards d2.")
     return "\n".join(out)
