@@ -15,7 +15,9 @@ enough to commit. DEST is itself a folder of run folders: suspflow-analyze and f
 read it as they read ROOT/runs (they open name.tsv.gz where name.tsv is absent). `restore ROOT SRC`
 puts archived runs back into a freshly expanded ROOT, so that `run` skips them, but only
 runs whose archived campaign scene is the scene ROOT would run (compared key by key,
-output.dir aside); otherwise nothing is restored and the first mismatch is named.
+output.dir aside, and any keys the caller names as not changing the results, e.g. a key added
+to the scenes after the runs were archived); otherwise nothing is restored and the first
+mismatch is named, with the first key that differs.
 """
 import gzip
 import os
@@ -39,15 +41,36 @@ def _copy_atomically(src, dst, compress=False, decompress=False):
     os.replace(tmp, dst)
 
 
-def _comparable_scene(path):
-    """The scene as a dict without output.dir (the only key that names the folder)."""
+def _comparable_scene(path, ignore=()):
+    """The scene as a dict without output.dir (the only key that names the folder) and
+    without the dotted keys in ignore ("numerics.skin")."""
     try:
         with open(path, "rb") as f:
             scene = tomllib.load(f)
     except (OSError, tomllib.TOMLDecodeError) as e:
         raise cr.RootError(f"{path}: cannot read the scene: {e}") from None
-    scene.get("output", {}).pop("dir", None)
+    for dotted in ("output.dir",) + tuple(ignore):
+        *tables, key = dotted.split(".")
+        table = scene
+        for name in tables:
+            table = table.get(name, {}) if isinstance(table, dict) else {}
+        if isinstance(table, dict):
+            table.pop(key, None)
     return scene
+
+
+def first_difference(a, b, prefix=""):
+    """The first dotted key (in sorted order) whose value differs between two scene dicts."""
+    for key in sorted(set(a) | set(b)):
+        name = prefix + key
+        va, vb = a.get(key), b.get(key)
+        if isinstance(va, dict) and isinstance(vb, dict):
+            inner = first_difference(va, vb, name + ".")
+            if inner:
+                return inner
+        elif va != vb:
+            return name
+    return None
 
 
 def archive(root, dest):
@@ -79,9 +102,10 @@ def archive(root, dest):
     return copied, kept
 
 
-def restore(root, src):
-    """Put archived runs of SRC into ROOT's run folders (runs not complete there only);
-    returns (restored, already complete, archived runs that ROOT does not have)."""
+def restore(root, src, ignore=()):
+    """Put archived runs of SRC into ROOT's run folders (runs not complete there only), their
+    scenes compared without the dotted keys in ignore; returns (restored, already complete,
+    archived runs that ROOT does not have)."""
     rows = {row["id"]: row for row in cr.read_manifest(root)}
     if not os.path.isdir(src):
         raise cr.RootError(f"{src}: no such archive folder")
@@ -92,14 +116,18 @@ def restore(root, src):
     for rid in archived:
         if rid not in rows:
             continue
-        if _comparable_scene(os.path.join(src, rid, CAMPAIGN_SCENE)) != _comparable_scene(cr.paths(root, rid)["scene"]):
-            mismatched.append(rid)
+        old = _comparable_scene(os.path.join(src, rid, CAMPAIGN_SCENE), ignore)
+        new = _comparable_scene(cr.paths(root, rid)["scene"], ignore)
+        if old != new:
+            mismatched.append((rid, first_difference(old, new)))
         else:
             todo.append(rid)
     if mismatched:
+        rid, key = mismatched[0]
         raise cr.RootError(f"{src}: the scenes of {len(mismatched)} archived runs differ from those of {root} "
-                           f"(first: {mismatched[0]}); nothing restored. Expand the campaign file they came "
-                           "from, or restore into another root")
+                           f"(first: {rid}, key {key}); nothing restored. Expand the campaign file they came "
+                           "from, restore into another root, or --ignore KEY where the key does not change "
+                           "the results")
     restored = complete = 0
     for rid in todo:
         state, _ = cr.state(root, rid)

@@ -252,8 +252,21 @@ class LocalCampaign(unittest.TestCase):
         self.assertEqual(campaign("expand", longer).returncode, 0)
         r = campaign("restore", other, dest)
         self.assertEqual(r.returncode, 2)
-        self.assertRegex(r.stderr, r"the scenes of 8 archived runs differ from those of .*other.*nothing restored")
+        self.assertRegex(r.stderr, r"the scenes of 8 archived runs differ from those of .*other.*"
+                                   r"key run\.strain\); nothing restored")
         self.assertIn("9 runs: 9 pending", campaign("status", other).stdout)
+
+        # A key that moves only the cost (the skin) is named, and left out on request.
+        skinned = os.path.join(self.tmp, "skinned")
+        text = SWEEP.format(root=skinned, base=BASE, strain=0.1, transient=0.05).replace(
+            "[axes]", "numerics.skin = 0.3\n[axes]", 1)
+        self.assertEqual(campaign("expand", write(self.tmp, "skinned.toml", text)).returncode, 0)
+        r = campaign("restore", skinned, dest)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("key numerics.skin); nothing restored", r.stderr)
+        r = campaign("restore", skinned, dest, "--ignore", "numerics.skin")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("8 runs restored", r.stdout)
 
     def test_z_retry_failed_reruns_only_the_failed_run(self):
         r = campaign("run", self.root, "--jobs", "2", "--retry-failed")
