@@ -3,8 +3,8 @@
 
     /usr/bin/python3 scripts/figures.py --out DIR RUN_DIR_OR_ROOT...
 
-Writes kappa_vs_rate, trouton_like_ratio, pressure_ratios_extension, angle_vs_rate, gr_maps
-and contact_angles_polar (.png, fixed pixel sizes, see SIZES). Error bars: std over the runs
+Writes kappa_vs_rate, trouton_like_ratio, pressure_ratios_extension, angle_vs_rate, gr_maps,
+contact_angles_polar and contact_anisotropy (.png, fixed pixel sizes, see SIZES). Error bars: std over the runs
 of a point (the run's own block sem when there is a single run). A figure whose data are
 missing is skipped with a note; an unreadable file is reported and makes the exit status 2.
 """
@@ -15,19 +15,20 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 import suspflow_analysis as sa  # noqa: E402
+import suspflow_claims  # noqa: E402
 
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")  # files only; no display on the campaign machines
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.ticker import LogFormatter, MaxNLocator  # noqa: E402
+from matplotlib.ticker import LogFormatter, MaxNLocator, NullFormatter  # noqa: E402
 import numpy as np  # noqa: E402
 
 DPI = 100
 # Figure sizes in inches; at DPI these are the pixel sizes the tests check.
 SIZES = {"kappa_vs_rate": (6.4, 4.8), "trouton_like_ratio": (6.4, 4.8),
          "pressure_ratios_extension": (6.4, 4.8), "angle_vs_rate": (6.4, 4.8),
-         "gr_maps": (8.0, 7.0), "contact_angles_polar": (9.0, 4.8)}
+         "gr_maps": (8.0, 7.0), "contact_angles_polar": (9.0, 4.8), "contact_anisotropy": (9.0, 4.8)}
 RATE_LABEL = r"$\dot\varepsilon/\dot\varepsilon_0$"
 # Shear: open symbols, dashed; extension: filled symbols, solid.
 FLOW_STYLE = {"shear": dict(linestyle="--", mfc="none"), "extension": dict(linestyle="-")}
@@ -286,8 +287,40 @@ def contact_angles_polar(points, out):
     return save(fig, out, "contact_angles_polar")
 
 
+def contact_anisotropy(points, out):
+    """Chains to network: the second-harmonic anisotropy of g_c and the near contacts per
+    particle against rate (suspflow_claims.contact_anisotropy; g_c averaged over the seeds)."""
+    colours = series_of(points)
+    fig, (ax_a, ax_n) = new_figure("contact_anisotropy", ncols=2)
+    flows = []
+    for flow in ("shear", "extension"):
+        for key, colour in colours.items():
+            pts = sorted((p for p in points if p.flow == flow and (p.phi, p.size_ratio) == key and p.rate is not None),
+                         key=lambda p: p.rate)
+            rows = [(p.rate, a["anisotropy"], a["near"]) for p in pts
+                    for a in [suspflow_claims.contact_anisotropy(p)] if a is not None and a["near"] > 0]
+            if rows:
+                x, aniso, near = (np.array(c) for c in zip(*rows))
+                ax_a.plot(x, aniso, marker="o", color=colour, **FLOW_STYLE[flow])
+                ax_n.plot(x, near, marker="o", color=colour, **FLOW_STYLE[flow])
+                flows += [flow] if flow not in flows else []
+    if not flows:
+        plt.close(fig)
+        raise Missing("no run has near contacts in contact_angles.tsv")
+    for ax in (ax_a, ax_n):
+        log_axis(ax, "x")
+        ax.xaxis.set_minor_formatter(NullFormatter())   # half-width panels: major labels only
+    log_axis(ax_n, "y")
+    ax_a.set(xlabel=RATE_LABEL, ylabel=r"anisotropy $|\int g_c e^{2i\theta}| / \int g_c$", ylim=(0, 1),
+             title="1: chains along one axis, 0: isotropic network")
+    ax_n.set(xlabel=RATE_LABEL, ylabel=r"near contacts per particle $\int g_c\,d\theta$",
+             title="Near contacts, |r| < 2.02 a")
+    legend(ax_a, colours, flows, loc="lower left")
+    return save(fig, out, "contact_anisotropy")
+
+
 FIGURES = [kappa_vs_rate, trouton_like_ratio, pressure_ratios_extension, angle_vs_rate,
-           gr_maps, contact_angles_polar]
+           gr_maps, contact_angles_polar, contact_anisotropy]
 
 
 def main(argv=None):

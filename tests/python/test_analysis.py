@@ -26,7 +26,8 @@ import suspflow_analysis as sa  # noqa: E402
 ENV = dict(os.environ, MPLBACKEND="Agg")
 EXPECTED_PNGS = {"kappa_vs_rate.png": (640, 480), "trouton_like_ratio.png": (640, 480),
                  "pressure_ratios_extension.png": (640, 480), "angle_vs_rate.png": (640, 480),
-                 "gr_maps.png": (800, 700), "contact_angles_polar.png": (900, 480)}
+                 "gr_maps.png": (800, 700), "contact_angles_polar.png": (900, 480),
+                 "contact_anisotropy.png": (900, 480)}
 
 
 def run(*args):
@@ -242,7 +243,7 @@ class Figures(unittest.TestCase):
     def tearDown(self):
         shutil.rmtree(self.tmp)
 
-    def test_all_six_figures(self):
+    def test_all_seven_figures(self):
         result = run(FIGURES, "--out", self.tmp, FIXTURE)
         self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
         for name, size in EXPECTED_PNGS.items():
@@ -254,7 +255,8 @@ class Figures(unittest.TestCase):
         # One shear run without microstructure files: no ratio, no extension, no maps.
         result = run(FIGURES, "--out", self.tmp, os.path.join(FIXTURE, "ratio1.0"))
         self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
-        for name in ("trouton_like_ratio", "pressure_ratios_extension", "gr_maps", "contact_angles_polar"):
+        for name in ("trouton_like_ratio", "pressure_ratios_extension", "gr_maps", "contact_angles_polar",
+                     "contact_anisotropy"):
             self.assertIn(f"skipped {name}", result.stdout)
             self.assertFalse(os.path.exists(os.path.join(self.tmp, name + ".png")))
         self.assertEqual(png_size(os.path.join(self.tmp, "kappa_vs_rate.png")), (640, 480))
