@@ -7,6 +7,7 @@ or a workstation and a cluster on a shared disk) from running the same run at on
 """
 import ctypes
 import fcntl
+import json
 import math
 import os
 import signal
@@ -90,13 +91,39 @@ def run_one(root, rid, bin_dir, slurm=False):
 # ---------------------------------------------------------------- the whole campaign here
 
 def _joblog(path):
-    """Exit status and runtime of each finished job of GNU parallel's --joblog."""
+    """(sequence number, exit status, runtime, signal) of each finished job of GNU parallel's
+    --joblog; the sequence number counts the pending list from 1."""
     try:
         with open(path) as f:
             rows = [l.rstrip("\n").split("\t") for l in f][1:]
     except OSError:
         return []
-    return [(int(r[6]), float(r[3]), int(r[7])) for r in rows if len(r) >= 9]
+    return [(int(r[0]), int(r[6]), float(r[3]), int(r[7])) for r in rows if len(r) >= 9]
+
+
+def _point(row):
+    """A manifest row's parameter point: its axis values but the seed."""
+    return tuple(sorted((k, v) for k, v in row.items()
+                        if k not in ("id", "scene", "run_dir") and not k.endswith(".seed")))
+
+
+def duration_estimates(root, rows, ids):
+    """Expected wall seconds of each run in ids (in that order): the mean of the complete runs
+    at the same point (other seeds), else of every complete run; None where no run is
+    complete. Runs at one point cost alike, while the cost varies tenfold across rates."""
+    by_point, every = {}, []
+    for r in rows:
+        try:
+            with open(os.path.join(cr.paths(root, r["id"])["run_dir"], "summary.json")) as f:
+                seconds = float(json.load(f)["wall_seconds"])
+        except (OSError, ValueError, KeyError, TypeError):
+            continue
+        by_point.setdefault(_point(r), []).append(seconds)
+        every.append(seconds)
+    overall = sum(every) / len(every) if every else None
+    point_of = {r["id"]: _point(r) for r in rows}
+    mean = lambda xs: sum(xs) / len(xs)
+    return {i: mean(by_point[point_of[i]]) if point_of[i] in by_point else overall for i in ids}
 
 
 def _duration(s):
@@ -108,17 +135,32 @@ def _duration(s):
 class Progress:
     """The campaign's progress line: runs done, failed, running, and the time left."""
 
-    def __init__(self, total, done_before, to_run, jobs):
+    def __init__(self, total, done_before, to_run, jobs, estimate=None):
+        """estimate: () -> {id: expected seconds}, over the ids in the order they were queued
+        (duration_estimates); without it the mean runtime of this invocation's runs is used."""
         self.total, self.done_before, self.to_run, self.jobs = total, done_before, to_run, jobs
+        self.estimate, self.expected, self.expected_at = estimate, None, -1
         self.tty = sys.stderr.isatty()
         self.last, self.last_time = None, 0.0
 
+    def _time_left(self, finished, ok, left):
+        if not left:
+            return 0
+        if self.estimate is not None:
+            if self.expected_at != len(finished):   # new summaries: estimate again
+                self.expected, self.expected_at = self.estimate(), len(finished)
+            done = {seq for seq, *_ in finished}
+            times = [t for k, t in enumerate(self.expected.values(), start=1) if k not in done]
+            if times and all(t is not None for t in times):
+                return sum(times) / self.jobs
+        return sum(ok) / len(ok) * math.ceil(left / self.jobs) if ok else None
+
     def line(self, finished):
-        ok = [t for rc, t, _ in finished if rc == 0]
-        failed = sum(1 for rc, _, sig in finished if rc != 0 and not cr.resumable(rc) and not sig)
+        ok = [t for _, rc, t, _ in finished if rc == 0]
+        failed = sum(1 for _, rc, _, sig in finished if rc != 0 and not cr.resumable(rc) and not sig)
         stopped = len(finished) - len(ok) - failed
         left = self.to_run - len(finished)
-        eta = sum(ok) / len(ok) * math.ceil(left / self.jobs) if ok and left else (0 if not left else None)
+        eta = self._time_left(finished, ok, left)
         text = (f"campaign: {self.done_before + len(ok)}/{self.total} done, {failed} failed, "
                 f"{stopped} interrupted, {min(left, self.jobs)} running, {left} to go, "
                 f"time left ~{_duration(eta)}")
@@ -155,7 +197,7 @@ def run_local(root, bin_dir, jobs, retry_failed):
         except FileNotFoundError:
             raise cr.RootError("GNU parallel is not installed (apt-get install parallel)") from None
         # SIGTERM to us: parallel's SIGINT handling, which sends SIGTERM to the runs (they checkpoint).
-        progress = Progress(len(rows), done, len(ids), jobs)
+        progress = Progress(len(rows), done, len(ids), jobs, estimate=lambda: duration_estimates(root, rows, ids))
         stopped = []
         signal.signal(signal.SIGTERM, lambda *_: (stopped.append(1), proc.send_signal(signal.SIGINT)))
         while True:

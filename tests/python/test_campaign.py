@@ -23,6 +23,7 @@ SCRIPTS = os.path.join(ROOT, "scripts")
 CAMPAIGN = os.path.join(SCRIPTS, "suspflow-campaign")
 BASE = os.path.join(ROOT, "scenes", "default.toml")
 sys.path.insert(0, SCRIPTS)
+import campaign_local  # noqa: E402
 import campaign_spec as spec  # noqa: E402
 
 ENV = dict(os.environ, MPLBACKEND="Agg", SUSPFLOW_BIN=os.environ.get("SUSPFLOW_BIN", os.path.join(ROOT, "build", "apps")))
@@ -298,6 +299,35 @@ class InterruptAndResume(unittest.TestCase):
                 log = f.read()
             self.assertRegex(log, r"resuming from .*checkpoint.bin at strain 0\.[1-9]")
             self.assertEqual(log.count("=== exit"), 2)
+
+
+class TimeLeft(unittest.TestCase):
+    """The progress line's estimate: each queued run costs what the complete runs at its point
+    (other seeds) cost, else the mean of every complete run."""
+
+    def test_time_left_sums_the_costs_of_the_runs_still_queued(self):
+        with tempfile.TemporaryDirectory() as root:
+            head = "id\tscene\trun_dir\trun.rate\tparticles.generator.seed\n"
+            runs = {"a1": ("0.01", "1", 100.0), "b1": ("0.1", "1", 1000.0),
+                    "a2": ("0.01", "2", None), "b2": ("0.1", "2", None), "c1": ("0.05", "1", None)}
+            with open(os.path.join(root, "manifest.tsv"), "w") as f:
+                f.write(head + "".join(f"{i}\tscenes/{i}.toml\truns/{i}\t{rate}\t{seed}\n"
+                                       for i, (rate, seed, _) in runs.items()))
+            for rid, (_, _, seconds) in runs.items():
+                if seconds is not None:
+                    os.makedirs(os.path.join(root, "runs", rid))
+                    with open(os.path.join(root, "runs", rid, "summary.json"), "w") as f:
+                        f.write(f'{{"wall_seconds": {seconds}}}')
+            rows = campaign_local.cr.read_manifest(root)
+            queued = ["a2", "b2", "c1"]
+            self.assertEqual(campaign_local.duration_estimates(root, rows, queued),
+                             {"a2": 100.0, "b2": 1000.0, "c1": 550.0})
+            progress = campaign_local.Progress(5, 2, 3, 2,
+                                               estimate=lambda: campaign_local.duration_estimates(root, rows, queued))
+            self.assertIn("time left ~14 min", progress.line([]))                  # (100 + 1000 + 550) / 2 s
+            self.assertIn("time left ~5 min", progress.line([(2, 0, 990.0, 0)]))   # b2 done: (100 + 550) / 2
+            # Without estimates: this invocation's mean runtime times the rounds left.
+            self.assertIn("time left ~16 min", campaign_local.Progress(5, 2, 3, 2).line([(1, 0, 990.0, 0)]))
 
 
 class SlurmScript(unittest.TestCase):
