@@ -104,6 +104,11 @@ set_tests_properties(analysis_and_figures PROPERTIES LABELS python ENVIRONMENT M
 # The figures behind the paper's claims (suspflow-analyze --claims) on constructed runs.
 add_test(NAME analysis_claims COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
 set_tests_properties(analysis_claims PROPERTIES LABELS python)
+# docs/results.md shows the tables the study's archive gives (scripts/refresh_results.py).
+add_test(NAME results_page_matches_the_archive
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/refresh_results.py --check
+            ${PROJECT_SOURCE_DIR}/docs/results.md ${PROJECT_SOURCE_DIR}/campaigns/results/paper_study)
+set_tests_properties(results_page_matches_the_archive PROPERTIES LABELS python)
 
 # Campaigns (scripts/suspflow-campaign): expand, GNU parallel runs, resume, aggregate, the
 # Slurm script; real N = 50 runs of the built apps, about 20 s.

@@ -120,6 +120,31 @@ class Claims(unittest.TestCase):
         self.assertIn("| phi 0.54, a2/a1 1, N 500 | above thickening | 0.200 ± 0.0071 | 0.100 ± 0.0071 |", text)
         self.assertIn("| 0.30 | 90 |", text)
 
+    def test_refresh_rewrites_only_the_generated_blocks_and_check_tells_when_a_page_is_stale(self):
+        refresh = os.path.join(SCRIPTS, "refresh_results.py")
+        page = os.path.join(self.tmp, "page.md")
+        prose = "Prose before, kept.\n"
+        with open(page, "w") as f:
+            f.write(prose + "<!-- generated: count -->\nold\n<!-- end generated -->\nbetween\n"
+                    "<!-- generated: flows -->\n<!-- end generated -->\nafter\n")
+        call = lambda *a: subprocess.run([sys.executable, refresh, *a], capture_output=True, text=True, timeout=60)
+        self.assertEqual(call("--check", page, self.tmp).returncode, 1)
+        self.assertEqual(call(page, self.tmp).returncode, 0)
+        with open(page) as f:
+            text = f.read()
+        self.assertTrue(text.startswith(prose))
+        self.assertIn("<!-- generated: count -->\n16 runs archived (seed 1: 8, seed 2: 8).\n<!-- end generated -->\nbetween", text)
+        self.assertIn("| 0.54 | 1 | 0.002 | 2, 2 |", text)                    # the flows table
+        self.assertTrue(text.endswith("<!-- end generated -->\nafter\n"))
+        self.assertEqual(call("--check", page, self.tmp).returncode, 0)      # idempotent
+        with open(page, "a") as f:
+            f.write("<!-- generated: nonsense -->\n<!-- end generated -->\n")
+        r = call(page, self.tmp)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("unknown generated block 'nonsense'", r.stderr)
+        with open(page) as f:
+            self.assertEqual(f.read(), text + "<!-- generated: nonsense -->\n<!-- end generated -->\n")   # untouched
+
     def test_a_corrupt_contact_table_is_named(self):
         bad = tempfile.mkdtemp(prefix="suspflow_claims_bad_")
         try:

@@ -1,0 +1,91 @@
+#!/usr/bin/python3
+"""refresh_results.py: rewrite the generated tables of a results page from a run archive.
+
+    /usr/bin/python3 scripts/refresh_results.py [--check] PAGE.md RUN_DIR_OR_ROOT...
+
+Between the markers
+
+    <!-- generated: NAME -->
+    ...
+    <!-- end generated -->
+
+it puts the current output of NAME: `count` (runs per seed), `flows` (suspflow-analyze
+--flows) or `claims` (suspflow-analyze --claims, headings one level down). The prose around
+the blocks is left alone: it must be reread when the numbers move. --check changes nothing
+and exits 1 when the page differs from what the archive gives (a test keeps docs/results.md
+in step with campaigns/results/paper_study). Bad input: one line, exit 2.
+"""
+import argparse
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+import suspflow_analysis as sa  # noqa: E402
+import suspflow_claims  # noqa: E402
+
+BLOCK = re.compile(r"(<!-- generated: (\w+) -->\n)(.*?)(<!-- end generated -->)", re.S)
+
+
+def count_text(points):
+    seeds = {}
+    for p in points:
+        for r in p.runs:
+            seeds[r.seed] = seeds.get(r.seed, 0) + 1
+    total = sum(seeds.values())
+    per_seed = ", ".join(f"seed {s}: {n}" for s, n in sorted(seeds.items(), key=lambda kv: (kv[0] is None, kv[0])))
+    return f"{total} runs archived ({per_seed})."
+
+
+GENERATORS = {
+    "count": count_text,
+    "flows": sa.flow_comparison_table,
+    "claims": lambda points: suspflow_claims.report(points).replace("\n### ", "\n#### "),
+}
+
+
+def refresh(text, points):
+    """The page with every generated block rewritten; ValueError names an unknown block."""
+    def replace(m):
+        name = m.group(2)
+        if name not in GENERATORS:
+            raise ValueError(f"unknown generated block '{name}' (known: {', '.join(GENERATORS)})")
+        return m.group(1) + GENERATORS[name](points).strip("\n") + "\n" + m.group(4)
+    return BLOCK.sub(replace, text)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="refresh_results.py", description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="change nothing; exit 1 if the page is out of date")
+    ap.add_argument("page", metavar="PAGE.md")
+    ap.add_argument("paths", nargs="+", metavar="RUN_DIR_OR_ROOT")
+    a = ap.parse_args(argv)
+    try:
+        with open(a.page) as f:
+            text = f.read()
+        if not BLOCK.search(text):
+            raise ValueError("no <!-- generated: NAME --> ... <!-- end generated --> block")
+        new = refresh(text, sa.load_points(a.paths))
+    except (OSError, ValueError, sa.AnalysisError) as e:
+        print(f"refresh_results.py: {a.page}: {e}", file=sys.stderr)
+        return 2
+    if a.check:
+        if new != text:
+            print(f"refresh_results.py: {a.page} is out of date with {' '.join(a.paths)}; run "
+                  f"/usr/bin/python3 scripts/refresh_results.py {a.page} {' '.join(a.paths)} and reread its prose",
+                  file=sys.stderr)
+            return 1
+        return 0
+    if new != text:
+        tmp = a.page + ".tmp"
+        with open(tmp, "w") as f:
+            f.write(new)
+        os.replace(tmp, a.page)
+        print(f"refreshed {a.page}")
+    else:
+        print(f"{a.page}: up to date")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
