@@ -3,7 +3,7 @@
 # the same contact-free start (tests/reference/conf_N500_phi054.txt, phi = 0.54, rate RATE):
 #   traj: to strain TRAJ_STRAIN; final positions against the tight reference (trajectory error)
 #   bias: to strain BIAS_STRAIN; time-averaged kappa against the tight reference, with sems
-# then scripts/accuracy_trade.py writes the table and the Pareto plot.  Environment knobs:
+# then bench/accuracy_trade.py writes the table and the Pareto plot.  Environment knobs:
 #   PHASE=all|traj|bias RATE=0.02 TRAJ_STRAIN=0.2 BIAS_STRAIN=5 JOBS=2 OUT=runs/trade BUILD=build
 #   ONLY="name ..." (run only these settings; the table still reads every run in OUT)
 set -eu
@@ -75,4 +75,4 @@ case "$PHASE" in
     all) run_phase traj "$TRAJ_STRAIN"; run_phase bias "$BIAS_STRAIN" ;;
     *) echo "accuracy_trade.sh: PHASE=$PHASE; expected all, traj or bias" >&2; exit 2 ;;
 esac
-/usr/bin/python3 scripts/accuracy_trade.py "$OUT"
+/usr/bin/python3 bench/accuracy_trade.py "$OUT"

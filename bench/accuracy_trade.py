@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """accuracy_trade.py: table and Pareto plot of the speed-accuracy trade (issue 5 item 5).
 
-usage: accuracy_trade.py OUT   (the folder of scripts/accuracy_trade.sh)
+usage: accuracy_trade.py OUT   (the folder of bench/accuracy_trade.sh)
 
 For each knob setting: cost per unit strain (wall seconds / strain of the trajectory run,
 run one at a time on a quiet machine for the published table; steps per unit strain from the longer bias run when
