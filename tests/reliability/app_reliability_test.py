@@ -76,9 +76,19 @@ def series_is_readable(folder):
 
 def reference(flow, strain, root):
     out = os.path.join(root, f"{flow}_reference")
+    start = time.monotonic()
     r = run(flow, out, strain)
     check(r.returncode == 0, f"{flow}: the uninterrupted run completes (rc {r.returncode}) {r.stderr[-300:]}")
+    reference.seconds = time.monotonic() - start
     return out
+
+
+def wait_for_the_loop(out, p, timeout=60):
+    """Until the run has written its first time-series row (the step loop has begun) or ended."""
+    deadline = time.monotonic() + timeout
+    while p.poll() is None and time.monotonic() < deadline and \
+            not os.path.exists(os.path.join(out, "timeseries.tsv")):
+        time.sleep(0.01)
 
 
 def test_signals(root):
@@ -88,7 +98,10 @@ def test_signals(root):
             out = os.path.join(root, f"{flow}_{sig.name}")
             p = subprocess.Popen(command(flow, out, strain), env=ENV, stdout=subprocess.PIPE,
                                  stderr=subprocess.PIPE, text=True)
-            time.sleep(rng.uniform(0.8, 2.0))
+            # A random moment inside the step loop: the run as a whole takes reference.seconds
+            # (under 2 s on a quiet machine), so a fixed delay could miss it.
+            wait_for_the_loop(out, p)
+            time.sleep(rng.uniform(0.05, 0.35) * reference.seconds)
             p.send_signal(sig)
             _, err = p.communicate()
             check(p.returncode == 75, f"{flow} {sig.name}: exit status 75 (got {p.returncode})")
@@ -111,7 +124,8 @@ def test_kill9(root):
     while kills < 20:
         p = subprocess.Popen(command(flow, out, strain, *extra), env=ENV, stdout=subprocess.DEVNULL,
                              stderr=subprocess.DEVNULL)
-        time.sleep(rng.uniform(0.05, 0.6))
+        # 20 attempts of at most 0.045 of the uninterrupted run each cannot finish it.
+        time.sleep(rng.uniform(0.01, 0.045) * reference.seconds)
         if p.poll() is not None:
             break   # finished before the kill
         p.kill()
