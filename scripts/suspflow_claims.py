@@ -5,7 +5,8 @@ From the ensemble points of suspflow_analysis (runs grouped over seeds) it forms
 redone as seeds come in. Nothing here decides a claim: it prints the numbers and their errors.
 
 Errors: the standard error of a point's mean is the sem over seeds where a point has several
-runs, else the run's own block standard error (which understates the run-to-run spread).
+runs (not below the runs' block sems / sqrt(M): two seeds can agree by chance), else the run's
+own block standard error (which can understate the run-to-run spread).
 "Below thickening" means no contact network in either flow: Z < NETWORK_Z contacts per particle.
 """
 import math
@@ -19,11 +20,17 @@ NETWORK_Z = 0.1  # contacts per particle from which a point counts as thickened 
 
 
 def sem(point, q):
-    """Standard error of the point's mean of q (nan where absent)."""
+    """Standard error of the point's mean of q (nan where absent): the sem over seeds, but not
+    below the runs' mean block sem / sqrt(M), since a spread from two or three seeds can be
+    small by chance; the run's block sem where there is one run."""
     st = point.stats.get(q) if point is not None else None
     if st is None:
         return math.nan
-    return st["sem"] if st["M"] > 1 else point.error(q)
+    if st["M"] == 1:
+        return point.error(q)
+    blocks = [v[1] for v in (r.value(q) for r in point.runs) if v is not None and math.isfinite(v[1])]
+    floor = float(np.mean(blocks)) / math.sqrt(st["M"]) if blocks else 0.0
+    return max(st["sem"], floor)
 
 
 def _value(point, q):

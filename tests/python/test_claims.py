@@ -93,6 +93,15 @@ class Claims(unittest.TestCase):
         w = [(k / (EXT_OVER_SHEAR * math.sqrt(2))) ** 2 for k in KAPPA_SHEAR[:2]]
         self.assertAlmostEqual(e, 1 / math.sqrt(sum(w)))
 
+    def test_a_spread_over_seeds_below_the_block_errors_is_not_trusted(self):
+        point = sa.Point(("shear", 0.54, 1.0, 0.01, 500))
+        for seed, kappa in ((1, 40.0), (2, 40.02)):   # seeds agree far better than their block sems say
+            point.runs.append(sa.Run(f"r{seed}", {"flow": "shear", "rate": 0.01, "n_particles": 500,
+                                                   "kappa": {"mean": kappa, "sem": 2.0}}, {"seed": seed}))
+        point.compute()
+        self.assertAlmostEqual(point.stats["kappa"]["sem"], 0.01)
+        self.assertAlmostEqual(sc.sem(point, "kappa"), 2.0 / math.sqrt(2))
+
     def test_weighted_mean_without_errors_is_the_plain_mean(self):
         m, e = sc.weighted_mean([1.0, 2.0, 6.0], [math.nan, 1.0, 1.0])
         self.assertAlmostEqual(m, 3.0)
