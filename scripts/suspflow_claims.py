@@ -62,8 +62,11 @@ def weighted_mean(values, errors):
 
 def thickening(ps):
     """Lowest-rate kappa, the minimum over rates and its rate, highest-rate kappa, their rise
-    (top / minimum) with its significance in combined errors, and the first rate with Z >= NETWORK_Z."""
+    (top / minimum) with its significance in combined errors, and the first rate with
+    Z >= NETWORK_Z; None where no point has kappa."""
     kappas = [_value(p, "kappa") for p in ps]
+    if not any(math.isfinite(k) for k, _ in kappas):
+        return None
     i_min = int(np.nanargmin([k for k, _ in kappas]))
     (k_min, e_min), (k_top, e_top) = kappas[i_min], kappas[-1]
     onset = next((p.rate for p in ps if p.mean("contacts_per_particle") >= NETWORK_Z), None)
@@ -147,6 +150,8 @@ def _table(title, columns, rows, note=None):
 def _thickening_rows(gs):
     for key, flow, ps in _per_flow(gs):
         t = thickening(ps)
+        if t is None:
+            continue
         yield (f"| {_name(key)} | {flow} | {_pm(t['low'])} | {_pm(t['min'])} ({_f(t['min_rate'], 'g')}) | "
                f"{_pm(t['top'])} ({_f(t['top_rate'], 'g')}) | {_f(t['rise'])} | {_f(t['z'], '.1f')} | "
                f"{_f(t['onset'], 'g') if t['onset'] is not None else 'none'} |")
