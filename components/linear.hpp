@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct Linear {
     std::uint64_t factored_version = 0;
     Eigen::MatrixXd warm_split;            // last split solution (n x 3)
     Eigen::VectorXd warm_total;            // last total velocity (n)
+    // Last total solution of each stage of a step (0: the step's first solve, 1: the corrector).
+    // With stiff contacts the corrector's velocity differs from the predictor's by much more
+    // than either changes from one step to the next, so each stage starts from its own.
+    std::array<Eigen::VectorXd, 2> warm_stage;
     bool refactor_next = true;
 
     // Counters (cumulative over the run).

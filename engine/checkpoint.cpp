@@ -145,6 +145,7 @@ void put_world(BinaryWriter& w, const World& world)
     w.put(l.factored_version);
     w.put_matrix(l.warm_split);
     w.put_matrix(l.warm_total);
+    for (const auto& warm : l.warm_stage) w.put_matrix(warm);
     w.put<std::uint8_t>(l.refactor_next);
     for (std::uint64_t c : {l.analyses, l.factorisations, l.solves, l.pcg_solves, l.pcg_iterations, l.pcg_fallbacks})
         w.put(c);
@@ -172,7 +173,7 @@ void put_world(BinaryWriter& w, const World& world)
     w.put(m.order);
 }
 
-void get_world(BinaryReader& r, World& world, std::uint64_t n, std::uint64_t n_pairs)
+void get_world(BinaryReader& r, World& world, std::uint64_t n, std::uint64_t n_pairs, std::uint32_t version)
 {
     const auto ni = static_cast<std::int64_t>(n), pi = static_cast<std::int64_t>(n_pairs);
     r.expect_tag("CLOK");
@@ -252,6 +253,12 @@ void get_world(BinaryReader& r, World& world, std::uint64_t n, std::uint64_t n_p
     l.factored_version = r.get<std::uint64_t>();
     r.get_matrix(l.warm_split, -1, -1);
     r.get_matrix(l.warm_total, -1, 1);
+    for (auto& warm : l.warm_stage) {
+        if (version >= 2)
+            r.get_matrix(warm, -1, 1);
+        else
+            warm.resize(0);
+    }
     l.refactor_next = r.get<std::uint8_t>() != 0;
     for (std::uint64_t* c : {&l.analyses, &l.factorisations, &l.solves, &l.pcg_solves, &l.pcg_iterations,
                              &l.pcg_fallbacks})
@@ -318,6 +325,18 @@ void get_loop(BinaryReader& r, LoopState& s)
     for (auto& sample : s.samples) get_sample(r, sample);
 }
 
+// The scene text without its comment lines: the header names the file the scene came from,
+// and the same scene read from another path (the run folder's copy, say) is the same run.
+// Version-1 checkpoints stored the header; it is dropped from theirs before comparing.
+std::string without_comment_lines(const std::string& text)
+{
+    std::istringstream in(text);
+    std::string line, out;
+    while (std::getline(in, line))
+        if (line.empty() || line[0] != '#') out += line + "\n";
+    return out;
+}
+
 // The first line where two scene texts differ, for the mismatch message.
 std::string first_difference(const std::string& a, const std::string& b)
 {
@@ -353,7 +372,7 @@ std::string checkpoint_scene_key(const Scene& scene)
     s.output.overwrite = false;
     s.numerics.threads = 0;
     s.output.checkpoint_interval = 0;
-    return scene_to_toml(s);
+    return without_comment_lines(scene_to_toml(s));
 }
 
 void serialize_checkpoint(const World& world, const LoopState& loop, const std::string& scene_key, std::string& out)
@@ -389,6 +408,7 @@ namespace {
 
 struct Verified {
     std::uint64_t n = 0, n_pairs = 0;
+    std::uint32_t version = 0;
     const char* payload = nullptr;
     std::size_t size = 0;
 };
@@ -402,11 +422,12 @@ Verified verify(const std::string& bytes, const std::string& source)
         head.fail("not a suspflow checkpoint: wrong magic or shorter than the header");
     for (std::size_t k = 0; k < sizeof magic; ++k) head.get<char>();
     const auto version = head.get<std::uint32_t>();
-    if (version != checkpoint_format_version)
-        head.fail("format version " + std::to_string(version) + "; this build reads version " +
-                  std::to_string(checkpoint_format_version));
+    if (version < oldest_checkpoint_format_version || version > checkpoint_format_version)
+        head.fail("format version " + std::to_string(version) + "; this build reads versions " +
+                  std::to_string(oldest_checkpoint_format_version) + " to " + std::to_string(checkpoint_format_version));
     head.get<std::uint32_t>();
     Verified v;
+    v.version = version;
     v.n = head.get<std::uint64_t>();
     v.n_pairs = head.get<std::uint64_t>();
     const auto payload_size = head.get<std::uint64_t>(), checksum = head.get<std::uint64_t>();
@@ -461,11 +482,11 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     const Verified v = verify(bytes, source);
     BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
-    const std::string stored = r.get_string();
+    const std::string stored = without_comment_lines(r.get_string());
     if (stored != scene_key)
         throw Error(source + ": written for another scene (" + first_difference(stored, scene_key) +
                     "); resume with the scene of that run or start a new run folder");
-    get_world(r, world, v.n, v.n_pairs);
+    get_world(r, world, v.n, v.n_pairs, v.version);
     get_loop(r, loop);
     r.expect_tag("END.");
     if (!r.done()) r.fail("bytes after the end marker");

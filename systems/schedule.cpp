@@ -195,7 +195,7 @@ private:
         const NodeId update_pred = add_stage(p, PairStage::predictor);
         p.after({deform, move_pred, stress}, update_pred);
         const auto forces_pred = add_forces(p, update_pred);
-        const NodeId solve_corr = p.add("solve_corrector", Solve::access(), [this] { solve_.solve(world_, false); });
+        const NodeId solve_corr = p.add("solve_corrector", Solve::access(), [this] { solve_.solve(world_, false, 1); });
         for (NodeId f : forces_pred) p.after(f, solve_corr);
         const NodeId move_corr = p.add("corrector_move", CorrectorMove::access(), [this] { CorrectorMove{}(world_); });
         p.after(solve_corr, move_corr);

@@ -421,14 +421,18 @@ int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::Matr
     return -1;
 }
 
-// The pcg or block-Jacobi solve, warm-started from the last split solution or the last total
-// velocity; a solve that does not converge falls back to a factorisation.
-void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split, bool jacobi)
+// The pcg or block-Jacobi solve, warm-started from the last split solution, or from the last
+// total solution of the same stage (the last total velocity until the stage has one); a solve
+// that does not converge falls back to a factorisation.
+void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split, int stage, bool jacobi)
 {
     auto& lin = world.linear;
     const Eigen::Index dofs = b.rows();
+    const Eigen::VectorXd& stage_warm = lin.warm_stage[static_cast<std::size_t>(stage)];
     if (split)
         x = lin.warm_split.rows() == dofs ? lin.warm_split : Eigen::MatrixXd::Zero(dofs, 3);
+    else if (stage_warm.size() == dofs)
+        x = stage_warm;
     else
         x = lin.warm_total.size() == dofs ? Eigen::MatrixXd(lin.warm_total) : Eigen::MatrixXd::Zero(dofs, 1);
     auto t0 = std::chrono::steady_clock::now();
@@ -454,7 +458,7 @@ void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Ei
     lin.refactor_next = !jacobi && iterations > options_.refactor_iterations;
 }
 
-void Solve::solve(engine::World& world, bool split)
+void Solve::solve(engine::World& world, bool split, int stage)
 {
     auto t0 = std::chrono::steady_clock::now();
     auto& lin = world.linear;
@@ -474,9 +478,9 @@ void Solve::solve(engine::World& world, bool split)
     const bool jacobi = options_.solver == engine::Solver::block_jacobi ||
                         (options_.solver == engine::Solver::automatic && !has_factor);
     if (jacobi)
-        solve_iteratively(world, b, x, split, true);
+        solve_iteratively(world, b, x, split, stage, true);
     else if (keeps_factor() && factor_current_ && !lin.refactor_next)
-        solve_iteratively(world, b, x, split, false);
+        solve_iteratively(world, b, x, split, stage, false);
     else
         solve_direct(world, b, x);
     lin.last_residual = relative_residual(lin, b, x);
@@ -490,6 +494,7 @@ void Solve::solve(engine::World& world, bool split)
     }
     lin.warm_total = lin.solution.rowwise().sum();
     check_finite(world, lin.warm_total, false);
+    lin.warm_stage[static_cast<std::size_t>(stage)] = lin.warm_total;
 
     // Total non-affine velocities.
     const int d = lin.dofs_per_particle;

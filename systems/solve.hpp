@@ -5,8 +5,9 @@
 // diagonal blocks gathered per particle in fixed pair order), (3) refactorise numerically,
 // (4) solve for the three right-hand sides (strain, contact, repulsion) at once, or for their
 // sum when no stress is wanted.  The pcg path skips (3): conjugate gradients preconditioned by
-// the latest factor of an earlier matrix, warm-started from the last solution; it refactorises
-// when an iteration count passes a threshold (or the pattern changed).  The block-Jacobi path
+// the latest factor of an earlier matrix, warm-started from the last solution of the same stage
+// (predictor or corrector); it refactorises when an iteration count passes a threshold (or the
+// pattern changed).  The block-Jacobi path
 // never factorises: conjugate gradients preconditioned by the particles' diagonal blocks, with a
 // parallel mat-vec (block_jacobi.hpp), falling back to a factorisation only if it fails.  The
 // automatic path starts every pattern with block-Jacobi and, once a solve needs more than
@@ -53,8 +54,9 @@ public:
 
     // Solve with the split by origin (what the stress needs).
     void operator()(engine::World& world) { solve(world, true); }
-    // split = false solves for the total velocity only (column 0 of the solution).
-    void solve(engine::World& world, bool split);
+    // split = false solves for the total velocity only (column 0 of the solution).  `stage`
+    // (0: a step's first solve, 1: the corrector's) picks the warm start of an iterative solve.
+    void solve(engine::World& world, bool split, int stage = 0);
 
     // After a checkpoint was loaded into `world`: rebuild the pattern and, when the pcg path
     // kept a factor of the current pattern, refactorise the matrix it was computed from, so
@@ -86,7 +88,7 @@ private:
     void factorise(engine::World& world);
     void solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     int solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);   // -1: not converged
-    void solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split, bool jacobi);
+    void solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split, int stage, bool jacobi);
     void precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z);
     int iteration_limit() const;
     void apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x);

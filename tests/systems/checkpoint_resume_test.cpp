@@ -7,14 +7,18 @@
 // repeats it.
 #include "engine/checkpoint.hpp"
 #include "engine/error.hpp"
+#include "engine/scene_parser.hpp"
 #include "tests/support/run_folder.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cstdlib>
 #include <iostream>
 #include <random>
+
+#include <unistd.h>
 
 namespace {
 
@@ -130,6 +134,41 @@ TEST(CheckpointResume, AutomaticSolverInterruptedAtARandomStepRepeatsTheRunBitwi
 TEST(CheckpointResume, BlockJacobiShearInterruptedAtARandomStepRepeatsTheRunBitwise)
 {
     expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_block_jacobi", 0.3, engine::Solver::block_jacobi);
+}
+
+// A run interrupted by the build of session 6 (format version 1, before the per-stage warm
+// starts; tests/data/checkpoint_v1, N = 30, shear, stopped at step 309) resumes with this
+// build: the upgrade keeps the runs in progress.  Its stage warm starts load empty, so the
+// first solves start from the last total velocity, as that build's did.
+TEST(CheckpointResume, AVersionOneCheckpointStillResumes)
+{
+    const fs::path dir = fs::temp_directory_path() / ("suspflow_checkpoint_v1_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::copy(fs::path(SUSPFLOW_SOURCE_DIR) / "tests/data/checkpoint_v1", dir);
+    const std::string bytes = read_file((dir / "checkpoint.bin").string());
+    ASSERT_GE(bytes.size(), 12u);
+    std::uint32_t version = 0;
+    std::memcpy(&version, bytes.data() + 8, 4);
+    EXPECT_EQ(version, 1u);
+    const engine::Scene scene = engine::parse_scene_file((dir / "scene.toml").string(), {"output.dir=" + dir.string()});
+
+    auto loaded = test_support::setup_run(scene);
+    engine::LoopState loop;
+    engine::parse_checkpoint(bytes, "v1", engine::checkpoint_scene_key(scene), loaded->world, loop);
+    EXPECT_EQ(loaded->world.clock.step, 309);
+    for (const auto& warm : loaded->world.linear.warm_stage) EXPECT_EQ(warm.size(), 0);
+    EXPECT_EQ(loaded->world.linear.warm_total.size(), 6 * 30);
+
+    auto r = test_support::setup_run(scene);
+    engine::RunOptions options;
+    options.resume = true;
+    std::ostringstream log;
+    const auto result = engine::run(scene, r->world, *r->program, log, options);
+    EXPECT_EQ(result.status, engine::RunStatus::complete);
+    EXPECT_NEAR(result.resumed_from, 0.186427, 1e-6);
+    EXPECT_TRUE(fs::exists(dir / "summary.json"));
+    for (const auto& warm : r->world.linear.warm_stage) EXPECT_EQ(warm.size(), 6 * 30) << "both stages solved since";
+    fs::remove_all(dir);
 }
 
 class CheckpointFormat : public ::testing::Test {

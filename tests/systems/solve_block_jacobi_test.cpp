@@ -169,6 +169,7 @@ TEST(SolveBlockJacobi, ASolveThatDoesNotConvergeFallsBackToAFactorisation)
     engine::World w = sim->world;
     w.linear.warm_split.resize(0, 0);   // a cold start: two iterations cannot reach the tolerance
     w.linear.warm_total.resize(0);
+    for (auto& warm : w.linear.warm_stage) warm.resize(0);
     systems::SolveOptions options;
     options.rotations = w.linear.dofs_per_particle == 6;
     options.solver = engine::Solver::block_jacobi;
