@@ -163,6 +163,33 @@ TEST(SolveBlockJacobi, BitwiseTheSameOnOneAndTwoThreads)
     EXPECT_EQ(std::memcmp(one.second.data(), two.second.data(), sizeof(double) * 9), 0);
 }
 
+// The predictor's and the corrector's velocities differ by more than either changes from one
+// step to the next when contacts are stiff, so each stage starts from its own last solution.
+TEST(SolveBlockJacobi, EachStageStartsItsIterationsFromItsOwnLastSolution)
+{
+    auto sim = stepped(FlowType::shear, 1e-8);
+    engine::World w = sim->world;
+    systems::SolveOptions options;
+    options.rotations = w.linear.dofs_per_particle == 6;
+    options.solver = engine::Solver::block_jacobi;
+    options.tolerance = 1e-8;
+    systems::Solve solve(options);
+    solve.solve(w, false, 0);
+    const Eigen::VectorXd converged = w.linear.warm_total;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(converged.size());
+
+    w.linear.warm_stage[1] = converged;   // the corrector's own last solution: already converged
+    w.linear.warm_stage[0] = zero;
+    w.linear.warm_total = zero;
+    solve.solve(w, false, 1);
+    EXPECT_EQ(w.linear.last_iterations, 0);
+
+    solve.solve(w, false, 0);              // the predictor's own: zero, though the last total is converged
+    EXPECT_GT(w.linear.last_iterations, 10);
+    EXPECT_TRUE(w.linear.warm_stage[1] == converged) << "a predictor solve leaves the corrector's warm start";
+    EXPECT_LE((w.linear.warm_stage[0] - converged).norm(), 1e-6 * converged.norm());
+}
+
 TEST(SolveBlockJacobi, ASolveThatDoesNotConvergeFallsBackToAFactorisation)
 {
     auto sim = stepped(FlowType::shear);
