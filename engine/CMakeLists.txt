@@ -17,5 +17,7 @@ add_library(suspflow_engine
     world_setup.cpp
 )
 target_include_directories(suspflow_engine PUBLIC ${PROJECT_SOURCE_DIR})
+# summary.json names the build that wrote it (the project's version).
+set_source_files_properties(run_output.cpp PROPERTIES COMPILE_DEFINITIONS SUSPFLOW_VERSION="${PROJECT_VERSION}")
 target_link_libraries(suspflow_engine PUBLIC suspflow_components TBB::tbb
     PRIVATE tomlplusplus::tomlplusplus)

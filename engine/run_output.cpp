@@ -251,7 +251,7 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     j << "  \"microstructure_frames\": " << world.microstructure.frames << ",\n";
     j << "  \"pcg_solves\": " << world.linear.pcg_solves << ",\n  \"pcg_iterations\": " << world.linear.pcg_iterations
       << ",\n  \"pcg_fallbacks\": " << world.linear.pcg_fallbacks << ",\n";
-    j << "  \"version\": \"suspflow 0.1.0\"\n}\n";
+    j << "  \"version\": \"suspflow " SUSPFLOW_VERSION "\"\n}\n";
     write_file_atomically(dir_ + "/summary.json", j.str());
 }
 

@@ -107,7 +107,7 @@ void DiagonalBlockInverse::compute(const components::Linear& lin)
     const int d = d_;
     const std::size_t n = lin.upper_count.size();
     inverse_.resize(n * static_cast<std::size_t>(d * d));
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, particle_grain), [&](const tbb::blocked_range<std::size_t>& range) {
         using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
         for (std::size_t k = range.begin(); k != range.end(); ++k) {
             Block block(d, d);
@@ -127,18 +127,32 @@ void DiagonalBlockInverse::compute(const components::Linear& lin)
     });
 }
 
-void DiagonalBlockInverse::apply(const Eigen::MatrixXd& r, Eigen::MatrixXd& z) const
+// Fixed-size d x d products: a dynamic-size product of such small blocks costs several times more.
+template <int D>
+void DiagonalBlockInverse::apply_blocks(const Eigen::MatrixXd& r, Eigen::MatrixXd& z) const
 {
-    const int d = d_;
-    const std::size_t n = inverse_.size() / static_cast<std::size_t>(d * d);
+    using Block = Eigen::Matrix<double, D, D>;
+    using Segment = Eigen::Matrix<double, D, 1>;
+    const std::size_t n = inverse_.size() / static_cast<std::size_t>(D * D);
     z.resize(r.rows(), r.cols());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t k = range.begin(); k != range.end(); ++k) {
-            const Eigen::Map<const Eigen::MatrixXd> inv(inverse_.data() + k * static_cast<std::size_t>(d * d), d, d);
-            const auto row = static_cast<Eigen::Index>(k) * d;
-            z.middleRows(row, d).noalias() = inv * r.middleRows(row, d);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, particle_grain), [&](const tbb::blocked_range<std::size_t>& range) {
+        for (Eigen::Index col = 0; col < r.cols(); ++col) {
+            const double* rc = r.col(col).data();
+            double* zc = z.col(col).data();
+            for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                const Eigen::Map<const Block> inv(inverse_.data() + k * static_cast<std::size_t>(D * D));
+                Eigen::Map<Segment>(zc + k * D).noalias() = inv * Eigen::Map<const Segment>(rc + k * D);
+            }
         }
     });
+}
+
+void DiagonalBlockInverse::apply(const Eigen::MatrixXd& r, Eigen::MatrixXd& z) const
+{
+    if (d_ == 6)
+        apply_blocks<6>(r, z);
+    else
+        apply_blocks<3>(r, z);
 }
 
 }  // namespace systems

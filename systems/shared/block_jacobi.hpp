@@ -53,6 +53,8 @@ public:
 private:
     int d_ = 6;
     std::vector<double> inverse_;    // per particle a d x d block, column-major
+    template <int D>
+    void apply_blocks(const Eigen::MatrixXd& r, Eigen::MatrixXd& z) const;
 };
 
 }  // namespace systems
