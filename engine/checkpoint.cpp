@@ -482,9 +482,9 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     const Verified v = verify(bytes, source);
     BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
-    const std::string stored = without_comment_lines(r.get_string());
-    if (stored != scene_key)
-        throw Error(source + ": written for another scene (" + first_difference(stored, scene_key) +
+    const std::string stored = without_comment_lines(r.get_string()), wanted = without_comment_lines(scene_key);
+    if (stored != wanted)
+        throw Error(source + ": written for another scene (" + first_difference(stored, wanted) +
                     "); resume with the scene of that run or start a new run folder");
     get_world(r, world, v.n, v.n_pairs, v.version);
     get_loop(r, loop);

@@ -6,6 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <string>
 
 namespace systems {
@@ -60,6 +61,21 @@ void SymmetricBlocks::fill(const components::Linear& lin)
             if (mirror_[k] >= 0) val_[static_cast<std::size_t>(mirror_[k])] = v;
         }
     });
+    // The pattern holds every listed pair, also those beyond the lubrication range and out of
+    // contact (a skin's worth of pairs, about half of them): their blocks are zero and the
+    // mat-vec skips them, which changes no bit of the product (adding an exact 0 to a sum).
+    const std::size_t n = block_ptr_.size() - 1;
+    const std::size_t dd = static_cast<std::size_t>(d_ * d_);
+    live_ptr_.assign(n + 1, 0);
+    live_.clear();
+    for (std::size_t j = 0; j < n; ++j) {
+        const int diagonal = block_ptr_[j + 1] - 1;
+        for (int q = block_ptr_[j]; q < diagonal; ++q) {
+            const double* b = val_.data() + static_cast<std::size_t>(q) * dd;
+            if (std::any_of(b, b + dd, [](double v) { return v != 0; })) live_.push_back(q);
+        }
+        live_ptr_[j + 1] = static_cast<int>(live_.size());
+    }
 }
 
 template <int D>
@@ -79,7 +95,8 @@ void SymmetricBlocks::multiply_blocks(const Eigen::MatrixXd& x, Eigen::MatrixXd&
                 const Eigen::Map<const Segment> xj(xc + j * D);
                 const int diagonal = block_ptr_[j + 1] - 1;
                 Segment sum = Eigen::Map<const Block>(val_.data() + static_cast<std::size_t>(diagonal) * D * D) * xj;
-                for (int q = block_ptr_[j]; q < diagonal; ++q) {
+                for (int live = live_ptr_[j]; live < live_ptr_[j + 1]; ++live) {
+                    const int q = live_[static_cast<std::size_t>(live)];
                     const Eigen::Map<const Block> b(val_.data() + static_cast<std::size_t>(q) * D * D);
                     const std::size_t i = static_cast<std::size_t>(block_row_[static_cast<std::size_t>(q)]) * D;
                     Eigen::Map<Segment>(yc + i).noalias() += b * xj;

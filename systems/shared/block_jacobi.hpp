@@ -36,6 +36,7 @@ private:
     std::vector<double> val_;
     std::vector<int> direct_;        // per upper entry: its position in val_
     std::vector<int> mirror_;        // per upper entry: the position of its transpose (-1: none stored)
+    std::vector<int> live_ptr_, live_;   // per block column: its off-diagonal blocks that are not zero (fill)
     mutable Eigen::MatrixXd partial_[chunks];
     std::uint64_t version_ = ~std::uint64_t{0};
     template <int D>
