@@ -121,10 +121,8 @@ void Solve::build_pattern(engine::World& world)
     lin.rhs.setZero(static_cast<Eigen::Index>(dofs), 3);
     lin.solution.setZero(static_cast<Eigen::Index>(dofs), 3);
     built_version_ = lin.pattern_version;
-    if (uses_jacobi())
-        blocks_.build(lin);   // no factor wanted yet: analysis only if a solve falls back
-    else
-        analyse(world);
+    if (uses_jacobi() || keeps_factor()) blocks_.build(lin);   // the iterative paths' mat-vec
+    if (!uses_jacobi()) analyse(world);   // block-Jacobi first: analysis only if a solve falls back
 }
 
 // Symbolic analysis (ordering, elimination tree, supernodes) for the current pattern.
@@ -145,6 +143,7 @@ void Solve::analyse(engine::World& world)
 
 void Solve::assemble(engine::World& world)
 {
+    blocks_current_ = false;
     if (built_version_ != world.linear.pattern_version || world.linear.pair_rank.size() != world.pairs.size())
         build_pattern(world);
     const auto& pairs = world.pairs;
@@ -307,7 +306,7 @@ void Solve::precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z)
 // y = R x with the current values (bitwise reproducible: serial, or blocks in fixed chunks).
 void Solve::multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y)
 {
-    if (jacobi_now_ && blocks_.version() == lin.pattern_version) {   // filled for this solve
+    if (blocks_current_ && blocks_.version() == lin.pattern_version) {   // filled for this solve
         blocks_.multiply(x, y);
         return;
     }
@@ -438,8 +437,9 @@ void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Ei
     auto t0 = std::chrono::steady_clock::now();
     const double solve_before = lin.seconds_solve;
     jacobi_now_ = jacobi;
+    blocks_.fill(lin);   // both preconditioners iterate with the block mat-vec (no zero blocks)
+    blocks_current_ = true;
     if (jacobi) {
-        blocks_.fill(lin);
         const auto tp = std::chrono::steady_clock::now();
         jacobi_.compute(lin);
         lin.seconds_solve += since(tp);   // building the preconditioner counts with applying it

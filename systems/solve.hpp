@@ -77,12 +77,13 @@ private:
     std::vector<std::int32_t> column_pairs_start_, column_pairs_;  // per particle j: pairs (i, j), i ascending
     bool factor_current_ = false;     // the factor holds numeric values of some matrix of this pattern
     std::uint64_t analysed_version_ = ~std::uint64_t{0};
-    SymmetricBlocks blocks_;          // block-Jacobi path: the matrix as dense blocks
+    SymmetricBlocks blocks_;          // iterative paths: the matrix as dense blocks (their mat-vec)
     DiagonalBlockInverse jacobi_;     // block-Jacobi path: the preconditioner
 
     void build_pattern(engine::World& world);
     void analyse(engine::World& world);
     bool jacobi_now_ = false;         // the solve under way is a block-Jacobi one
+    bool blocks_current_ = false;     // blocks_ holds the values of the latest assembly
     bool keeps_factor() const { return options_.solver == engine::Solver::pcg || options_.solver == engine::Solver::automatic; }
     bool uses_jacobi() const { return options_.solver == engine::Solver::block_jacobi || options_.solver == engine::Solver::automatic; }
     void factorise(engine::World& world);
