@@ -56,6 +56,19 @@ Outcome run_whole(const engine::Scene& scene)
     return {state_bytes(r->world), result.steps, static_cast<double>(r->world.cell.remaps)};
 }
 
+// Resumes the run of `scene` from its folder's checkpoint in a fresh setup (as a new process
+// would) and runs it to the end.
+std::pair<std::unique_ptr<test_support::RunSetup>, engine::RunResult> resume_to_end(const engine::Scene& scene)
+{
+    auto r = test_support::setup_run(scene);
+    engine::RunOptions options;
+    options.resume = true;
+    std::ostringstream log;
+    const auto result = engine::run(scene, r->world, *r->program, log, options);
+    EXPECT_EQ(result.status, engine::RunStatus::complete);
+    return {std::move(r), result};
+}
+
 // Stops after `stop_step` steps, then resumes in a fresh setup; returns the final state.
 Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stopped_at)
 {
@@ -70,12 +83,7 @@ Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stop
         EXPECT_FALSE(fs::exists(scene.output.dir + "/summary.json"));
         *stopped_at = r->world.clock.time;
     }
-    auto r = test_support::setup_run(scene);
-    engine::RunOptions options;
-    options.resume = true;
-    std::ostringstream log;
-    const auto result = engine::run(scene, r->world, *r->program, log, options);
-    EXPECT_EQ(result.status, engine::RunStatus::complete);
+    const auto [r, result] = resume_to_end(scene);
     EXPECT_DOUBLE_EQ(result.resumed_from, *stopped_at);
     return {state_bytes(r->world), result.steps, static_cast<double>(r->world.cell.remaps)};
 }
@@ -159,12 +167,7 @@ TEST(CheckpointResume, AVersionOneCheckpointStillResumes)
     for (const auto& warm : loaded->world.linear.warm_stage) EXPECT_EQ(warm.size(), 0);
     EXPECT_EQ(loaded->world.linear.warm_total.size(), 6 * 30);
 
-    auto r = test_support::setup_run(scene);
-    engine::RunOptions options;
-    options.resume = true;
-    std::ostringstream log;
-    const auto result = engine::run(scene, r->world, *r->program, log, options);
-    EXPECT_EQ(result.status, engine::RunStatus::complete);
+    const auto [r, result] = resume_to_end(scene);
     EXPECT_NEAR(result.resumed_from, 0.186427, 1e-6);
     EXPECT_TRUE(fs::exists(dir / "summary.json"));
     for (const auto& warm : r->world.linear.warm_stage) EXPECT_EQ(warm.size(), 6 * 30) << "both stages solved since";
