@@ -313,14 +313,19 @@ def flow_pairs(points):
             for k in sorted(pairs, key=lambda k: tuple((x is None, x) for x in k))]
 
 
+def ratio_with_error(top, top_error, bottom, bottom_error):
+    """top / bottom and its error from the two relative errors added in quadrature."""
+    ratio = top / bottom
+    return ratio, ratio * math.hypot(top_error / top, bottom_error / bottom)
+
+
 def extension_over_shear(shear, ext):
     """kappa_ext / kappa_shear and its standard error from the two means' sems (nan where a
     point has one run or lacks kappa)."""
     if shear is None or ext is None or "kappa" not in shear.stats or "kappa" not in ext.stats:
         return math.nan, math.nan
     ks, ke = shear.stats["kappa"], ext.stats["kappa"]
-    ratio = ke["mean"] / ks["mean"]
-    return ratio, ratio * math.hypot(ke["sem"] / ke["mean"], ks["sem"] / ks["mean"])
+    return ratio_with_error(ke["mean"], ke["sem"], ks["mean"], ks["sem"])
 
 
 def flow_comparison_table(points):

@@ -89,8 +89,7 @@ def ratio_points(shear_ps, ext_ps, below):
         if not (both_below if below else both_above):
             continue
         (ks, es), (ke, ee) = _value(s, "kappa"), _value(e, "kappa")
-        r = ke / ks
-        out.append((s.rate, r, r * math.hypot(es / ks, ee / ke)))
+        out.append((s.rate, *sa.ratio_with_error(ke, ee, ks, es)))
     return out
 
 
