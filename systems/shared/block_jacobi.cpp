@@ -62,8 +62,9 @@ void SymmetricBlocks::fill(const components::Linear& lin)
         }
     });
     // The pattern holds every listed pair, also those beyond the lubrication range and out of
-    // contact (a skin's worth of pairs, about half of them): their blocks are zero and the
-    // mat-vec skips them, which changes no bit of the product (adding an exact 0 to a sum).
+    // contact (the shell between 2 + lub_max_gap and the list cutoff: at uniform density a
+    // third of the pairs with skin 0.2, half with 0.4): their blocks are zero and the mat-vec
+    // skips them, which changes no bit of the product (adding an exact 0 to a sum).
     const std::size_t n = block_ptr_.size() - 1;
     const std::size_t dd = static_cast<std::size_t>(d_ * d_);
     live_ptr_.assign(n + 1, 0);

@@ -1,7 +1,7 @@
 // block_jacobi.hpp: what the block-Jacobi solve path needs beside the stored upper triangle of R
 // (issue 5 item 6): a block copy of the upper triangle, so that the mat-vec runs as small dense
-// products in a fixed order (bitwise the same on any thread count),
-// and the inverses of the particles' diagonal blocks, the preconditioner.  Work and memory are
+// products in a fixed order (bitwise the same on any thread count; the factor-preconditioned
+// path iterates with it too), and the inverses of the particles' diagonal blocks, the preconditioner.  Work and memory are
 // linear in N, with no factorisation: the path for large N, where a sparse Cholesky factor of the
 // 3D pair network fills faster than N.
 #pragma once
