@@ -2,7 +2,9 @@
 // at phi = 0.54, rate 0.02, after 20 steps from a contact-free start: numeric factorisation,
 // a triangular solve of one right-hand side with that factor, and one symmetric mat-vec,
 // for each fill-reducing ordering (0 AMD, 1 METIS = "auto", 2 CHOLMOD's own default choice);
-// the symbolic analysis time and the factor's nonzeros as counters.  Args: N, ordering.
+// the symbolic analysis time, the factor's nonzeros and flops, and the block mat-vec and
+// block-Jacobi preconditioner of the iterative paths as counters (the inputs and calibration of
+// the automatic solver's cost model, solve.hpp).  Args: N, ordering.
 #include "bench/bench_support.hpp"
 #include "engine/world_setup.hpp"
 #include "systems/schedule.hpp"
@@ -55,12 +57,53 @@ void factorise(benchmark::State& state)
     state.counters["solve3_ms"] = 1e3 * (world.linear.seconds_solve - lin0.seconds_solve) / calls;
     state.counters["assemble_ms"] = 1e3 * (world.linear.seconds_assemble - lin0.seconds_assemble) / calls;
     state.counters["analyse_ms"] = 1e3 * lin0.seconds_analyse;
-    const Eigen::VectorXd x = Eigen::VectorXd::Random(world.linear.rhs.rows());
-    const auto t0 = std::chrono::steady_clock::now();
+    state.counters["factor_Mflop"] = 1e-6 * world.linear.factor_flops;
+    state.counters["factor_entries"] = world.linear.factor_entries;
+    const auto elapsed_ms = [](auto t0, int calls) {
+        return 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / calls;
+    };
     const int products = 20;
+    const double solve_before = world.linear.seconds_solve;
+    for (int k = 0; k < products; ++k) solve.solve(world, false);
+    state.counters["solve1_ms"] = 1e3 * (world.linear.seconds_solve - solve_before) / products;
+
+    const Eigen::VectorXd x = Eigen::VectorXd::Random(world.linear.rhs.rows());
+    auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < products; ++k) benchmark::DoNotOptimize(systems::symmetric_multiply(world.linear, x));
-    state.counters["matvec_ms"] =
-        1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / products;
+    state.counters["matvec_ms"] = elapsed_ms(t0, products);
+
+    systems::SymmetricBlocks blocks;
+    systems::DiagonalBlockInverse jacobi;
+    blocks.build(world.linear);
+    blocks.fill(world.linear);
+    jacobi.compute(world.linear);
+    state.counters["live_blocks"] = static_cast<double>(blocks.live_blocks());
+    const Eigen::MatrixXd xm = x;
+    Eigen::MatrixXd y;
+    t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < products; ++k) blocks.multiply(xm, y);
+    state.counters["block_matvec_ms"] = elapsed_ms(t0, products);
+    t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < products; ++k) jacobi.apply(xm, y);
+    state.counters["jacobi_apply_ms"] = elapsed_ms(t0, products);
+
+    // Whole block-Jacobi iterations (mat-vec, preconditioner and vector work), each solve from a
+    // zero start, and the automatic switch's break-even for this matrix.
+    options.solver = engine::Solver::block_jacobi;
+    systems::Solve jacobi_solve(options);
+    auto& lin = world.linear;
+    const auto iterations_before = lin.pcg_iterations;
+    const double seconds_before = lin.seconds_pcg + lin.seconds_solve;
+    for (int k = 0; k < 5; ++k) {
+        lin.warm_total.resize(0);
+        lin.warm_stage = {};
+        jacobi_solve.solve(world, false);
+    }
+    state.counters["jacobi_iteration_ms"] =
+        1e3 * (lin.seconds_pcg + lin.seconds_solve - seconds_before) / static_cast<double>(lin.pcg_iterations - iterations_before);
+    state.counters["switch_limit"] = systems::Solve::switch_limit(
+        static_cast<double>(world.particles.size()), lin.dofs_per_particle, static_cast<double>(blocks.live_blocks()),
+        lin.factor_flops, lin.factor_entries);
 }
 
 }  // namespace

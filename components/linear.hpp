@@ -50,6 +50,10 @@ struct Linear {
     double last_residual = 0;          // max over columns of ||R x - b|| / ||b|| of the latest solve
     double seconds_assemble = 0, seconds_analyse = 0, seconds_factorise = 0, seconds_solve = 0;
     double seconds_pcg = 0;            // whole time of the pcg solves (their triangular solves included)
+    // The latest symbolic analysis: flops of one numeric factorisation and nonzeros of the factor
+    // (the automatic solver's cost model reads them; saved in checkpoints since format 3).
+    double factor_flops = 0, factor_entries = 0;
+    int switch_limit = 0;              // automatic solver by cost: the latest block-Jacobi iteration limit
 };
 
 }  // namespace components

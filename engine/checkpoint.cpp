@@ -153,6 +153,8 @@ void put_world(BinaryWriter& w, const World& world)
     for (double s : {l.last_residual, l.seconds_assemble, l.seconds_analyse, l.seconds_factorise, l.seconds_solve,
                      l.seconds_pcg})
         w.put(s);
+    w.put(l.factor_flops);
+    w.put(l.factor_entries);
 
     const auto& st = world.stress;
     w.tag("STRS");
@@ -267,6 +269,9 @@ void get_world(BinaryReader& r, World& world, std::uint64_t n, std::uint64_t n_p
     for (double* s : {&l.last_residual, &l.seconds_assemble, &l.seconds_analyse, &l.seconds_factorise,
                       &l.seconds_solve, &l.seconds_pcg})
         *s = r.get<double>();
+    // Version 3: the cost model's inputs (absent before: the next pattern is analysed for them).
+    l.factor_flops = version >= 3 ? r.get<double>() : 0.0;
+    l.factor_entries = version >= 3 ? r.get<double>() : 0.0;
 
     auto& st = world.stress;
     r.expect_tag("STRS");

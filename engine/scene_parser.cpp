@@ -633,7 +633,14 @@ void read_numerics(const Context& ctx, Scene& s)
     set_if(n.choice("solver", solver_names), nu.solver);
     set_if(n.number("solver_tolerance", open_closed(0, 1e-3)), nu.solver_tolerance);
     if (const auto k = n.integer("refactor_iterations", {1, 1000})) nu.refactor_iterations = static_cast<int>(*k);
-    if (const auto k = n.integer("switch_iterations", {1, 5000})) nu.switch_iterations = static_cast<int>(*k);
+    if (const auto* k = n.node("switch_iterations"); k && k->as_string()) {
+        if (k->as_string()->get() != "auto")
+            n.fail("switch_iterations", "numerics.switch_iterations = " + render(*k) +
+                                            " is not allowed; expected \"auto\" or an integer in [1, 5000]");
+        nu.switch_iterations = 0;
+    } else if (const auto i = n.integer("switch_iterations", {1, 5000})) {
+        nu.switch_iterations = static_cast<int>(*i);
+    }
     set_if(n.boolean("elide"), nu.elide);
     set_if(n.number("max_overlap", open_closed(0, 1)), nu.max_overlap);
 }
@@ -824,7 +831,7 @@ std::string scene_to_toml(const Scene& s)
     o << "solver = " << str(name_of(solver_names, n.solver)) << "\n";
     o << "solver_tolerance = " << number17(n.solver_tolerance) << "\n";
     o << "refactor_iterations = " << n.refactor_iterations << "\n";
-    o << "switch_iterations = " << n.switch_iterations << "\n";
+    o << "switch_iterations = " << (n.switch_iterations > 0 ? std::to_string(n.switch_iterations) : str("auto")) << "\n";
     o << "elide = " << (n.elide ? "true" : "false") << "\n";
     o << "max_overlap = " << number17(n.max_overlap) << "\n";
 

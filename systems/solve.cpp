@@ -122,7 +122,9 @@ void Solve::build_pattern(engine::World& world)
     lin.solution.setZero(static_cast<Eigen::Index>(dofs), 3);
     built_version_ = lin.pattern_version;
     if (uses_jacobi() || keeps_factor()) blocks_.build(lin);   // the iterative paths' mat-vec
-    if (!uses_jacobi()) analyse(world);   // block-Jacobi first: analysis only if a solve falls back
+    // Block-Jacobi first: analysis only if a solve falls back, or once for the cost model's inputs
+    // (the latest analysis serves the patterns after it: they differ by a few pairs).
+    if (!uses_jacobi() || (switch_by_cost() && lin.factor_flops == 0)) analyse(world);
 }
 
 // Symbolic analysis (ordering, elimination tree, supernodes) for the current pattern.
@@ -138,6 +140,8 @@ void Solve::analyse(engine::World& world)
     if (!cm.factor || cm.common.status < CHOLMOD_OK)
         throw engine::Error("solve: CHOLMOD symbolic analysis failed (status " + std::to_string(cm.common.status) + ")");
     lin.analyses += 1;
+    lin.factor_flops = cm.common.fl;
+    lin.factor_entries = cm.common.lnz;
     analysed_version_ = lin.pattern_version;
 }
 
@@ -291,7 +295,28 @@ void Solve::apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
 int Solve::iteration_limit() const
 {
     if (!jacobi_now_) return options_.max_iterations;
-    return options_.solver == engine::Solver::automatic ? options_.switch_iterations : options_.block_jacobi_max_iterations;
+    if (options_.solver != engine::Solver::automatic) return options_.block_jacobi_max_iterations;
+    return switch_by_cost() ? switch_limit_ : options_.switch_iterations;
+}
+
+// Costs in flops at the speed of the block mat-vec (docs/performance.md, "The automatic switch
+// by cost"), measured on one core in the study's thickened shear run at N = 500 (perf) and with
+// bench/solver_bench: a block-Jacobi iteration costs its mat-vec and preconditioner flops plus
+// about 20 flops per dof of vector work (44 us there, as in the bench); the numeric
+// factorisation runs its flops about 2x faster than the mat-vec (dense supernodal kernels; the
+// bench: 2.1x at N = 500, 3.1x at 2000); a triangular solve pair costs 4 flops per factor entry
+// at 1/1.25 of the mat-vec's speed (0.5 ms per apply in that run).  The factor path is taken at
+// what pcg did there: a factorisation every 10 solves and 7 iterations per solve.
+int Solve::switch_limit(double n, int d, double live_blocks, double factor_flops, double factor_entries)
+{
+    constexpr double factor_speedup = 2, triangular_slowdown = 1.25, vector_flops_per_dof = 20;
+    constexpr double solves_per_factor = 10, factor_iterations = 7;
+    const double dd = static_cast<double>(d) * d;
+    const double matvec = 2 * dd * (2 * live_blocks + n), vectors = vector_flops_per_dof * d * n;
+    const double jacobi_iteration = matvec + 2 * dd * n + vectors;
+    const double factor_iteration = matvec + triangular_slowdown * 4 * factor_entries + vectors;
+    const double factor_solve = factor_flops / factor_speedup / solves_per_factor + factor_iterations * factor_iteration;
+    return static_cast<int>(std::clamp(std::ceil(factor_solve / jacobi_iteration), 1.0, 5000.0));
 }
 
 // z = M^-1 r: the stored factor (pcg) or the inverse diagonal blocks (block-Jacobi).
@@ -440,6 +465,12 @@ void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Ei
     blocks_.fill(lin);   // both preconditioners iterate with the block mat-vec (no zero blocks)
     blocks_current_ = true;
     if (jacobi) {
+        if (switch_by_cost()) {
+            const int d = lin.dofs_per_particle;
+            switch_limit_ = switch_limit(static_cast<double>(b.rows() / d), d, static_cast<double>(blocks_.live_blocks()),
+                                         lin.factor_flops, lin.factor_entries);
+            lin.switch_limit = switch_limit_;
+        }
         const auto tp = std::chrono::steady_clock::now();
         jacobi_.compute(lin);
         lin.seconds_solve += since(tp);   // building the preconditioner counts with applying it

@@ -11,7 +11,11 @@
 // never factorises: conjugate gradients preconditioned by the particles' diagonal blocks, with a
 // parallel mat-vec (block_jacobi.hpp), falling back to a factorisation only if it fails.  The
 // automatic path starts every pattern with block-Jacobi and, once a solve needs more than
-// switch_iterations, factorises and goes on like pcg until the next neighbour rebuild.
+// switch_iterations, factorises and goes on like pcg until the next neighbour rebuild.  With
+// switch_iterations = 0 ("auto") the switch is where the factor path is expected to cost less:
+// a cost model in flops (switch_limit below) from the latest symbolic analysis (of the first
+// pattern, or of the latest pattern that took the factor path), kept in checkpoints, so the
+// decision depends on the run's matrices only and a resumed run repeats it.
 // Reads pair list, resistance, loads, radii; writes the linear system and the velocities.
 #pragma once
 
@@ -34,7 +38,8 @@ struct SolveOptions {
     int refactor_iterations = 8;       // pcg: refactorise after a solve that needed more
     int max_iterations = 60;           // pcg: give up and factorise beyond this
     int block_jacobi_max_iterations = 5000;   // block_jacobi: the same
-    int switch_iterations = 200;       // automatic: block-Jacobi beyond this factorises and goes on with pcg
+    int switch_iterations = 0;         // automatic: block-Jacobi beyond this factorises and goes on with pcg;
+                                       // 0: beyond switch_limit, the cost model's break-even
 };
 
 class Solve {
@@ -69,6 +74,12 @@ public:
 
     const SolveOptions& options() const { return options_; }
 
+    // The cost model of the automatic switch: the block-Jacobi iterations per solve above which
+    // the factor path (a factorisation every few solves, a few iterations preconditioned by it)
+    // costs less, for a pattern of n particles with `live_blocks` non-zero off-diagonal blocks
+    // whose factor has `factor_flops` and `factor_entries` (CHOLMOD's analysis).
+    static int switch_limit(double n, int dofs_per_particle, double live_blocks, double factor_flops, double factor_entries);
+
 private:
     struct Cholmod;
     SolveOptions options_;
@@ -86,6 +97,8 @@ private:
     bool blocks_current_ = false;     // blocks_ holds the values of the latest assembly
     bool keeps_factor() const { return options_.solver == engine::Solver::pcg || options_.solver == engine::Solver::automatic; }
     bool uses_jacobi() const { return options_.solver == engine::Solver::block_jacobi || options_.solver == engine::Solver::automatic; }
+    bool switch_by_cost() const { return options_.solver == engine::Solver::automatic && options_.switch_iterations == 0; }
+    int switch_limit_ = 0;            // switch_by_cost: the model's limit for the solve under way
     void factorise(engine::World& world);
     void solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     int solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);   // -1: not converged

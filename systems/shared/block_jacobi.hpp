@@ -23,6 +23,8 @@ public:
     // y = R x, column by column of x.
     void multiply(const Eigen::MatrixXd& x, Eigen::MatrixXd& y) const;
     std::uint64_t version() const { return version_; }
+    // Off-diagonal blocks that are not zero in the latest fill (what a mat-vec reads).
+    std::size_t live_blocks() const { return live_.size(); }
 
 private:
     // Particle j's block column: its upper pairs' blocks (i, j), i < j, then its diagonal block,

@@ -318,6 +318,10 @@ TEST(SceneParser, OtherRangesAndCrossChecks)
               "scene.toml:7: numerics.solver_tolerance = 0.1 is out of range; expected 0 < solver_tolerance <= 0.001");
     EXPECT_EQ(error_of(base + "[numerics]\nrefactor_iterations = 0\n"),
               "scene.toml:7: numerics.refactor_iterations = 0 is out of range; expected 1 <= refactor_iterations <= 1000");
+    EXPECT_EQ(error_of(base + "[numerics]\nswitch_iterations = 0\n"),
+              "scene.toml:7: numerics.switch_iterations = 0 is out of range; expected 1 <= switch_iterations <= 5000");
+    EXPECT_EQ(error_of(base + "[numerics]\nswitch_iterations = \"cost\"\n"),
+              "scene.toml:7: numerics.switch_iterations = \"cost\" is not allowed; expected \"auto\" or an integer in [1, 5000]");
     EXPECT_EQ(error_of(base + "[output]\ngr_bin = 2\n"),
               "scene.toml:7: output.gr_bin = 2 is out of range; expected 0 < gr_bin <= 1");
     EXPECT_EQ(error_of(base + "[output]\ngr_range = 0.5\ngr_bin = 0.8\n"),
@@ -529,6 +533,7 @@ TEST(SceneParser, RoundTripThroughSceneToToml)
     t.physics.kn = 5e5;
     t.physics.lubrication = engine::LubricationModel::none;
     t.numerics.ordering = engine::Ordering::amd;
+    t.numerics.switch_iterations = 120;   // a fixed count; the default 0 is written "auto"
     expect_round_trip(t);
 
     // kn unset is written as "auto"; optional unset keys are left out.

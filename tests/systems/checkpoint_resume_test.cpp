@@ -89,12 +89,12 @@ Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stop
 }
 
 void expect_same_run(FlowType flow, double rate, double strain, const std::string& name, double stop_before,
-                     engine::Solver solver = engine::Solver::pcg)
+                     engine::Solver solver = engine::Solver::pcg, int switch_iterations = 50)
 {
     engine::Scene whole = test_support::small_run_scene(flow, rate, strain, name + "_whole");
     engine::Scene parts = test_support::small_run_scene(flow, rate, strain, name + "_parts");
     whole.numerics.solver = parts.numerics.solver = solver;
-    whole.numerics.switch_iterations = parts.numerics.switch_iterations = 50;
+    whole.numerics.switch_iterations = parts.numerics.switch_iterations = switch_iterations;
     const Outcome a = run_whole(whole);
 
     // A random step in the part of the run before `stop_before` (and after the first output),
@@ -136,6 +136,13 @@ TEST(CheckpointResume, ExtensionInterruptedMidPeriodRepeatsTheRunAcrossTheRemapB
 TEST(CheckpointResume, AutomaticSolverInterruptedAtARandomStepRepeatsTheRunBitwise)
 {
     expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_automatic", 0.3, engine::Solver::automatic);
+}
+
+// The same with the switch by cost (the default): the model reads the pattern's analysis, which
+// the resumed run redoes.
+TEST(CheckpointResume, AutomaticSolverSwitchingByCostRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_automatic_cost", 0.3, engine::Solver::automatic, 0);
 }
 
 // The block-Jacobi solver carries only its warm starts from step to step.

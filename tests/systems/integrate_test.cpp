@@ -88,9 +88,12 @@ TEST(Integrate, EulerAndPredictorCorrectorAgreeToFirstOrderInDt)
     const double diff = (pc.world.particles.position - eu.world.particles.position).cwiseAbs().maxCoeff();
     EXPECT_GT(diff, 0.0);
     EXPECT_LT(diff, 1e-4);   // O(dt) per unit time over 1e-3 strain
-    // Two solves per predictor-corrector step, one per Euler step (direct or pcg).
-    EXPECT_EQ(pc.world.linear.solves + pc.world.linear.pcg_solves, 2u * 10u);
-    EXPECT_EQ(eu.world.linear.solves + eu.world.linear.pcg_solves, 10u);
+    // Two solves per predictor-corrector step, one per Euler step (direct or iterative; an
+    // iterative solve that hands over to a factorisation, as the automatic switch does, counts
+    // among both and once among the fallbacks).
+    const auto solves = [](const components::Linear& l) { return l.solves + l.pcg_solves - l.pcg_fallbacks; };
+    EXPECT_EQ(solves(pc.world.linear), 2u * 10u);
+    EXPECT_EQ(solves(eu.world.linear), 10u);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -235,6 +236,46 @@ TEST(SolveAutomatic, StaysWithBlockJacobiWhileItConvergesWithinTheSwitch)
     EXPECT_EQ(lin.factorisations, 0u);
     EXPECT_EQ(lin.analyses, 0u);
     EXPECT_GT(lin.pcg_iterations, 100u * lin.pcg_solves);   // block-Jacobi counts
+}
+
+// The cost model (solve.cpp): flops at mat-vec speed, the factorisation 2x faster, the
+// triangular solves 1.25x slower, 20 flops of vector work per dof, a factorisation every 10
+// solves and 7 iterations per solve of the factor path.
+TEST(SolveAutomatic, SwitchLimitIsTheBreakEvenOfTheCostModel)
+{
+    // The bench's N = 500 pattern (bench/solver_bench): 2230 live blocks, 343 Mflop, 847k entries.
+    // By hand: block-Jacobi iteration 2*36*(2*2230 + 500) + 2*36*500 + 20*3000 = 453120 flops;
+    // factor iteration 357120 + 1.25*4*847000 + 60000 = 4652120; factor-path solve
+    // 343e6 / 2 / 10 + 7 * 4652120 = 49714840; 49714840 / 453120 = 109.7.
+    EXPECT_EQ(systems::Solve::switch_limit(500, 6, 2230, 343e6, 847e3), 110);
+    // A free factor leaves only its 7 iterations, each dearer than a block-Jacobi one.
+    const int free_factor = systems::Solve::switch_limit(500, 6, 2230, 0, 0);
+    EXPECT_GE(free_factor, 1);
+    EXPECT_LE(free_factor, 7);
+    // Dearer factors (larger N: more fill per particle) move the switch up, to the cap.
+    EXPECT_LT(systems::Solve::switch_limit(500, 6, 2230, 343e6, 847e3), systems::Solve::switch_limit(500, 6, 2230, 686e6, 847e3));
+    EXPECT_EQ(systems::Solve::switch_limit(500, 6, 2230, 1e15, 847e3), 5000);
+    // Three dofs per particle (rotation elided): the same arithmetic with d = 3.
+    const double jac = 2 * 9 * (2 * 2230 + 500) + 2 * 9 * 500 + 20 * 1500.0;
+    const double fac = 2 * 9 * (2 * 2230 + 500) + 1.25 * 4 * 2e5 + 20 * 1500.0;
+    EXPECT_EQ(systems::Solve::switch_limit(500, 3, 2230, 4e7, 2e5), static_cast<int>(std::ceil((4e7 / 20 + 7 * fac) / jac)));
+}
+
+// By cost (the default): on this N = 500 configuration at rate 0.05 a block-Jacobi solve takes
+// about 190 iterations, beyond the model's break-even, so it switches and then follows the
+// direct path like pcg.
+TEST(SolveAutomatic, ByCostSwitchesWhereTheFactorIsCheaperAndFollowsTheDirectPath)
+{
+    RecordProperty("position_stress_difference",
+                   test_support::check_follows_direct([](FlowType flow) { return automatic_scene(flow, 0); },
+                                                      contacts_configuration(), [](const engine::World& w) {
+                                                          const auto& lin = w.linear;
+                                                          EXPECT_GT(lin.switch_limit, 50);
+                                                          EXPECT_LT(lin.switch_limit, 190);
+                                                          EXPECT_GE(lin.analyses, 1u);   // the model's inputs
+                                                          EXPECT_GE(lin.factorisations, 1u);
+                                                          EXPECT_GE(lin.pcg_fallbacks, 1u);   // the switches
+                                                      }));
 }
 
 TEST(SolveAutomatic, SwitchesToTheFactorWhenBlockJacobiNeedsMoreAndFollowsTheDirectPath)
