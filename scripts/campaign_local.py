@@ -107,23 +107,41 @@ def _point(row):
                         if k not in ("id", "scene", "run_dir") and not k.endswith(".seed")))
 
 
+def _version(summary):
+    """The build of a summary as a comparable tuple ("suspflow 0.3.0" -> (0, 3, 0); () if none)."""
+    words = str(summary.get("version", "")).split()
+    try:
+        return tuple(int(x) for x in words[-1].split(".")) if words else ()
+    except ValueError:
+        return ()
+
+
 def duration_estimates(root, rows, ids):
     """Expected wall seconds of each run in ids (in that order): the mean of the complete runs
     at the same point (other seeds), else of every complete run; None where no run is
-    complete. Runs at one point cost alike, while the cost varies tenfold across rates."""
-    by_point, every = {}, []
+    complete. Runs at one point cost alike, while the cost varies tenfold across rates.
+    When a campaign changed builds midway, the newest build's runs at a point are taken where
+    there are any; the older runs' mean is scaled by the median ratio, newest over older, of
+    the points that have both (a faster build is not charged the old runtimes)."""
+    by_point = {}
     for r in rows:
         try:
             with open(os.path.join(cr.paths(root, r["id"])["run_dir"], "summary.json")) as f:
-                seconds = float(json.load(f)["wall_seconds"])
+                summary = json.load(f)
+            seconds = float(summary["wall_seconds"])
         except (OSError, ValueError, KeyError, TypeError):
             continue
-        by_point.setdefault(_point(r), []).append(seconds)
-        every.append(seconds)
-    overall = sum(every) / len(every) if every else None
-    point_of = {r["id"]: _point(r) for r in rows}
+        by_point.setdefault(_point(r), []).append((_version(summary), seconds))
     mean = lambda xs: sum(xs) / len(xs)
-    return {i: mean(by_point[point_of[i]]) if point_of[i] in by_point else overall for i in ids}
+    newest = max((v for runs in by_point.values() for v, _ in runs), default=())
+    split = {p: ([s for v, s in runs if v == newest], [s for v, s in runs if v != newest])
+             for p, runs in by_point.items()}
+    ratios = sorted(mean(new) / mean(old) for new, old in split.values() if new and old and mean(old) > 0)
+    scale = ratios[len(ratios) // 2] if ratios else 1.0
+    expected = {p: mean(new) if new else scale * mean(old) for p, (new, old) in split.items()}
+    overall = mean(list(expected.values())) if expected else None
+    point_of = {r["id"]: _point(r) for r in rows}
+    return {i: expected.get(point_of[i], overall) for i in ids}
 
 
 def _duration(s):

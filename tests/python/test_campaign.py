@@ -329,6 +329,27 @@ class TimeLeft(unittest.TestCase):
             # Without estimates: this invocation's mean runtime times the rounds left.
             self.assertIn("time left ~16 min", campaign_local.Progress(5, 2, 3, 2).line([(1, 0, 990.0, 0)]))
 
+    def test_a_newer_build_midway_scales_the_older_runtimes(self):
+        with tempfile.TemporaryDirectory() as root:
+            head = "id\tscene\trun_dir\trun.rate\tparticles.generator.seed\n"
+            # a: both builds (the new one 2x faster: 50 against 100 s); b: the old build only.
+            runs = {"a1": ("0.01", "1", 100.0, "0.1.0"), "a2": ("0.01", "2", 50.0, "0.2.0"),
+                    "b1": ("0.1", "1", 1000.0, "0.1.0"), "a3": ("0.01", "3", None, None),
+                    "b2": ("0.1", "2", None, None), "c1": ("0.05", "1", None, None)}
+            with open(os.path.join(root, "manifest.tsv"), "w") as f:
+                f.write(head + "".join(f"{i}\tscenes/{i}.toml\truns/{i}\t{rate}\t{seed}\n"
+                                       for i, (rate, seed, _, _) in runs.items()))
+            for rid, (_, _, seconds, version) in runs.items():
+                if seconds is not None:
+                    os.makedirs(os.path.join(root, "runs", rid))
+                    with open(os.path.join(root, "runs", rid, "summary.json"), "w") as f:
+                        f.write(f'{{"wall_seconds": {seconds}, "version": "suspflow {version}"}}')
+            rows = campaign_local.cr.read_manifest(root)
+            # a3: the new build's 50 s; b2: the old 1000 s at the new build's pace (x 0.5);
+            # c1 (no run at its point): the mean of the two points' estimates.
+            self.assertEqual(campaign_local.duration_estimates(root, rows, ["a3", "b2", "c1"]),
+                             {"a3": 50.0, "b2": 500.0, "c1": 275.0})
+
 
 class SlurmScript(unittest.TestCase):
     """The array script without a cluster (tests/slurm/ submits it for real)."""
