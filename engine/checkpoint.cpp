@@ -155,6 +155,7 @@ void put_world(BinaryWriter& w, const World& world)
         w.put(s);
     w.put(l.factor_flops);
     w.put(l.factor_entries);
+    w.put<std::int32_t>(l.switch_limit);
 
     const auto& st = world.stress;
     w.tag("STRS");
@@ -272,6 +273,7 @@ void get_world(BinaryReader& r, World& world, std::uint64_t n, std::uint64_t n_p
     // Version 3: the cost model's inputs (absent before: the next pattern is analysed for them).
     l.factor_flops = version >= 3 ? r.get<double>() : 0.0;
     l.factor_entries = version >= 3 ? r.get<double>() : 0.0;
+    l.switch_limit = version >= 4 ? r.get<std::int32_t>() : 0;
 
     auto& st = world.stress;
     r.expect_tag("STRS");

@@ -24,9 +24,10 @@
 namespace engine {
 
 // Version 2 added the per-stage warm starts of the iterative solves, version 3 the automatic
-// solver's cost-model inputs; older files still load (their stage warm starts are empty, so the
-// first solves start from the last total velocity; without the inputs the next pattern is analysed).
-inline constexpr std::uint32_t checkpoint_format_version = 3;
+// solver's cost-model inputs, version 4 its latest limit (summary.json reports it); older files
+// still load (their stage warm starts are empty, so the first solves start from the last total
+// velocity; without the inputs the next pattern is analysed; the limit is 0 until the next solve).
+inline constexpr std::uint32_t checkpoint_format_version = 4;
 inline constexpr std::uint32_t oldest_checkpoint_format_version = 1;
 
 // The run loop's state between two steps.

@@ -251,6 +251,10 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     j << "  \"microstructure_frames\": " << world.microstructure.frames << ",\n";
     j << "  \"pcg_solves\": " << world.linear.pcg_solves << ",\n  \"pcg_iterations\": " << world.linear.pcg_iterations
       << ",\n  \"pcg_fallbacks\": " << world.linear.pcg_fallbacks << ",\n";
+    // Direct-path solves, and the automatic solver's latest iteration limit by cost (0 when it
+    // does not switch by cost), so a run says which path its solves took.
+    j << "  \"direct_solves\": " << world.linear.solves << ",\n  \"switch_limit\": " << world.linear.switch_limit
+      << ",\n";
     j << "  \"version\": \"suspflow " SUSPFLOW_VERSION "\"\n}\n";
     write_file_atomically(dir_ + "/summary.json", j.str());
 }

@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <random>
+#include <tuple>
 
 #include <unistd.h>
 
@@ -151,34 +152,64 @@ TEST(CheckpointResume, BlockJacobiShearInterruptedAtARandomStepRepeatsTheRunBitw
     expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_block_jacobi", 0.3, engine::Solver::block_jacobi);
 }
 
+// A run folder interrupted by an older build (tests/data/checkpoint_v<version>, N = 30, shear),
+// copied to a fresh folder: its checkpoint as loaded, and the run resumed from it to the end.
+struct OldRun {
+    fs::path dir;
+    std::unique_ptr<test_support::RunSetup> loaded, resumed;
+    engine::RunResult result;
+};
+
+OldRun resume_old_run(std::uint32_t version)
+{
+    OldRun o;
+    const std::string name = "checkpoint_v" + std::to_string(version);
+    o.dir = fs::temp_directory_path() / ("suspflow_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(o.dir);
+    fs::copy(fs::path(SUSPFLOW_SOURCE_DIR) / "tests/data" / name, o.dir);
+    const std::string bytes = read_file((o.dir / "checkpoint.bin").string());
+    EXPECT_GE(bytes.size(), 12u);
+    std::uint32_t found = 0;
+    std::memcpy(&found, bytes.data() + 8, 4);
+    EXPECT_EQ(found, version);
+    const engine::Scene scene = engine::parse_scene_file((o.dir / "scene.toml").string(), {"output.dir=" + o.dir.string()});
+    o.loaded = test_support::setup_run(scene);
+    engine::LoopState loop;
+    engine::parse_checkpoint(bytes, name, engine::checkpoint_scene_key(scene), o.loaded->world, loop);
+    std::tie(o.resumed, o.result) = resume_to_end(scene);
+    EXPECT_TRUE(fs::exists(o.dir / "summary.json"));
+    return o;
+}
+
 // A run interrupted by the build of session 6 (format version 1, before the per-stage warm
-// starts; tests/data/checkpoint_v1, N = 30, shear, stopped at step 309) resumes with this
-// build: the upgrade keeps the runs in progress.  Its stage warm starts load empty, so the
-// first solves start from the last total velocity, as that build's did.
+// starts; stopped at step 309) resumes with this build: the upgrade keeps the runs in progress.
+// Its stage warm starts load empty, so the first solves start from the last total velocity, as
+// that build's did.
 TEST(CheckpointResume, AVersionOneCheckpointStillResumes)
 {
-    const fs::path dir = fs::temp_directory_path() / ("suspflow_checkpoint_v1_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::copy(fs::path(SUSPFLOW_SOURCE_DIR) / "tests/data/checkpoint_v1", dir);
-    const std::string bytes = read_file((dir / "checkpoint.bin").string());
-    ASSERT_GE(bytes.size(), 12u);
-    std::uint32_t version = 0;
-    std::memcpy(&version, bytes.data() + 8, 4);
-    EXPECT_EQ(version, 1u);
-    const engine::Scene scene = engine::parse_scene_file((dir / "scene.toml").string(), {"output.dir=" + dir.string()});
+    const OldRun o = resume_old_run(1);
+    EXPECT_EQ(o.loaded->world.clock.step, 309);
+    for (const auto& warm : o.loaded->world.linear.warm_stage) EXPECT_EQ(warm.size(), 0);
+    EXPECT_EQ(o.loaded->world.linear.warm_total.size(), 6 * 30);
+    EXPECT_NEAR(o.result.resumed_from, 0.186427, 1e-6);
+    for (const auto& warm : o.resumed->world.linear.warm_stage) EXPECT_EQ(warm.size(), 6 * 30) << "both stages solved since";
+    fs::remove_all(o.dir);
+}
 
-    auto loaded = test_support::setup_run(scene);
-    engine::LoopState loop;
-    engine::parse_checkpoint(bytes, "v1", engine::checkpoint_scene_key(scene), loaded->world, loop);
-    EXPECT_EQ(loaded->world.clock.step, 309);
-    for (const auto& warm : loaded->world.linear.warm_stage) EXPECT_EQ(warm.size(), 0);
-    EXPECT_EQ(loaded->world.linear.warm_total.size(), 6 * 30);
-
-    const auto [r, result] = resume_to_end(scene);
-    EXPECT_NEAR(result.resumed_from, 0.186427, 1e-6);
-    EXPECT_TRUE(fs::exists(dir / "summary.json"));
-    for (const auto& warm : r->world.linear.warm_stage) EXPECT_EQ(warm.size(), 6 * 30) << "both stages solved since";
-    fs::remove_all(dir);
+// A run of the reduced study's build (0.3.0, format version 3, solver auto switching by cost;
+// stopped by SIGTERM at step 678) resumes: the cost model's inputs load, the latest limit (new in
+// version 4) loads as 0 and is set again by the next block-Jacobi solve.
+TEST(CheckpointResume, AVersionThreeCheckpointStillResumes)
+{
+    const OldRun o = resume_old_run(3);
+    EXPECT_EQ(o.loaded->world.clock.step, 678);
+    EXPECT_GT(o.loaded->world.linear.factor_flops, 0);
+    EXPECT_GT(o.loaded->world.linear.factor_entries, 0);
+    EXPECT_EQ(o.loaded->world.linear.switch_limit, 0);
+    EXPECT_NEAR(o.result.resumed_from, 0.386829, 1e-6);
+    EXPECT_GT(o.resumed->world.linear.switch_limit, 0);
+    EXPECT_GT(o.resumed->world.linear.pcg_solves, o.loaded->world.linear.pcg_solves);
+    fs::remove_all(o.dir);
 }
 
 class CheckpointFormat : public ::testing::Test {

@@ -5,12 +5,15 @@
 #include "engine/run.hpp"
 #include "engine/world_setup.hpp"
 #include "systems/schedule.hpp"
+#include "tests/support/run_folder.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <string>
+#include <utility>
 
 namespace {
 
@@ -43,6 +46,15 @@ void smoke(engine::FlowType flow, const std::string& name)
     EXPECT_NEAR(world.clock.time, 1.0, 1e-12);
     for (const char* f : {"timeseries.tsv", "summary.json", "scene.toml", "snapshots.xyz"})
         EXPECT_TRUE(std::filesystem::exists(scene.output.dir + "/" + f)) << f;
+    // summary.json says which path the solves took: the default solver switches by cost, so its
+    // latest limit is positive, and the counters are the run's own.
+    const std::string summary = test_support::read_file(scene.output.dir + "/summary.json");
+    EXPECT_GT(world.linear.switch_limit, 0);
+    EXPECT_GT(world.linear.solves + world.linear.pcg_solves, 0u);
+    for (const auto& [key, value] : {std::pair<std::string, std::uint64_t>{"direct_solves", world.linear.solves},
+                                     {"pcg_solves", world.linear.pcg_solves},
+                                     {"switch_limit", static_cast<std::uint64_t>(world.linear.switch_limit)}})
+        EXPECT_NE(summary.find("\"" + key + "\": " + std::to_string(value) + ","), std::string::npos) << key;
     std::filesystem::remove_all(scene.output.dir);
 }
 
