@@ -23,6 +23,7 @@ suspflow_test_binary(engine_tests
 suspflow_test_binary(systems_tests
     systems/affine_motion_test.cpp
     systems/contacts_test.cpp
+    systems/contact_census_test.cpp
     systems/determinism_test.cpp
     systems/energy_balance_test.cpp
     systems/isolated_sphere_test.cpp
