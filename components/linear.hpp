@@ -53,7 +53,8 @@ struct Linear {
     // The latest symbolic analysis: flops of one numeric factorisation and nonzeros of the factor
     // (the automatic solver's cost model reads them; saved in checkpoints since format 3).
     double factor_flops = 0, factor_entries = 0;
-    int switch_limit = 0;              // automatic solver by cost: the latest block-Jacobi iteration limit
+    int switch_limit = 0;              // automatic solver by cost: the block-Jacobi iteration limit of the
+                                       // latest (or current) solve; saved in checkpoints since format 4
 };
 
 }  // namespace components

@@ -292,11 +292,11 @@ void Solve::apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
 }
 
 // The iterations a solve may take before it falls back to a factorisation.
-int Solve::iteration_limit() const
+int Solve::iteration_limit(const components::Linear& lin) const
 {
     if (!jacobi_now_) return options_.max_iterations;
     if (options_.solver != engine::Solver::automatic) return options_.block_jacobi_max_iterations;
-    return switch_by_cost() ? switch_limit_ : options_.switch_iterations;
+    return switch_by_cost() ? lin.switch_limit : options_.switch_iterations;
 }
 
 // Costs in flops at the speed of the block mat-vec (docs/performance.md, "The automatic switch
@@ -409,7 +409,7 @@ int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::Matr
         precondition(in, out);
         lin.seconds_solve += since(t0);
     };
-    const int max_iterations = iteration_limit();
+    const int max_iterations = iteration_limit(lin);
     t_solve(r, z);
     p = z;
     for (Eigen::Index c = 0; c < m; ++c) rz[c] = r.col(c).dot(z.col(c));
@@ -467,9 +467,8 @@ void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Ei
     if (jacobi) {
         if (switch_by_cost()) {
             const int d = lin.dofs_per_particle;
-            switch_limit_ = switch_limit(static_cast<double>(b.rows() / d), d, static_cast<double>(blocks_.live_blocks()),
-                                         lin.factor_flops, lin.factor_entries);
-            lin.switch_limit = switch_limit_;
+            lin.switch_limit = switch_limit(static_cast<double>(b.rows() / d), d, static_cast<double>(blocks_.live_blocks()),
+                                            lin.factor_flops, lin.factor_entries);
         }
         const auto tp = std::chrono::steady_clock::now();
         jacobi_.compute(lin);
@@ -480,7 +479,7 @@ void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Ei
     lin.pcg_solves += 1;
     if (iterations < 0) {
         lin.pcg_fallbacks += 1;
-        lin.pcg_iterations += static_cast<std::uint64_t>(iteration_limit());
+        lin.pcg_iterations += static_cast<std::uint64_t>(iteration_limit(lin));
         solve_direct(world, b, x);   // automatic: the factor it leaves serves the next solves
         return;
     }

@@ -98,13 +98,12 @@ private:
     bool keeps_factor() const { return options_.solver == engine::Solver::pcg || options_.solver == engine::Solver::automatic; }
     bool uses_jacobi() const { return options_.solver == engine::Solver::block_jacobi || options_.solver == engine::Solver::automatic; }
     bool switch_by_cost() const { return options_.solver == engine::Solver::automatic && options_.switch_iterations == 0; }
-    int switch_limit_ = 0;            // switch_by_cost: the model's limit for the solve under way
     void factorise(engine::World& world);
     void solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     int solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);   // -1: not converged
     void solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split, int stage, bool jacobi);
     void precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z);
-    int iteration_limit() const;
+    int iteration_limit(const components::Linear& lin) const;
     void apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     void multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y);
     void check_finite(const engine::World& world, const Eigen::Ref<const Eigen::MatrixXd>& v, bool forces) const;
