@@ -22,6 +22,10 @@ struct Interactions {
     PairLoad load_contact;
     Eigen::Matrix3Xd spring_force_i;                   // -f_n n + f_t, force on i
     std::vector<double> spring_normal;                 // f_n >= 0
+    // Implicit springs only (physics.md 8.5; empty otherwise): per contact the stiffnesses
+    // kn abar and kt abar (0 when sliding) of K, and K (V_aff - V_ref) for the solve's load.
+    std::vector<double> stiffness_normal, stiffness_tangential;
+    PairLoad stiffness_load;
 
     // Written by repulsion.
     std::vector<double> repulsion;                     // f_R >= 0 (force on i is -f_R n)
@@ -42,6 +46,13 @@ struct Interactions {
         spring_force_i.setZero(3, static_cast<Eigen::Index>(n));
         spring_normal.assign(n, 0.0);
     }
+    void resize_stiffness(std::size_t n)
+    {
+        stiffness_normal.assign(n, 0.0);
+        stiffness_tangential.assign(n, 0.0);
+        stiffness_load.setZero(12, static_cast<Eigen::Index>(n));
+    }
+    bool has_stiffness(std::size_t pairs) const { return stiffness_normal.size() == pairs && pairs > 0; }
     void resize_repulsion(std::size_t n) { repulsion.assign(n, 0.0); }
 };
 

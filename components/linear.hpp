@@ -40,6 +40,9 @@ struct Linear {
     // than either changes from one step to the next, so each stage starts from its own.
     std::array<Eigen::VectorXd, 2> warm_stage;
     bool refactor_next = true;
+    // Implicit springs: the c of the latest assembly, R + c K and b - c K (V_aff - V_ref)
+    // (physics.md 8.5); 0 when the springs are explicit.
+    double spring_coefficient = 0;
 
     // Counters (cumulative over the run).
     std::uint64_t analyses = 0;

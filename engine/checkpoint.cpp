@@ -372,6 +372,23 @@ void write_all(int fd, const char* data, std::size_t size, const std::string& pa
 
 }  // namespace
 
+namespace {
+
+// The scene of a checkpoint from a build without numerics.contact_integrator: explicit springs,
+// the only kind that build had.
+std::string with_contact_integrator(const std::string& key)
+{
+    if (key.find("\ncontact_integrator = ") != std::string::npos) return key;
+    const std::size_t at = key.find("\nintegrator = ");
+    if (at == std::string::npos) return key;
+    const std::size_t end = key.find('\n', at + 1);
+    std::string out = key;
+    out.insert(end == std::string::npos ? out.size() : end, "\ncontact_integrator = \"explicit\"");
+    return out;
+}
+
+}  // namespace
+
 std::string checkpoint_scene_key(const Scene& scene)
 {
     Scene s = scene;
@@ -489,7 +506,8 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     const Verified v = verify(bytes, source);
     BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
-    const std::string stored = without_comment_lines(r.get_string()), wanted = without_comment_lines(scene_key);
+    const std::string stored = with_contact_integrator(without_comment_lines(r.get_string()));
+    const std::string wanted = without_comment_lines(scene_key);
     if (stored != wanted)
         throw Error(source + ": written for another scene (" + first_difference(stored, wanted) +
                     "); resume with the scene of that run or start a new run folder");

@@ -27,6 +27,8 @@ public:
     // After a checkpoint was loaded into the world: recompute what the checkpoint leaves out
     // (the pair forces, the solver's factor) exactly as the interrupted run held them.
     virtual void restore(World& world) = 0;
+    // Lines the run prints once before it starts (settings that give an unresolved answer).
+    virtual std::vector<std::string> warnings() const { return {}; }
     virtual std::string schedule_dot() const = 0;
     // Seconds per system (node name) spent in step() since construction.
     virtual std::vector<std::pair<std::string, double>> step_timings() const = 0;

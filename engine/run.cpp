@@ -85,6 +85,7 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
     const std::string scene_key = checkpoint_scene_key(scene);
     const auto stop_requested = options.stop_requested ? options.stop_requested : [] { return interrupt_requested(); };
 
+    for (const std::string& line : program.warnings()) log << line << '\n';
     RunResult result;
     LoopState loop;
     const bool resumed = options.resume && has_checkpoint(dir);

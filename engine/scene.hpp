@@ -15,6 +15,9 @@ namespace engine {
 enum class FlowType { shear, extension };
 enum class LubricationModel { none, normal, tangential };
 enum class Integrator { predictor_corrector, euler };
+// How the contact springs enter a step (physics.md 8.5): their stiffness folded into the solve,
+// or forces of the step's start state only (stable while kt M_t dt < 2).
+enum class ContactIntegrator { implicit_springs, explicit_springs };
 enum class RepulsionPrefactor { derjaguin, unit };
 enum class Ordering { automatic, amd, metis, cholmod };   // cholmod: CHOLMOD's own default choice
 enum class Solver { direct, pcg, block_jacobi, automatic };
@@ -51,6 +54,7 @@ struct PhysicsSpec {
 
 struct NumericsSpec {
     Integrator integrator = Integrator::predictor_corrector;
+    ContactIntegrator contact_integrator = ContactIntegrator::implicit_springs;
     double disp_max = 1e-3;            // max non-affine displacement per step (a), > 0
     double dt_min = 0.0;               // optional clamps on the adaptive step (strain)
     double dt_max = 0.0;               // 0 = no clamp

@@ -184,6 +184,8 @@ const Choices<RepulsionPrefactor> prefactor_names{{"derjaguin", RepulsionPrefact
                                                   {"unit", RepulsionPrefactor::unit}};
 const Choices<Integrator> integrator_names{{"predictor-corrector", Integrator::predictor_corrector},
                                            {"euler", Integrator::euler}};
+const Choices<ContactIntegrator> contact_integrator_names{{"implicit", ContactIntegrator::implicit_springs},
+                                                          {"explicit", ContactIntegrator::explicit_springs}};
 const Choices<Ordering> ordering_names{
     {"auto", Ordering::automatic}, {"amd", Ordering::amd}, {"metis", Ordering::metis}, {"cholmod", Ordering::cholmod}};
 const Choices<Solver> solver_names{
@@ -618,9 +620,10 @@ void read_numerics(const Context& ctx, Scene& s)
 {
     const Section n(ctx, ctx.root.get_as<toml::table>("numerics"), "numerics");
     auto& nu = s.numerics;
-    n.allow({"integrator", "disp_max", "dt_min", "dt_max", "fixed_dt", "skin", "threads", "ordering", "solver",
+    n.allow({"integrator", "contact_integrator", "disp_max", "dt_min", "dt_max", "fixed_dt", "skin", "threads", "ordering", "solver",
              "solver_tolerance", "refactor_iterations", "switch_iterations", "elide", "max_overlap"});
     set_if(n.choice("integrator", integrator_names), nu.integrator);
+    set_if(n.choice("contact_integrator", contact_integrator_names), nu.contact_integrator);
     set_if(n.number("disp_max", open_closed(0, 0.1)), nu.disp_max);
     set_if(n.number("dt_min", ge(0)), nu.dt_min);
     set_if(n.number("dt_max", ge(0)), nu.dt_max);
@@ -821,6 +824,7 @@ std::string scene_to_toml(const Scene& s)
     const auto& n = s.numerics;
     o << "\n[numerics]\n";
     o << "integrator = " << str(name_of(integrator_names, n.integrator)) << "\n";
+    o << "contact_integrator = " << str(name_of(contact_integrator_names, n.contact_integrator)) << "\n";
     o << "disp_max = " << number17(n.disp_max) << "\n";
     o << "dt_min = " << number17(n.dt_min) << "\n";
     o << "dt_max = " << number17(n.dt_max) << "\n";

@@ -1,9 +1,13 @@
 #include "systems/contacts.hpp"
 
+#include "systems/shared/contact_stiffness.hpp"
 #include "systems/shared/resistance_functions.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 
 namespace systems {
 
@@ -16,6 +20,8 @@ void Contacts::operator()(engine::World& world) const
     auto& out = world.interactions;
     const std::size_t n = pairs.size();
     if (out.spring_normal.size() != n) out.resize_contact(n);
+    if (implicit_springs && out.stiffness_normal.size() != n) out.resize_stiffness(n);
+    const auto& start = world.integrator;
 
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t p = range.begin(); p != range.end(); ++p) {
@@ -24,6 +30,10 @@ void Contacts::operator()(engine::World& world) const
                 out.load_contact.col(c).setZero();
                 out.spring_force_i.col(c).setZero();
                 out.spring_normal[p] = 0;
+                if (implicit_springs) {
+                    out.stiffness_normal[p] = out.stiffness_tangential[p] = 0;
+                    out.stiffness_load.col(c).setZero();
+                }
                 continue;
             }
             const double ai = radius[pairs.i[p]], aj = radius[pairs.j[p]];
@@ -56,8 +66,61 @@ void Contacts::operator()(engine::World& world) const
             out.load_contact.col(c) = load;
             out.spring_force_i.col(c) = force_i;
             out.spring_normal[p] = fn;
+            if (!implicit_springs) continue;
+
+            // Implicit springs: K and K (V_aff - V_ref), V_aff = (0, Omega_inf, L r, Omega_inf).
+            const double kn_e = law.kn * abar;
+            const double kt_e = law.friction && !pairs.sliding[p] ? law.kt * abar : 0.0;
+            stiffness::Vec12 v;
+            v << Vec3::Zero(), flow.omega_inf, flow.grad_u * pairs.r.col(c), flow.omega_inf;
+            if (corrector) {
+                const auto i = pairs.i[p], j = pairs.j[p];
+                v.segment<3>(0) -= start.velocity_pred.col(i);
+                v.segment<3>(3) -= flow.omega_inf + start.omega_pred.col(i);
+                v.segment<3>(6) -= flow.grad_u * start.pair_r_start.col(c) + start.velocity_pred.col(j);
+                v.segment<3>(9) -= flow.omega_inf + start.omega_pred.col(j);
+            }
+            out.stiffness_normal[p] = kn_e;
+            out.stiffness_tangential[p] = kt_e;
+            out.stiffness_load.col(c) = stiffness::apply(kn_e, kt_e, ai, aj, nrm, v);
         }
     });
+}
+
+SpringRate spring_rate(double ai, double aj, const ContactLaw& law, const LubricationLaw& dashpot, double drag)
+{
+    using namespace resistance;
+    const Vec3 n = Vec3::UnitZ();   // the mobilities do not depend on the direction
+    const auto coeffs = pair_coefficients(ai, aj);
+    Eigen::Matrix<double, 12, 12> r = Eigen::Matrix<double, 12, 12>::Zero();
+    r.topLeftCorner<6, 6>() = pair_block(coeffs, ii, n, dashpot.zeta_contact, dashpot.ell_contact);
+    r.block<6, 6>(0, 6) = pair_block(coeffs, ij, n, dashpot.zeta_contact, dashpot.ell_contact);
+    r.block<6, 6>(6, 0) = r.block<6, 6>(0, 6).transpose();
+    r.bottomRightCorner<6, 6>() = pair_block(coeffs, jj, n, dashpot.zeta_contact, dashpot.ell_contact);
+    for (int a = 0; a < 3; ++a) {
+        r(a, a) += drag * ai;
+        r(a + 3, a + 3) += drag * 4.0 / 3.0 * ai * ai * ai;
+        r(a + 6, a + 6) += drag * aj;
+        r(a + 9, a + 9) += drag * 4.0 / 3.0 * aj * aj * aj;
+    }
+    const Eigen::Matrix<double, 12, 12> m = r.inverse();
+    // Rows of Bn (approach) and Bt (slip) as in contact_stiffness.hpp.
+    Eigen::Matrix<double, 4, 12> b = Eigen::Matrix<double, 4, 12>::Zero();
+    const Mat3 q = Mat3::Identity() - n * n.transpose(), nx = cross_matrix(n);
+    b.block<1, 3>(0, 0) = -n.transpose();
+    b.block<1, 3>(0, 6) = n.transpose();
+    b.block<3, 3>(1, 0) = -q;
+    b.block<3, 3>(1, 3) = ai * nx;
+    b.block<3, 3>(1, 6) = q;
+    b.block<3, 3>(1, 9) = aj * nx;
+    const Eigen::Matrix4d mb = b * m * b.transpose();
+    SpringRate out;
+    out.mobility_n = mb(0, 0);
+    out.mobility_t = Eigen::SelfAdjointEigenSolver<Mat3>(mb.bottomRightCorner<3, 3>()).eigenvalues().maxCoeff();
+    const double abar = 0.5 * (ai + aj);
+    out.tangential = law.friction ? law.kt * abar * out.mobility_t : 0.0;
+    out.rate = law.contacts ? std::max(out.tangential, law.kn * abar * out.mobility_n) : 0.0;
+    return out;
 }
 
 }  // namespace systems

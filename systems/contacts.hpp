@@ -1,7 +1,10 @@
 // contacts.hpp: contact forces (physics.md 5.2-5.4): normal and tangential springs with their
 // torques, and the affine part of the dashpot (-R_d applied to the pair's affine motion),
-// collected as the contact right-hand side of the solve.
-// Reads pair geometry/state and radii; writes the contact load and spring forces.
+// collected as the contact right-hand side of the solve.  With implicit springs (physics.md 8.5)
+// also each contact's stiffness and K (V_aff - V_ref): V_ref = 0 for the forces that start a step,
+// the predictor's total velocities for the corrector's forces (`corrector`).
+// Reads pair geometry/state, radii, the flow and (corrector) the step's start; writes the contact
+// load, spring forces and stiffnesses.
 #pragma once
 
 #include "engine/access.hpp"
@@ -17,11 +20,25 @@ struct Contacts {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::pair_geometry, F::pair_state, F::radius}, {F::contact_load}};
+        return {{F::pair_geometry, F::pair_state, F::radius, F::integrator_state}, {F::contact_load}};
     }
     ContactLaw law;
     LubricationLaw dashpot;   // zeta_contact, ell_contact
+    bool implicit_springs = false;
+    bool corrector = false;
     void operator()(engine::World& world) const;
 };
+
+// The fastest relaxation rate of a contact's springs under explicit integration (physics.md 8.5):
+// max(kt abar M_t, kn abar M_n) with M_t, M_n the relative tangential and normal mobilities of the
+// two spheres in contact alone (drag and the contact dashpot).  Every other pair only adds
+// resistance, so these bound the mobilities in any suspension; the explicit scheme is stable
+// while dt times this rate stays below 2.
+struct SpringRate {
+    double rate = 0;           // 1 / time
+    double tangential = 0;     // kt abar M_t
+    double mobility_t = 0, mobility_n = 0;
+};
+SpringRate spring_rate(double ai, double aj, const ContactLaw& law, const LubricationLaw& dashpot, double drag);
 
 }  // namespace systems

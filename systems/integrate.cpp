@@ -54,6 +54,7 @@ double adaptive_dt(const engine::World& world, const StepControl& control)
     const double speed = std::max(max_u, world.pairs.max_slip_speed);
     // The second bound caps the strain per step at disp_max / a (gamma_dot_ref = 1).
     double dt = speed > 0 ? std::min(control.disp_max / speed, control.disp_max) : control.disp_max;
+    if (control.spring_dt_max > 0) dt = std::min(dt, control.spring_dt_max);
     if (control.dt_max > 0) dt = std::min(dt, control.dt_max);
     if (control.dt_min > 0) dt = std::max(dt, control.dt_min);
     return dt;
@@ -73,7 +74,12 @@ void StepStart::operator()(engine::World& world) const
     s.contact_start = pairs.contact;
     s.sliding_start = pairs.sliding;
     s.tracked_start = pairs.tracked;
+    if (choose) choose_step(world, control);
+}
 
+void choose_step(engine::World& world, const StepControl& control)
+{
+    auto& s = world.integrator;
     // Clip so as not to pass the next output/end time or the next KR remap.
     double dt = adaptive_dt(world, control);
     s.landed_on_stop = false;

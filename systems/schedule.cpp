@@ -12,6 +12,7 @@
 #include "systems/solve.hpp"
 #include "systems/stress.hpp"
 
+#include <cstdio>
 #include <utility>
 #include <vector>
 
@@ -40,6 +41,11 @@ public:
         lubrication_.law = make_lubrication_law(ph, kn);
         contacts_.law = law_;
         contacts_.dashpot = lubrication_.law;
+        const bool euler = scene.numerics.integrator == engine::Integrator::euler;
+        implicit_ = ph.contacts && scene.numerics.contact_integrator == engine::ContactIntegrator::implicit_springs;
+        contacts_.implicit_springs = implicit_;
+        corrector_contacts_ = contacts_;
+        corrector_contacts_.corrector = true;
         repulsion_.law.scale = 1.0 / scene.rate;
         repulsion_.law.length = ph.repulsion_length;
         repulsion_.law.prefactor = ph.repulsion_prefactor;
@@ -56,6 +62,8 @@ public:
         so.tolerance = scene.numerics.solver_tolerance;
         so.refactor_iterations = scene.numerics.refactor_iterations;
         so.switch_iterations = scene.numerics.switch_iterations;
+        // The spring force at the middle of the step's move (predictor-corrector) or its end (Euler).
+        so.spring_theta = implicit_ ? (euler ? 1.0 : 0.5) : 0.0;
         solve_ = Solve(so);
 
         stress_.volume = world.cell.volume();
@@ -64,7 +72,8 @@ public:
         control_.dt_min = scene.numerics.dt_min;
         control_.dt_max = scene.numerics.dt_max;
         control_.fixed_dt = scene.numerics.fixed_dt;
-        euler_ = scene.numerics.integrator == engine::Integrator::euler;
+        euler_ = euler;
+        if (ph.contacts && !implicit_) bound_explicit_springs(scene, world, so.drag);
 
         for (Pipeline* p : {&init_, &eval_, &step_, &restore_}) p->set_serial(serial);
         build_init();
@@ -89,6 +98,7 @@ public:
         restore_.run();
         solve_.restore(world);
     }
+    std::vector<std::string> warnings() const override { return warnings_; }
     std::string schedule_dot() const override { return step_.to_dot(); }
     std::vector<std::pair<std::string, double>> step_timings() const override { return step_.timings(); }
 
@@ -97,23 +107,51 @@ private:
     ContactLaw law_;
     Neighbours neighbours_;
     Lubrication lubrication_;
-    Contacts contacts_;
+    Contacts contacts_, corrector_contacts_;
     Repulsion repulsion_;
     Solve solve_;
     Stress stress_;
     StepControl control_;
-    bool with_repulsion_ = true, with_contacts_ = true, euler_ = false;
+    bool with_repulsion_ = true, with_contacts_ = true, euler_ = false, implicit_ = false;
+    std::vector<std::string> warnings_;
     bool stress_requested_ = false;
     Pipeline init_, eval_, step_, restore_;
 
     PairUpdate pair_update(PairStage stage) const { return PairUpdate{stage, neighbours_.lub_max_gap, law_}; }
 
+    // Explicit springs: bound the adaptive step by the fastest spring rate of the radii present
+    // (physics.md 8.5), and warn once when a fixed or minimum step overrides the bound.
+    void bound_explicit_springs(const engine::Scene& scene, const engine::World& world, double drag)
+    {
+        const auto& radius = world.particles.radius;
+        const double lo = radius.size() ? radius.minCoeff() : 1.0, hi = radius.size() ? radius.maxCoeff() : 1.0;
+        SpringRate worst;
+        for (const auto& [ai, aj] : {std::pair{lo, lo}, std::pair{lo, hi}, std::pair{hi, hi}}) {
+            const SpringRate r = spring_rate(ai, aj, law_, lubrication_.law, drag);
+            if (r.rate > worst.rate) worst = r;
+        }
+        if (!(worst.rate > 0)) return;
+        control_.spring_dt_max = 1.0 / worst.rate;
+        const double forced = scene.numerics.fixed_dt ? *scene.numerics.fixed_dt : scene.numerics.dt_min;
+        if (forced * worst.rate <= 2.0) return;
+        const char* key = scene.numerics.fixed_dt ? "numerics.fixed_dt" : "numerics.dt_min";
+        char line[512];
+        std::snprintf(line, sizeof line,
+                      "warning: explicit springs are unresolved: %s = %.3g gives kt*M_t*dt = %.3g and "
+                      "max(kt*M_t, kn*M_n)*dt = %.3g (stable only below 2; M_t = %.3g, M_n = %.3g); set "
+                      "numerics.contact_integrator = \"implicit\" or %s <= %.3g",
+                      key, forced, worst.tangential * forced, worst.rate * forced, worst.mobility_t,
+                      worst.mobility_n, key, control_.spring_dt_max);
+        warnings_.emplace_back(line);
+    }
+
     // Lubrication, contacts and repulsion side by side after `before`; returns their ids.
-    std::vector<NodeId> add_forces(Pipeline& p, NodeId before)
+    // `corrector`: the forces of the predicted state, which the corrector solves with.
+    std::vector<NodeId> add_forces(Pipeline& p, NodeId before, bool corrector = false)
     {
         std::vector<NodeId> ids;
         ids.push_back(p.add_system(lubrication_, world_));
-        if (with_contacts_) ids.push_back(p.add_system(contacts_, world_));
+        if (with_contacts_) ids.push_back(p.add_system(corrector ? corrector_contacts_ : contacts_, world_));
         if (with_repulsion_) ids.push_back(p.add_system(repulsion_, world_));
         for (NodeId id : ids) p.after(before, id);
         return ids;
@@ -178,8 +216,13 @@ private:
     {
         // The split by origin only where the stress of this state is wanted.
         const NodeId solve = p.add(solve_name, Solve::access(), [this] { solve_.solve(world_, stress_requested_); });
+        if (implicit_) {
+            const NodeId size = p.add("step_size", StepSize::access(), [this] { StepSize{control_}(world_); });
+            p.after(size, solve);
+        }
         const NodeId stress = p.add_system(stress_, world_);
-        const NodeId start = p.add("step_start", StepStart::access(), [this] { StepStart{control_}(world_); });
+        const NodeId start =
+            p.add("step_start", StepStart::access(), [this] { StepStart{control_, !implicit_}(world_); });
         p.after(solve, {stress, start});
         return {stress, start};
     }
@@ -194,7 +237,7 @@ private:
         p.after(start, {deform, move_pred});
         const NodeId update_pred = add_stage(p, PairStage::predictor);
         p.after({deform, move_pred, stress}, update_pred);
-        const auto forces_pred = add_forces(p, update_pred);
+        const auto forces_pred = add_forces(p, update_pred, true);
         const NodeId solve_corr = p.add("solve_corrector", Solve::access(), [this] { solve_.solve(world_, false, 1); });
         for (NodeId f : forces_pred) p.after(f, solve_corr);
         const NodeId move_corr = p.add("corrector_move", CorrectorMove::access(), [this] { CorrectorMove{}(world_); });

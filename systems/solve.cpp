@@ -1,6 +1,7 @@
 #include "systems/solve.hpp"
 
 #include "engine/error.hpp"
+#include "systems/shared/contact_stiffness.hpp"
 
 #include <cholmod.h>
 #include <dlfcn.h>
@@ -161,13 +162,24 @@ void Solve::assemble(engine::World& world)
     // Systems a scene does not need are not built: their loads are then absent (zero).
     const bool has_contact = static_cast<std::size_t>(inter.load_contact.cols()) == pairs.size();
     const bool has_repulsion = inter.repulsion.size() == pairs.size();
+    // Implicit springs: R + c K, and the contact load less c K (V_aff - V_ref).
+    const bool stiff = options_.spring_theta > 0 && has_contact && inter.has_stiffness(pairs.size());
+    const double c = stiff ? options_.spring_theta * world.integrator.dt_pending : 0.0;
+    lin.spring_coefficient = c;
+    const auto spring_block = [&](std::size_t p, int ab) {
+        return stiffness::block(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[pairs.i[p]],
+                                radius[pairs.j[p]], pairs.normal.col(static_cast<Eigen::Index>(p)), ab);
+    };
 
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t k = range.begin(); k != range.end(); ++k) {
             // Off-diagonal blocks of column k: R^{ij} of each pair (i, k).
             for (int q = column_pairs_start_[k]; q < column_pairs_start_[k + 1]; ++q) {
                 const auto p = static_cast<std::size_t>(column_pairs_[static_cast<std::size_t>(q)]);
-                const auto& blk = inter.block_ij[p];
+                components::Block6 stiffened;
+                const bool springs = c > 0 && pairs.contact[p];
+                if (springs) stiffened = inter.block_ij[p] + c * spring_block(p, resistance::ij);
+                const auto& blk = springs ? stiffened : inter.block_ij[p];
                 const int rank = lin.pair_rank[p];
                 for (int b = 0; b < d; ++b) {
                     double* col = lin.values.data() + lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] + d * rank;
@@ -186,14 +198,18 @@ void Solve::assemble(engine::World& world)
             Eigen::Matrix<double, 6, 3> load = Eigen::Matrix<double, 6, 3>::Zero();
             for (int q = pp.start[k]; q < pp.start[k + 1]; ++q) {
                 const auto p = static_cast<std::size_t>(pp.pair[static_cast<std::size_t>(q)]);
-                const auto c = static_cast<Eigen::Index>(p);
+                const auto col = static_cast<Eigen::Index>(p);
                 const bool second = pp.second[static_cast<std::size_t>(q)] != 0;
                 diag += second ? inter.block_jj[p] : inter.block_ii[p];
                 const int off = second ? 6 : 0;
-                load.col(0) += inter.load_strain.col(c).segment<6>(off);
-                if (has_contact) load.col(1) += inter.load_contact.col(c).segment<6>(off);
+                load.col(0) += inter.load_strain.col(col).segment<6>(off);
+                if (has_contact) load.col(1) += inter.load_contact.col(col).segment<6>(off);
+                if (c > 0 && pairs.contact[p]) {
+                    diag += c * spring_block(p, second ? resistance::jj : resistance::ii);
+                    load.col(1) -= c * inter.stiffness_load.col(col).segment<6>(off);
+                }
                 if (has_repulsion)
-                    load.col(2).head<3>() -= (second ? -inter.repulsion[p] : inter.repulsion[p]) * pairs.normal.col(c);
+                    load.col(2).head<3>() -= (second ? -inter.repulsion[p] : inter.repulsion[p]) * pairs.normal.col(col);
             }
             for (int b = 0; b < d; ++b) {
                 double* col = lin.values.data() + lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] + d * lin.upper_count[k];

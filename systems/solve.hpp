@@ -16,7 +16,9 @@
 // a cost model in flops (switch_limit below) from the latest symbolic analysis (of the first
 // pattern, or of the latest pattern that took the factor path), kept in checkpoints, so the
 // decision depends on the run's matrices only and a resumed run repeats it.
-// Reads pair list, resistance, loads, radii; writes the linear system and the velocities.
+// With implicit springs the matrix is R + c K and the contact load b_C - c K (V_aff - V_ref), with
+// c = spring_theta dt (physics.md 8.5).
+// Reads pair list and geometry, resistance, loads, radii, the step; writes the linear system and the velocities.
 #pragma once
 
 #include "engine/access.hpp"
@@ -40,6 +42,8 @@ struct SolveOptions {
     int block_jacobi_max_iterations = 5000;   // block_jacobi: the same
     int switch_iterations = 0;         // automatic: block-Jacobi beyond this factorises and goes on with pcg;
                                        // 0: beyond switch_limit, the cost model's break-even
+    double spring_theta = 0;           // implicit springs: R + theta dt K (1/2 predictor-corrector, 1 Euler);
+                                       // 0: explicit springs (physics.md 8.5)
 };
 
 class Solve {
@@ -48,7 +52,8 @@ public:
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::pair_list, F::pair_state, F::resistance, F::contact_load, F::repulsion_load, F::radius},
+        return {{F::pair_list, F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
+                 F::radius, F::integrator_state},
                 {F::linear_system, F::velocity}};
     }
 

@@ -2,6 +2,7 @@
 
 #include "engine/parallel.hpp"
 #include "engine/units.hpp"
+#include "systems/shared/contact_stiffness.hpp"
 #include "systems/shared/resistance_functions.hpp"
 
 #include <algorithm>
@@ -42,6 +43,7 @@ void Stress::operator()(engine::World& world) const
     };
 
     const bool has_repulsion = inter.repulsion.size() == pairs.size();
+    const double spring_c = world.linear.spring_coefficient;
     const Parts sums = engine::deterministic_sum(pairs.size(), Parts{}, [&](std::size_t p, Parts& acc) {
         if (!pairs.tracked[p]) return;
         const auto c = static_cast<Eigen::Index>(p);
@@ -65,8 +67,15 @@ void Stress::operator()(engine::World& world) const
                 vj.head<3>() += u;
                 vj.tail<3>() += w;
             }
-            const Vec3 f = inter.load_contact.col(c).head<3>() -
-                           (inter.block_ii[p] * vi + inter.block_ij[p] * vj).head<3>();
+            Vec3 f = inter.load_contact.col(c).head<3>() - (inter.block_ii[p] * vi + inter.block_ij[p] * vj).head<3>();
+            if (spring_c > 0) {
+                // Implicit springs: the force the solve used, less c K (V_aff + dV - V_ref).
+                stiffness::Vec12 v;
+                v << vi, vj;
+                f -= spring_c * (inter.stiffness_load.col(c).head<3>() +
+                                 stiffness::apply(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[i],
+                                                  radius[j], n, v).head<3>());
+            }
             acc.contact += sym(r, f);
             return;
         }

@@ -1,7 +1,8 @@
 // stress.hpp: bulk stress split by force origin (physics.md 9), in F_H / a^2:
 // hydrodynamic = solvent 2D/(6 pi) + strain stresslets + stresslets of the strain-driven velocities;
 // repulsive = sum sym(r F^R_i) + stresslets of repulsion-driven velocities;
-// contact = sum sym(r F^C_i) (springs + dashpot with total velocities) + stresslets of contact-driven velocities.
+// contact = sum sym(r F^C_i) (springs + dashpot with total velocities; with implicit springs the
+//   spring force the solve used, physics.md 8.5) + stresslets of contact-driven velocities.
 // Reads pair geometry/state, resistance, loads, the split solution; writes the stress.
 #pragma once
 

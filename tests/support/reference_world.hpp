@@ -35,8 +35,9 @@ inline Eigen::Matrix3d tensor(const nlohmann::json& j)
     return m;
 }
 
-// The scene of the reference files: kn = 1e4, kt = 5e3, t_c = 1e-3 (hydrodynamic units), mu = 1;
-// solves to 1e-10 (the default 1e-6 is looser than the 1e-9 comparisons of the reference tests).
+// The scene of the reference files: kn = 1e4, kt = 5e3, t_c = 1e-3 (hydrodynamic units), mu = 1,
+// explicit springs (the scheme of the independent implementation); solves to 1e-10 (the default
+// 1e-6 is looser than the 1e-9 comparisons of the reference tests).
 inline engine::Scene reference_scene(engine::FlowType flow, double rate)
 {
     engine::Scene s;
@@ -45,6 +46,7 @@ inline engine::Scene reference_scene(engine::FlowType flow, double rate)
     s.physics.kn = 1e4;
     s.physics.kt = 5e3;
     s.numerics.solver_tolerance = 1e-10;
+    s.numerics.contact_integrator = engine::ContactIntegrator::explicit_springs;
     return s;
 }
 

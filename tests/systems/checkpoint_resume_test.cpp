@@ -172,7 +172,9 @@ OldRun resume_old_run(std::uint32_t version)
     std::uint32_t found = 0;
     std::memcpy(&found, bytes.data() + 8, 4);
     EXPECT_EQ(found, version);
-    const engine::Scene scene = engine::parse_scene_file((o.dir / "scene.toml").string(), {"output.dir=" + o.dir.string()});
+    // Those builds had explicit springs only: the resumed run says so, as a user's would.
+    const engine::Scene scene = engine::parse_scene_file(
+        (o.dir / "scene.toml").string(), {"output.dir=" + o.dir.string(), "numerics.contact_integrator=explicit"});
     o.loaded = test_support::setup_run(scene);
     engine::LoopState loop;
     engine::parse_checkpoint(bytes, name, engine::checkpoint_scene_key(scene), o.loaded->world, loop);

@@ -1,0 +1,61 @@
+// contact_stiffness.hpp: the linearised stiffness of a contact's springs (physics.md 8.5).
+// For the pair's generalised velocity v = (U_i, Omega_i, U_j, Omega_j) the normal spring force
+// changes at the rate -kn_e Bn^T Bn v and the tangential one at -kt_e Bt^T Bt v, with
+//   Bn v = n . (U_j - U_i)                                   (approach rate, times -1)
+//   Bt v = Q (U_j - U_i) + n x (a_i Omega_i + a_j Omega_j)   (slip velocity, physics.md 5.2)
+// kn_e = kn abar, kt_e = kt abar (zero for a sliding or frictionless contact).  K is symmetric
+// positive semi-definite and annihilates a uniform translation.  Shared by contacts (the load
+// K (V_aff - V_ref)), solve (R + c K) and stress (the force the solve used).
+#pragma once
+
+#include "systems/shared/resistance_functions.hpp"
+
+namespace systems::stiffness {
+
+using resistance::Block6;
+using resistance::Mat3;
+using resistance::Vec3;
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+
+// K^{ab} for ab = ii, ij or jj (resistance::ii, ij, jj); K^{ji} = (K^{ij})^T.
+inline Block6 block(double kn_e, double kt_e, double ai, double aj, const Vec3& n, int ab)
+{
+    const Mat3 p = n * n.transpose();
+    const Mat3 q = Mat3::Identity() - p;
+    const Mat3 nx = resistance::cross_matrix(n);
+    Block6 k;
+    if (ab == resistance::ii) {
+        k.topLeftCorner<3, 3>() = kn_e * p + kt_e * q;
+        k.topRightCorner<3, 3>() = -kt_e * ai * nx;
+        k.bottomLeftCorner<3, 3>() = kt_e * ai * nx;
+        k.bottomRightCorner<3, 3>() = kt_e * ai * ai * q;
+    } else if (ab == resistance::jj) {
+        k.topLeftCorner<3, 3>() = kn_e * p + kt_e * q;
+        k.topRightCorner<3, 3>() = kt_e * aj * nx;
+        k.bottomLeftCorner<3, 3>() = -kt_e * aj * nx;
+        k.bottomRightCorner<3, 3>() = kt_e * aj * aj * q;
+    } else {   // rows of i, columns of j
+        k.topLeftCorner<3, 3>() = -kn_e * p - kt_e * q;
+        k.topRightCorner<3, 3>() = -kt_e * aj * nx;
+        k.bottomLeftCorner<3, 3>() = -kt_e * ai * nx;
+        k.bottomRightCorner<3, 3>() = kt_e * ai * aj * q;
+    }
+    return k;
+}
+
+// K v without forming K.
+inline Vec12 apply(double kn_e, double kt_e, double ai, double aj, const Vec3& n, const Vec12& v)
+{
+    const Vec3 du = v.segment<3>(6) - v.segment<3>(0);
+    const double approach = n.dot(du);
+    const Vec3 slip = du - approach * n + n.cross(ai * v.segment<3>(3) + aj * v.segment<3>(9));
+    const Vec3 fn = kn_e * approach * n, ft = kt_e * slip;
+    Vec12 out;
+    out.segment<3>(0) = -fn - ft;
+    out.segment<3>(3) = -ai * n.cross(ft);
+    out.segment<3>(6) = fn + ft;
+    out.segment<3>(9) = -aj * n.cross(ft);
+    return out;
+}
+
+}  // namespace systems::stiffness
