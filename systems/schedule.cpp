@@ -62,8 +62,7 @@ public:
         so.tolerance = scene.numerics.solver_tolerance;
         so.refactor_iterations = scene.numerics.refactor_iterations;
         so.switch_iterations = scene.numerics.switch_iterations;
-        // The spring force at the middle of the step's move (predictor-corrector) or its end (Euler).
-        so.spring_theta = implicit_ ? (euler ? 1.0 : 0.5) : 0.0;
+        so.implicit_springs = implicit_;
         solve_ = Solve(so);
 
         stress_.volume = world.cell.volume();

@@ -146,7 +146,7 @@ void Solve::analyse(engine::World& world)
     analysed_version_ = lin.pattern_version;
 }
 
-void Solve::assemble(engine::World& world)
+void Solve::assemble(engine::World& world, int stage)
 {
     blocks_current_ = false;
     if (built_version_ != world.linear.pattern_version || world.linear.pair_rank.size() != world.pairs.size())
@@ -163,8 +163,8 @@ void Solve::assemble(engine::World& world)
     const bool has_contact = static_cast<std::size_t>(inter.load_contact.cols()) == pairs.size();
     const bool has_repulsion = inter.repulsion.size() == pairs.size();
     // Implicit springs: R + c K, and the contact load less c K (V_aff - V_ref).
-    const bool stiff = options_.spring_theta > 0 && has_contact && inter.has_stiffness(pairs.size());
-    const double c = stiff ? options_.spring_theta * world.integrator.dt_pending : 0.0;
+    const bool stiff = options_.implicit_springs && has_contact && inter.has_stiffness(pairs.size());
+    const double c = stiff ? (stage == 0 ? 1.0 : 0.5) * world.integrator.dt_pending : 0.0;
     lin.spring_coefficient = c;
     const auto spring_block = [&](std::size_t p, int ab) {
         return stiffness::block(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[pairs.i[p]],
@@ -510,7 +510,7 @@ void Solve::solve(engine::World& world, bool split, int stage)
     auto& lin = world.linear;
     const double analyse_before = lin.seconds_analyse;
     if (built_version_ != lin.pattern_version || lin.pair_rank.size() != world.pairs.size()) factor_current_ = false;
-    assemble(world);
+    assemble(world, stage);
     lin.seconds_assemble += since(t0) - (lin.seconds_analyse - analyse_before);   // analysis counted apart
 
     const Eigen::Index dofs = lin.rhs.rows();

@@ -17,7 +17,7 @@
 // pattern, or of the latest pattern that took the factor path), kept in checkpoints, so the
 // decision depends on the run's matrices only and a resumed run repeats it.
 // With implicit springs the matrix is R + c K and the contact load b_C - c K (V_aff - V_ref), with
-// c = spring_theta dt (physics.md 8.5).
+// c = dt (stage 0) or dt / 2 (stage 1, the corrector) (physics.md 8.5).
 // Reads pair list and geometry, resistance, loads, radii, the step; writes the linear system and the velocities.
 #pragma once
 
@@ -42,8 +42,8 @@ struct SolveOptions {
     int block_jacobi_max_iterations = 5000;   // block_jacobi: the same
     int switch_iterations = 0;         // automatic: block-Jacobi beyond this factorises and goes on with pcg;
                                        // 0: beyond switch_limit, the cost model's break-even
-    double spring_theta = 0;           // implicit springs: R + theta dt K (1/2 predictor-corrector, 1 Euler);
-                                       // 0: explicit springs (physics.md 8.5)
+    bool implicit_springs = false;     // R + c K with c = dt for a step's first solve (the force where its
+                                       // velocity leads) and dt / 2 for the corrector's (physics.md 8.5)
 };
 
 class Solve {
@@ -75,7 +75,7 @@ public:
     void restore(engine::World& world);
 
     // Assemble values and right-hand sides only (tests, benchmarks).
-    void assemble(engine::World& world);
+    void assemble(engine::World& world, int stage = 0);
 
     const SolveOptions& options() const { return options_; }
 

@@ -23,6 +23,7 @@ suspflow_test_binary(engine_tests
 suspflow_test_binary(systems_tests
     systems/affine_motion_test.cpp
     systems/contacts_test.cpp
+    systems/implicit_springs_test.cpp
     systems/contact_census_test.cpp
     systems/determinism_test.cpp
     systems/energy_balance_test.cpp
@@ -94,6 +95,10 @@ set_tests_properties(app_check_refuses_a_box_thinner_than_the_interaction_range 
 add_test(NAME app_check_names_the_smallest_n
     COMMAND sh -c "$<TARGET_FILE:suspflow-shear> --check --set particles.generator.n=2 2>&1; test $? -eq 2")
 set_tests_properties(app_check_names_the_smallest_n PROPERTIES PASS_REGULAR_EXPRESSION "use more particles, N >= 21")
+# Explicit springs at a fixed step past their stability bound: one warning line naming kt*M_t*dt.
+add_test(NAME app_explicit_springs_warn_once_when_unresolved
+    COMMAND sh -c "$<TARGET_FILE:suspflow-shear> --set particles.generator.n=100 --set particles.generator.aspect=[1,1,1] --strain 0.002 --set numerics.contact_integrator=explicit --set numerics.fixed_dt=1e-3 --set physics.kn=1e5 --threads 1 --out ${CMAKE_CURRENT_BINARY_DIR}/explicit_warning_run --overwrite 2>&1 | grep -c 'warning: explicit springs are unresolved: numerics.fixed_dt = 0.001 gives kt[*]M_t[*]dt = ' | grep -qx 1 && echo warned-once")
+set_tests_properties(app_explicit_springs_warn_once_when_unresolved PROPERTIES PASS_REGULAR_EXPRESSION "warned-once")
 add_test(NAME app_shear_prints_its_schedule COMMAND suspflow-shear --print-schedule
     --set particles.generator.n=100 --set particles.generator.aspect=[1,1,1])
 set_tests_properties(app_shear_prints_its_schedule PROPERTIES

@@ -1,6 +1,7 @@
 // determinism_test.cpp: the whole step program gives bitwise identical results on 1 and 2 TBB
 // threads (style.md 5): 50 adaptive predictor-corrector steps from conf_N500_contacts.txt at
-// rate 0.05 with friction, in simple shear and in planar extension; positions, velocities,
+// rate 0.05 with friction, in simple shear and in planar extension, with implicit and with
+// explicit springs (physics.md 8.5); positions, velocities,
 // springs, contact states, clock, cell and the stress split compared bit for bit.
 // BLAS is limited to one thread as in the apps (TBB owns the cores).
 #include "systems/solve.hpp"
@@ -32,11 +33,13 @@ struct Outcome {
 // N = 500 step keep the two runs per flow within a few seconds.
 constexpr int steps = 50;
 
-Outcome run(FlowType flow, int threads)
+Outcome run(FlowType flow, int threads, engine::ContactIntegrator springs)
 {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
-    auto sim = test_support::make_simulation(test_support::reference_scene(flow, 0.05), config);
+    auto scene = test_support::reference_scene(flow, 0.05);
+    scene.numerics.contact_integrator = springs;
+    auto sim = test_support::make_simulation(scene, config);
     auto& w = sim->world;
     w.integrator.next_stop = 1e300;
     for (int k = 0; k < steps; ++k) sim->program->step(w);
@@ -70,11 +73,11 @@ bool same_bits(const M& a, const M& b)
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-void check(FlowType flow)
+void check(FlowType flow, engine::ContactIntegrator springs = engine::ContactIntegrator::explicit_springs)
 {
     systems::set_blas_threads(1);
-    const Outcome one = run(flow, 1);
-    const Outcome two = run(flow, 2);
+    const Outcome one = run(flow, 1, springs);
+    const Outcome two = run(flow, 2, springs);
     EXPECT_TRUE(same_bits(one.position, two.position));
     EXPECT_TRUE(same_bits(one.velocity, two.velocity));
     EXPECT_TRUE(same_bits(one.omega, two.omega));
@@ -106,4 +109,14 @@ TEST(Determinism, FiftyFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInShe
 TEST(Determinism, FiftyFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
 {
     check(FlowType::extension);
+}
+
+TEST(Determinism, FiftyFrictionalStepsWithImplicitSpringsAreBitwiseIdenticalOnOneAndTwoThreadsInShear)
+{
+    check(FlowType::shear, engine::ContactIntegrator::implicit_springs);
+}
+
+TEST(Determinism, FiftyFrictionalStepsWithImplicitSpringsAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
+{
+    check(FlowType::extension, engine::ContactIntegrator::implicit_springs);
 }

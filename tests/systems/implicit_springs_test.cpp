@@ -1,0 +1,304 @@
+// implicit_springs_test.cpp: the implicit contact springs of physics.md 8.5.
+// - K against finite differences of the contact system's own spring load along a motion of the
+//   pair (material stiffness plus the turning of the normal), its symmetry, positivity and null
+//   space, and the blocks against the product;
+// - the isolated contact's mobilities without a dashpot against the drag-only closed form;
+// - a doublet of two sticking spheres under shear and planar extension: the tangential spring
+//   force follows the rigid-doublet force of force and torque balance at kt M_t dt = 100 and
+//   1000 with no oscillation, where the explicit springs at the same step do not;
+// - one implicit step from a thickened state equals the explicit one to O(dt^2).
+#include "engine/cell_geometry.hpp"
+#include "systems/contacts.hpp"
+#include "systems/integrate.hpp"
+#include "systems/lubrication.hpp"
+#include "systems/pair_update.hpp"
+#include "systems/shared/contact_stiffness.hpp"
+#include "tests/support/reference_world.hpp"
+#include "tests/support/report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <string>
+
+namespace {
+
+using engine::FlowType;
+using Vec3 = Eigen::Vector3d;
+using Vec12 = systems::stiffness::Vec12;
+using Mat12 = Eigen::Matrix<double, 12, 12>;
+
+engine::Configuration two_spheres(const Vec3& xi, double ai, const Vec3& xj, double aj)
+{
+    engine::Configuration c;
+    c.lx = c.ly = c.lz = 30;
+    c.position.resize(3, 2);
+    c.position.col(0) = xi;
+    c.position.col(1) = xj;
+    c.radius.resize(2);
+    c.radius << ai, aj;
+    return c;
+}
+
+Mat12 full_stiffness(double kn_e, double kt_e, double ai, double aj, const Vec3& n)
+{
+    using namespace systems;
+    Mat12 k;
+    k.topLeftCorner<6, 6>() = stiffness::block(kn_e, kt_e, ai, aj, n, resistance::ii);
+    k.topRightCorner<6, 6>() = stiffness::block(kn_e, kt_e, ai, aj, n, resistance::ij);
+    k.bottomLeftCorner<6, 6>() = k.topRightCorner<6, 6>().transpose();
+    k.bottomRightCorner<6, 6>() = stiffness::block(kn_e, kt_e, ai, aj, n, resistance::jj);
+    return k;
+}
+
+// The spring load of pair 0 (the flow is off, so the dashpot adds nothing).
+Vec12 spring_load(const engine::World& w) { return w.interactions.load_contact.col(0); }
+
+}  // namespace
+
+// Move a fresh contact by eps along a generalised velocity v (positions by U eps, the spring by
+// the slip eps, through the pair-update and contact systems): the load changes by
+// eps (-K v + g), g the turning of the normal force -f_n dn (dn = Q dU / r).
+TEST(ContactStiffness, MatchesFiniteDifferencesOfTheContactSystemsSpringLoad)
+{
+    const double ai = 1.0, aj = 1.4;
+    const Vec3 ci(15, 15, 15);
+    const Vec3 n0 = Vec3(0.3, -0.5, 0.8).normalized();
+    auto scene = test_support::reference_scene(FlowType::shear, 0.05);
+    scene.physics.repulsion = false;
+    auto sim = test_support::make_simulation(scene, two_spheres(ci, ai, ci + (ai + aj - 0.01) * n0, aj));
+    auto& w = sim->world;
+    w.flow.grad_u.setZero();
+    w.flow.strain_rate.setZero();
+    w.flow.omega_inf.setZero();
+    w.integrator.next_stop = 1e300;
+    systems::ContactLaw law;
+    law.kn = *scene.physics.kn;
+    law.kt = *scene.physics.kt;
+    systems::Contacts contacts;
+    contacts.law = law;
+    contacts.dashpot = systems::make_lubrication_law(scene.physics, law.kn);
+    contacts.implicit_springs = true;
+    contacts(w);
+    ASSERT_EQ(w.pairs.contact.at(0), 1);
+    const Vec12 g0 = spring_load(w);
+    const Vec3 n = w.pairs.normal.col(0);
+    const double r = w.pairs.distance[0], abar = 0.5 * (ai + aj);
+    const double kn_e = w.interactions.stiffness_normal[0], kt_e = w.interactions.stiffness_tangential[0];
+    EXPECT_DOUBLE_EQ(kn_e, law.kn * abar);
+    EXPECT_DOUBLE_EQ(kt_e, law.kt * abar);
+
+    Vec12 v;
+    v << 0.3, -0.2, 0.5, 0.7, 0.1, -0.4, -0.6, 0.25, 0.1, -0.3, 0.9, 0.2;
+    const double eps = 1e-7;
+    const Vec3 x0i = w.particles.position.col(0), x0j = w.particles.position.col(1);
+    w.particles.velocity_na.col(0) = v.segment<3>(0);
+    w.particles.omega_na.col(0) = v.segment<3>(3);
+    w.particles.velocity_na.col(1) = v.segment<3>(6);
+    w.particles.omega_na.col(1) = v.segment<3>(9);
+    systems::StepControl control;
+    control.fixed_dt = eps;
+    systems::StepStart{control}(w);
+    w.particles.position.col(0) = x0i + eps * v.segment<3>(0);
+    w.particles.position.col(1) = x0j + eps * v.segment<3>(6);
+    systems::PairUpdate{systems::PairStage::euler, scene.physics.lub_max_gap, law}(w);
+    contacts(w);
+    const Vec12 rate = (spring_load(w) - g0) / eps;
+
+    const double fn = law.kn * abar * abar * (-(r / abar - 2.0));
+    const Vec3 du = v.segment<3>(6) - v.segment<3>(0);
+    const Vec3 turn = -fn * (du - n.dot(du) * n) / r;   // on i
+    Vec12 expected = -systems::stiffness::apply(kn_e, kt_e, ai, aj, n, v);
+    expected.segment<3>(0) += turn;
+    expected.segment<3>(6) -= turn;
+    const double scale = expected.norm();
+    EXPECT_LT((rate - expected).norm(), 1e-5 * scale) << "rate\n" << rate.transpose() << "\nexpected\n" << expected.transpose();
+    // The material stiffness is most of it: the turning of the normal alone is far off.
+    Vec12 turning_only = Vec12::Zero();
+    turning_only.segment<3>(0) = turn;
+    turning_only.segment<3>(6) = -turn;
+    EXPECT_GT((rate - turning_only).norm(), 0.5 * scale);
+}
+
+TEST(ContactStiffness, IsSymmetricPositiveSemiDefiniteWithTranslationAndTouchingRotationInItsNullSpace)
+{
+    const double ai = 1.0, aj = 1.4, kn_e = 3e4, kt_e = 1.2e4;
+    const Vec3 n = Vec3(-0.2, 0.9, 0.4).normalized();
+    const Mat12 k = full_stiffness(kn_e, kt_e, ai, aj, n);
+    EXPECT_LT((k - k.transpose()).norm(), 1e-12 * k.norm());
+    const Eigen::SelfAdjointEigenSolver<Mat12> eig(k);
+    EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-9 * k.norm());
+    // Rank 3: the approach and the two slip components.
+    int rank = 0;
+    for (int a = 0; a < 12; ++a) rank += eig.eigenvalues()[a] > 1e-9 * k.norm();
+    EXPECT_EQ(rank, 3);
+
+    Vec12 shift;
+    shift << 0.4, -1.1, 0.3, 0, 0, 0, 0.4, -1.1, 0.3, 0, 0, 0;
+    EXPECT_LT((k * shift).norm(), 1e-12 * k.norm());
+    // A rigid rotation of two touching spheres about their contact point leaves the springs alone.
+    const Vec3 omega(0.3, -0.7, 0.5), contact = ai * n;
+    Vec12 spin;
+    spin << omega.cross(-contact), omega, omega.cross((ai + aj) * n - contact), omega;
+    EXPECT_LT((k * spin).norm(), 1e-12 * k.norm());
+
+    Vec12 v = Vec12::LinSpaced(12, -1.0, 1.3);
+    EXPECT_LT((k * v - systems::stiffness::apply(kn_e, kt_e, ai, aj, n, v)).norm(), 1e-12 * k.norm());
+    // Without the tangential spring only the normal direction is stiff.
+    const Eigen::SelfAdjointEigenSolver<Mat12> normal_only(full_stiffness(kn_e, 0, ai, aj, n));
+    EXPECT_NEAR(normal_only.eigenvalues().maxCoeff(), 2 * kn_e, 1e-9 * kn_e);
+}
+
+// No dashpot: M_n = 1/a_i + 1/a_j and M_t = 7/4 (1/a_i + 1/a_j) from F = c_sd a U, T = c_sd 4/3 a^3 Omega.
+TEST(SpringRate, WithoutDashpotTheMobilitiesAreThoseOfTheDragAlone)
+{
+    systems::ContactLaw law;
+    law.kn = 2e4;
+    law.kt = 1e4;
+    systems::LubricationLaw dashpot;
+    dashpot.zeta_contact = 0;
+    dashpot.ell_contact = 0;
+    for (const auto& [ai, aj] : {std::pair{1.0, 1.0}, std::pair{1.0, 1.4}, std::pair{1.4, 1.0}}) {
+        const auto r = systems::spring_rate(ai, aj, law, dashpot, 1.0);
+        EXPECT_NEAR(r.mobility_n, 1 / ai + 1 / aj, 1e-12);
+        EXPECT_NEAR(r.mobility_t, 1.75 * (1 / ai + 1 / aj), 1e-12);
+        EXPECT_NEAR(r.rate, std::max(law.kt * r.mobility_t, law.kn * r.mobility_n) * 0.5 * (ai + aj), 1e-6);
+    }
+    // A dashpot only lowers them.
+    dashpot.zeta_contact = 40;
+    dashpot.ell_contact = std::log(1e3);
+    const auto with = systems::spring_rate(1.0, 1.0, law, dashpot, 1.0);
+    EXPECT_LT(with.mobility_t, 3.5);
+    EXPECT_LT(with.mobility_n, 2.0);
+}
+
+namespace {
+
+// Two equal spheres (a = 1) touching in the flow plane along n, drag only (squeeze-only
+// lubrication: the contact dashpot is normal and the rigid doublet does not approach), no
+// repulsion, mu = 1; kt from the target kt M_t dt, kn = 2 kt.
+struct Doublet {
+    engine::Scene scene;
+    std::unique_ptr<test_support::Simulation> sim;
+    double kt = 0;
+
+    Doublet(FlowType flow, double theta, double z, double dt, engine::ContactIntegrator integrator)
+    {
+        scene = test_support::reference_scene(flow, 0.05);
+        scene.physics.repulsion = false;
+        scene.physics.lubrication = engine::LubricationModel::normal;
+        scene.numerics.contact_integrator = integrator;
+        scene.numerics.fixed_dt = dt;
+        systems::ContactLaw law;
+        law.kn = law.kt = 1;
+        const auto dashpot = systems::make_lubrication_law(scene.physics, 1.0);
+        const double mt = systems::spring_rate(1, 1, law, dashpot, 1.0).mobility_t;
+        kt = z / (mt * dt);
+        scene.physics.kt = kt;
+        scene.physics.kn = 2 * kt;
+        const Vec3 n(std::cos(theta), std::sin(theta), 0), c(15, 15, 15);
+        sim = test_support::make_simulation(scene, two_spheres(c - 0.99995 * n, 1.0, c + 0.99995 * n, 1.0));
+        sim->world.integrator.next_stop = 1e300;
+    }
+
+    // Tangential contact force on j of the rigid doublet at the current separation and normal:
+    // force balance F^C_j = (d/2)(omega x n - L n), torque balance for omega (spin d omega / 2).
+    Vec3 rigid_force() const
+    {
+        const auto& w = sim->world;
+        const Vec3 n = w.pairs.normal.col(0);
+        const double d = w.pairs.distance[0];
+        const Vec3 ln = w.flow.grad_u * n;
+        const Vec3 omega = (4.0 / 3.0 * w.flow.omega_inf + 0.5 * d * n.cross(ln)) / (7.0 / 3.0 * 0.5 * d);
+        const Vec3 f = 0.5 * d * (omega.cross(n) - ln);
+        return f - n.dot(f) * n;
+    }
+    Vec3 spring_force() const { return -kt * sim->world.pairs.xi.col(0); }   // on j
+};
+
+// Largest deviation of the spring from the rigid-doublet force over steps [skip, steps), in units
+// of 2/7 (the largest rigid force in shear); -1 when the contact slid or opened.
+double doublet_deviation(FlowType flow, double theta, double z, engine::ContactIntegrator integrator,
+                         int steps = 200, int skip = 10, int* sign_changes = nullptr)
+{
+    Doublet d(flow, theta, z, 1e-3, integrator);
+    auto& w = d.sim->world;
+    double worst = 0, last = 0;
+    int changes = 0;
+    for (int k = 0; k < steps; ++k) {
+        d.sim->program->step(w);
+        if (!w.pairs.contact[0] || w.pairs.sliding[0]) return -1;
+        if (k < skip) continue;
+        const Vec3 err = d.spring_force() - d.rigid_force();
+        const double along = err.dot(d.rigid_force().normalized());
+        if (k > skip && along * last < 0) ++changes;
+        last = along;
+        worst = std::max(worst, err.norm() / (2.0 / 7.0));
+    }
+    if (sign_changes) *sign_changes = changes;
+    return worst;
+}
+
+}  // namespace
+
+TEST(ImplicitSprings, StickingDoubletFollowsTheRigidContactForceWithoutOscillationAtKtMtDt100And1000)
+{
+    // Shear: the doublet in the compressional quadrant (about 145 degrees) turns with the
+    // vorticity; extension: at 60 degrees from the extension axis it turns towards it.
+    for (const auto& [flow, theta] : {std::pair{FlowType::shear, 0.8 * M_PI}, std::pair{FlowType::extension, M_PI / 3}}) {
+        for (const double z : {100.0, 1000.0}) {
+            int changes = -1;
+            const double dev = doublet_deviation(flow, theta, z, engine::ContactIntegrator::implicit_springs, 200, 10, &changes);
+            EXPECT_GE(dev, 0) << test_support::flow_name(flow) << " z = " << z << ": the contact slid or opened";
+            EXPECT_LT(dev, 1e-3) << test_support::flow_name(flow) << " z = " << z;
+            EXPECT_EQ(changes, 0) << test_support::flow_name(flow) << " z = " << z << ": the error changes sign";
+        }
+        // At kt M_t dt = 1 both schemes resolve the spring and agree with the rigid force.
+        EXPECT_LT(doublet_deviation(flow, theta, 1.0, engine::ContactIntegrator::explicit_springs), 2e-3);
+        // The explicit springs at kt M_t dt = 100 oscillate to the Coulomb limit or blow up.
+        double explicit_dev = 0;
+        try {
+            explicit_dev = doublet_deviation(flow, theta, 100.0, engine::ContactIntegrator::explicit_springs);
+        } catch (const std::exception&) {
+            explicit_dev = -1;   // non-finite forces or an overlap beyond the limit
+        }
+        EXPECT_TRUE(explicit_dev < 0 || explicit_dev > 0.1) << explicit_dev;
+    }
+}
+
+namespace {
+
+// Positions after one fixed step of `dt` from the thickened reference state (conf_N500_contacts,
+// kn = 1e4, kt = 5e3, rate 0.05).
+Eigen::Matrix3Xd one_step(FlowType flow, double dt, engine::ContactIntegrator integrator)
+{
+    auto scene = test_support::reference_scene(flow, 0.05);
+    scene.numerics.contact_integrator = integrator;
+    scene.numerics.fixed_dt = dt;
+    const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    auto sim = test_support::make_simulation(scene, config);
+    sim->world.integrator.next_stop = 1e300;
+    sim->program->step(sim->world);
+    return sim->world.particles.position;
+}
+
+}  // namespace
+
+TEST(ImplicitSprings, OneStepEqualsTheExplicitStepToSecondOrderInDtWhereBothResolveTheSprings)
+{
+    for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
+        double previous = 0;
+        for (const double dt : {2e-5, 1e-5, 5e-6}) {
+            const auto imp = one_step(flow, dt, engine::ContactIntegrator::implicit_springs);
+            const auto exp = one_step(flow, dt, engine::ContactIntegrator::explicit_springs);
+            const double diff = (imp - exp).colwise().norm().maxCoeff();
+            EXPECT_GT(diff, 0) << "the implicit springs changed nothing";
+            if (previous > 0) {
+                const double order = std::log2(previous / diff);
+                EXPECT_NEAR(order, 2.0, 0.3) << test_support::flow_name(flow) << " dt = " << dt;
+            }
+            previous = diff;
+        }
+    }
+}
