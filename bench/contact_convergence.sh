@@ -3,8 +3,8 @@
 # (docs/performance.md, "Converged frictional thickening").  N = 500, phi = 0.54, from the
 # contact-free start tests/reference/conf_N500_phi054.txt to strain STRAIN, averaged after
 # TRANSIENT; kt = kn / 2, t_c = 1e-3.  Each line of the plan is "flow rate kn integrator dt":
-# implicit springs at fixed steps (dt = "auto": the adaptive default), explicit springs at their
-# stability bound ("bound") or a fixed step.  Runs that finished are skipped; the table and
+# implicit springs at fixed steps, at the adaptive default ("auto") or at the displacement rule
+# alone ("disp": no spring bound); explicit springs at their stability bound ("bound").  Runs that finished are skipped; the table and
 # figure follow (bench/contact_convergence.py).
 #   PLAN=bench/contact_convergence.plan JOBS=2 OUT=runs/convergence BUILD=build bench/contact_convergence.sh
 set -eu
@@ -19,7 +19,7 @@ grep -v '^#' "$PLAN" | grep . | xargs -P "$JOBS" -L 1 sh -c '
     dir="$OUT/$name"
     [ -f "$dir/summary.json" ] && exit 0
     step=""
-    case "$dt" in auto|bound) ;; *) step="--set numerics.fixed_dt=$dt" ;; esac
+    case "$dt" in auto|bound) ;; disp) step="--set numerics.spring_dt_bound=0" ;; *) step="--set numerics.fixed_dt=$dt" ;; esac
     kt=$(awk "BEGIN { print $kn / 2 }")
     "$BUILD/apps/suspflow-$flow" --config tests/reference/conf_N500_phi054.txt --rate "$rate" \
         --strain "$STRAIN" --threads 1 --out "$dir" --overwrite --set physics.kn="$kn" --set physics.kt="$kt" \

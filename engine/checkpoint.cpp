@@ -374,8 +374,8 @@ void write_all(int fd, const char* data, std::size_t size, const std::string& pa
 
 namespace {
 
-// The scene of a checkpoint from a build without numerics.contact_integrator: explicit springs,
-// the only kind that build had.
+// The scene of a checkpoint from a build without numerics.contact_integrator: explicit springs
+// without a spring bound on dt, the only kind that build had.
 std::string with_contact_integrator(const std::string& key)
 {
     if (key.find("\ncontact_integrator = ") != std::string::npos) return key;
@@ -383,7 +383,7 @@ std::string with_contact_integrator(const std::string& key)
     if (at == std::string::npos) return key;
     const std::size_t end = key.find('\n', at + 1);
     std::string out = key;
-    out.insert(end == std::string::npos ? out.size() : end, "\ncontact_integrator = \"explicit\"");
+    out.insert(end == std::string::npos ? out.size() : end, "\ncontact_integrator = \"explicit\"\nspring_dt_bound = 0.0");
     return out;
 }
 

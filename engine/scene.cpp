@@ -21,4 +21,15 @@ double resolved_kt(const Scene& scene)
     return scene.physics.kt ? *scene.physics.kt : 0.5 * resolved_kn(scene);
 }
 
+double auto_spring_dt_bound(ContactIntegrator integrator)
+{
+    return integrator == ContactIntegrator::explicit_springs ? 1.0 : 4.0;
+}
+
+double resolved_spring_dt_bound(const Scene& scene)
+{
+    const auto& n = scene.numerics;
+    return n.spring_dt_bound ? *n.spring_dt_bound : auto_spring_dt_bound(n.contact_integrator);
+}
+
 }  // namespace engine

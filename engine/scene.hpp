@@ -55,6 +55,8 @@ struct PhysicsSpec {
 struct NumericsSpec {
     Integrator integrator = Integrator::predictor_corrector;
     ContactIntegrator contact_integrator = ContactIntegrator::implicit_springs;
+    std::optional<double> spring_dt_bound;  // dt <= bound / Lambda (physics.md 8.5), >= 0, 0 = none;
+                                            // unset = "auto": auto_spring_dt_bound(contact_integrator)
     double disp_max = 1e-3;            // max non-affine displacement per step (a), > 0
     double dt_min = 0.0;               // optional clamps on the adaptive step (strain)
     double dt_max = 0.0;               // 0 = no clamp
@@ -100,6 +102,11 @@ struct Scene {
 // Normal stiffness used when the scene leaves kn unset: 1e4 F_H up to rate 0.02, rising as
 // rate^2.5 to 1e5 at 0.05 and capped at 1e6, so overlaps stay below ~5% of a (issue 3 item 9).
 double auto_kn(double rate);
+
+// The largest spring rate times dt of each contact integrator by default (physics.md 8.5):
+// explicit 1 (half its stability limit), implicit from the convergence study (docs/performance.md).
+double auto_spring_dt_bound(ContactIntegrator integrator);
+double resolved_spring_dt_bound(const Scene& scene);
 
 // The resolved stiffnesses of a scene.
 double resolved_kn(const Scene& scene);

@@ -620,10 +620,18 @@ void read_numerics(const Context& ctx, Scene& s)
 {
     const Section n(ctx, ctx.root.get_as<toml::table>("numerics"), "numerics");
     auto& nu = s.numerics;
-    n.allow({"integrator", "contact_integrator", "disp_max", "dt_min", "dt_max", "fixed_dt", "skin", "threads", "ordering", "solver",
+    n.allow({"integrator", "contact_integrator", "spring_dt_bound", "disp_max", "dt_min", "dt_max", "fixed_dt", "skin", "threads", "ordering", "solver",
              "solver_tolerance", "refactor_iterations", "switch_iterations", "elide", "max_overlap"});
     set_if(n.choice("integrator", integrator_names), nu.integrator);
     set_if(n.choice("contact_integrator", contact_integrator_names), nu.contact_integrator);
+    if (const auto* b = n.node("spring_dt_bound"); b && b->as_string()) {
+        if (b->as_string()->get() != "auto")
+            n.fail("spring_dt_bound", "numerics.spring_dt_bound = " + render(*b) +
+                                          " is not allowed; expected \"auto\" or a number in [0, 1000] (0: no bound)");
+        nu.spring_dt_bound.reset();
+    } else {
+        nu.spring_dt_bound = n.number("spring_dt_bound", closed(0, 1000));
+    }
     set_if(n.number("disp_max", open_closed(0, 0.1)), nu.disp_max);
     set_if(n.number("dt_min", ge(0)), nu.dt_min);
     set_if(n.number("dt_max", ge(0)), nu.dt_max);
@@ -825,6 +833,7 @@ std::string scene_to_toml(const Scene& s)
     o << "\n[numerics]\n";
     o << "integrator = " << str(name_of(integrator_names, n.integrator)) << "\n";
     o << "contact_integrator = " << str(name_of(contact_integrator_names, n.contact_integrator)) << "\n";
+    o << "spring_dt_bound = " << (n.spring_dt_bound ? number17(*n.spring_dt_bound) : str("auto")) << "\n";
     o << "disp_max = " << number17(n.disp_max) << "\n";
     o << "dt_min = " << number17(n.dt_min) << "\n";
     o << "dt_max = " << number17(n.dt_max) << "\n";

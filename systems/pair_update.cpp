@@ -47,7 +47,7 @@ void PairUpdate::operator()(engine::World& world) const
 
                 // 1. Spring advance with the stage's slip velocity.
                 bool was_contact = false;
-                Vec3 xi = Vec3::Zero();
+                Vec3 xi = Vec3::Zero(), base = Vec3::Zero();   // the spring after and before the advance
                 if (stage == PairStage::predictor || stage == PairStage::euler) {
                     was_contact = start.contact_start[p] != 0;
                     if (was_contact && law.friction) {
@@ -57,7 +57,8 @@ void PairUpdate::operator()(engine::World& world) const
                         const Vec3 v = slip_velocity(n, du, flow.omega_inf + start.omega_pred.col(i),
                                                      flow.omega_inf + start.omega_pred.col(j), ai, aj);
                         local_max = std::max(local_max, v.norm());
-                        xi = start.xi_start.col(c) + v * dt;
+                        base = start.xi_start.col(c);
+                        xi = base + v * dt;
                     }
                 } else if (stage == PairStage::corrector) {
                     was_contact = pairs.contact[p] != 0;
@@ -72,7 +73,7 @@ void PairUpdate::operator()(engine::World& world) const
                         const Vec3 oj = flow.omega_inf + 0.5 * (start.omega_pred.col(j) + particles.omega_na.col(j));
                         const Vec3 v = slip_velocity(n, du, oi, oj, ai, aj);
                         local_max = std::max(local_max, v.norm());
-                        const Vec3 base = start.contact_start[p] ? Vec3(start.xi_start.col(c)) : Vec3::Zero();
+                        if (start.contact_start[p]) base = start.xi_start.col(c);
                         xi = base + v * dt;
                     }
                 } else {
@@ -113,7 +114,13 @@ void PairUpdate::operator()(engine::World& world) const
                     const double ft = law.kt * abar * xi.norm();
                     const bool was_sliding = start.sliding_start[p] != 0;
                     const double limit = (was_sliding ? law.mu_dynamic : law.mu_static) * fn;
-                    if (ft > limit) {
+                    if (ft > limit && law.restick_on_reversal && was_sliding && (xi - base).dot(base) < 0) {
+                        // The slip turned against the sliding spring: it sticks at the cone's edge and
+                        // the next solve, with the spring's stiffness, decides whether it holds.
+                        xi = base - base.dot(n) * n;
+                        const double f0 = law.kt * abar * xi.norm();
+                        if (f0 > law.mu_dynamic * fn) xi *= law.mu_dynamic * fn / f0;
+                    } else if (ft > limit) {
                         sliding = 1;
                         xi *= (ft > 0 ? law.mu_dynamic * fn / ft : 0.0);
                     }

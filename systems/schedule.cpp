@@ -43,6 +43,7 @@ public:
         contacts_.dashpot = lubrication_.law;
         const bool euler = scene.numerics.integrator == engine::Integrator::euler;
         implicit_ = ph.contacts && scene.numerics.contact_integrator == engine::ContactIntegrator::implicit_springs;
+        law_.restick_on_reversal = implicit_;
         contacts_.implicit_springs = implicit_;
         corrector_contacts_ = contacts_;
         corrector_contacts_.corrector = true;
@@ -72,7 +73,7 @@ public:
         control_.dt_max = scene.numerics.dt_max;
         control_.fixed_dt = scene.numerics.fixed_dt;
         euler_ = euler;
-        if (ph.contacts && !implicit_) bound_explicit_springs(scene, world, so.drag);
+        if (ph.contacts) bound_springs(scene, world, so.drag);
 
         for (Pipeline* p : {&init_, &eval_, &step_, &restore_}) p->set_serial(serial);
         build_init();
@@ -118,9 +119,10 @@ private:
 
     PairUpdate pair_update(PairStage stage) const { return PairUpdate{stage, neighbours_.lub_max_gap, law_}; }
 
-    // Explicit springs: bound the adaptive step by the fastest spring rate of the radii present
-    // (physics.md 8.5), and warn once when a fixed or minimum step overrides the bound.
-    void bound_explicit_springs(const engine::Scene& scene, const engine::World& world, double drag)
+    // Bound the adaptive step by spring_dt_bound over the fastest spring rate of the radii present
+    // (physics.md 8.5); with explicit springs warn once when a fixed or minimum step passes the
+    // stability limit.
+    void bound_springs(const engine::Scene& scene, const engine::World& world, double drag)
     {
         const auto& radius = world.particles.radius;
         const double lo = radius.size() ? radius.minCoeff() : 1.0, hi = radius.size() ? radius.maxCoeff() : 1.0;
@@ -130,7 +132,9 @@ private:
             if (r.rate > worst.rate) worst = r;
         }
         if (!(worst.rate > 0)) return;
-        control_.spring_dt_max = 1.0 / worst.rate;
+        const double bound = engine::resolved_spring_dt_bound(scene);
+        if (bound > 0) control_.spring_dt_max = bound / worst.rate;
+        if (implicit_) return;
         const double forced = scene.numerics.fixed_dt ? *scene.numerics.fixed_dt : scene.numerics.dt_min;
         if (forced * worst.rate <= 2.0) return;
         const char* key = scene.numerics.fixed_dt ? "numerics.fixed_dt" : "numerics.dt_min";
@@ -140,7 +144,7 @@ private:
                       "max(kt*M_t, kn*M_n)*dt = %.3g (stable only below 2; M_t = %.3g, M_n = %.3g); set "
                       "numerics.contact_integrator = \"implicit\" or %s <= %.3g",
                       key, forced, worst.tangential * forced, worst.rate * forced, worst.mobility_t,
-                      worst.mobility_n, key, control_.spring_dt_max);
+                      worst.mobility_n, key, 1.0 / worst.rate);
         warnings_.emplace_back(line);
     }
 

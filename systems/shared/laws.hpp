@@ -11,6 +11,9 @@ struct ContactLaw {
     bool friction = true;     // tangential spring exists (mu > 0)
     double kn = 1e4, kt = 5e3;
     double mu_static = 1, mu_dynamic = 1;
+    // Implicit springs (physics.md 8.5): a sliding contact whose slip turned against its spring
+    // sticks again at the cone's edge, as it does at a resolved step, however long the step.
+    bool restick_on_reversal = false;
 };
 
 struct LubricationLaw {

@@ -172,9 +172,11 @@ OldRun resume_old_run(std::uint32_t version)
     std::uint32_t found = 0;
     std::memcpy(&found, bytes.data() + 8, 4);
     EXPECT_EQ(found, version);
-    // Those builds had explicit springs only: the resumed run says so, as a user's would.
+    // Those builds had explicit springs without a spring bound on dt: the resumed run says so, as a
+    // user's would.
     const engine::Scene scene = engine::parse_scene_file(
-        (o.dir / "scene.toml").string(), {"output.dir=" + o.dir.string(), "numerics.contact_integrator=explicit"});
+        (o.dir / "scene.toml").string(),
+        {"output.dir=" + o.dir.string(), "numerics.contact_integrator=explicit", "numerics.spring_dt_bound=0"});
     o.loaded = test_support::setup_run(scene);
     engine::LoopState loop;
     engine::parse_checkpoint(bytes, name, engine::checkpoint_scene_key(scene), o.loaded->world, loop);

@@ -6,7 +6,8 @@
 // - a doublet of two sticking spheres under shear and planar extension: the tangential spring
 //   force follows the rigid-doublet force of force and torque balance at kt M_t dt = 100 and
 //   1000 with no oscillation, where the explicit springs at the same step do not;
-// - one implicit step from a thickened state equals the explicit one to O(dt^2).
+// - one implicit step from a thickened state equals the explicit one to O(dt^2);
+// - a sliding contact whose slip reverses in one long step sticks again (the implicit law).
 #include "engine/cell_geometry.hpp"
 #include "systems/contacts.hpp"
 #include "systems/integrate.hpp"
@@ -300,5 +301,69 @@ TEST(ImplicitSprings, OneStepEqualsTheExplicitStepToSecondOrderInDtWhereBothReso
             }
             previous = diff;
         }
+    }
+}
+
+namespace {
+
+// A sliding contact (spring at the Coulomb cone's edge along +x, flag set at the step start)
+// whose slip over a step of `dt` is `slip` (j's surface against i's), through the Euler pair update.
+struct SlidingContact {
+    Vec3 xi;
+    bool sliding;
+};
+
+SlidingContact slide_once(const Vec3& slip, double dt, bool restick_on_reversal)
+{
+    auto scene = test_support::reference_scene(FlowType::shear, 0.05);
+    scene.physics.repulsion = false;
+    const double ai = 1.0, aj = 1.0;
+    auto sim = test_support::make_simulation(scene, two_spheres({15, 15, 15}, ai, {15, 15, 16.99}, aj));
+    auto& w = sim->world;
+    w.flow.grad_u.setZero();
+    w.flow.omega_inf.setZero();
+    systems::ContactLaw law;
+    law.kn = *scene.physics.kn;
+    law.kt = *scene.physics.kt;
+    law.restick_on_reversal = restick_on_reversal;
+    const double fn = law.kn * 0.01;   // kn abar^2 (-h), h = 1.99 - 2
+    const double edge = law.mu_dynamic * fn / law.kt;
+    w.pairs.xi.col(0) = Vec3(edge, 0, 0);
+    w.pairs.sliding[0] = 1;
+    w.particles.velocity_na.setZero();
+    w.particles.omega_na.setZero();
+    w.particles.velocity_na.col(1) = slip;   // n = e_z: the slip is j's tangential velocity
+    systems::StepControl control;
+    control.fixed_dt = dt;
+    w.integrator.next_stop = 1e300;
+    systems::StepStart{control}(w);
+    systems::PairUpdate{systems::PairStage::euler, scene.physics.lub_max_gap, law}(w);
+    return {w.pairs.xi.col(0), w.pairs.sliding[0] != 0};
+}
+
+}  // namespace
+
+// The spring of a sliding contact is mu fn / kt = 0.02 a long.  A slip reversed against it by more
+// than twice that in one step flips the explicit Coulomb spring to the opposite edge, still
+// sliding; with implicit springs the contact sticks at its edge (as a resolved step would have
+// it pass through sticking).  A reversal within the cone sticks either way; a slip along the
+// spring keeps it sliding either way.
+TEST(ImplicitSprings, ASlidingContactWhoseSlipReversesSticksAgainAtTheConesEdge)
+{
+    const double edge = 1.0 * 1e4 * 0.01 / 5e3;
+    const SlidingContact flipped = slide_once(Vec3(-1, 0, 0), 3 * edge, false);
+    EXPECT_TRUE(flipped.sliding);
+    EXPECT_NEAR(flipped.xi.x(), -edge, 1e-12);
+    const SlidingContact held = slide_once(Vec3(-1, 0, 0), 3 * edge, true);
+    EXPECT_FALSE(held.sliding);
+    EXPECT_NEAR(held.xi.x(), edge, 1e-12);
+    EXPECT_NEAR(held.xi.tail<2>().norm(), 0, 1e-15);
+    for (const bool restick : {false, true}) {
+        const SlidingContact within = slide_once(Vec3(-1, 0, 0), 0.5 * edge, restick);
+        EXPECT_FALSE(within.sliding);
+        EXPECT_NEAR(within.xi.x(), 0.5 * edge, 1e-12);
+        const SlidingContact along = slide_once(Vec3(1, 0.5, 0), 3 * edge, restick);
+        EXPECT_TRUE(along.sliding);
+        EXPECT_NEAR(along.xi.norm(), edge, 1e-12);
     }
 }

@@ -1,9 +1,11 @@
 // Time integration bookkeeping (physics.md 8): the step that reaches the Kraynik-Reinelt
 // period lands on it exactly and remaps; clock, strain and cell stay consistent; the
-// adaptive dt follows disp_max; output stops are reached exactly; Euler runs.
+// adaptive dt follows disp_max and the spring bound; output stops are reached exactly; Euler runs.
 #include "engine/cell_geometry.hpp"
 #include "engine/packing.hpp"
 #include "engine/world_setup.hpp"
+#include "systems/contacts.hpp"
+#include "systems/lubrication.hpp"
 #include "systems/schedule.hpp"
 
 #include <gtest/gtest.h>
@@ -18,11 +20,13 @@ struct Small {
     std::unique_ptr<engine::StepProgram> program;
 
     explicit Small(engine::FlowType flow, std::optional<double> fixed_dt = std::nullopt,
-                   engine::Integrator integrator = engine::Integrator::predictor_corrector)
+                   engine::Integrator integrator = engine::Integrator::predictor_corrector,
+                   std::optional<double> spring_dt_bound = 0.0)
     {
         scene.flow = flow;
         scene.rate = 0.05;
         scene.numerics.fixed_dt = fixed_dt;
+        scene.numerics.spring_dt_bound = spring_dt_bound;
         scene.numerics.integrator = integrator;
         engine::GeneratorSpec g;
         g.n = 50;
@@ -76,6 +80,26 @@ TEST(Integrate, AdaptiveStepFollowsDispMaxAndLandsOnTheNextStop)
     EXPECT_TRUE(s.world.integrator.landed_on_stop);
     EXPECT_EQ(s.world.clock.time, stop);
     EXPECT_NEAR(s.world.cell.shift, std::fmod(s.world.clock.time * s.world.cell.ly, s.world.cell.lx), 1e-12);
+}
+
+// The default spring bound (physics.md 8.5) caps the same step at bound / (kt abar M_t) of an
+// isolated contact of two spheres of radius 1, from the scene's law (kn auto at rate 0.05, kt = kn / 2).
+TEST(Integrate, AdaptiveStepIsCappedByTheSpringBound)
+{
+    Small s(engine::FlowType::shear, std::nullopt, engine::Integrator::predictor_corrector, std::nullopt);
+    s.program->evaluate(s.world);
+    const double max_u = s.world.particles.velocity_na.colwise().norm().maxCoeff();
+    s.world.integrator.next_stop = 1.0;
+    s.program->step(s.world);
+    systems::ContactLaw law;
+    law.kn = engine::resolved_kn(s.scene);
+    law.kt = engine::resolved_kt(s.scene);
+    const auto rate = systems::spring_rate(1, 1, law, systems::make_lubrication_law(s.scene.physics, law.kn), 1.0);
+    EXPECT_NEAR(rate.mobility_t, 0.696, 1e-3);
+    const double by_displacement = std::min(1e-3 / std::max(max_u, s.world.pairs.max_slip_speed), 1e-3);
+    const double bound = engine::auto_spring_dt_bound(engine::ContactIntegrator::implicit_springs);
+    ASSERT_LT(bound / rate.rate, by_displacement) << "the bound must bind here to be tested";
+    EXPECT_NEAR(s.world.clock.dt, bound / rate.rate, 1e-15);
 }
 
 TEST(Integrate, EulerAndPredictorCorrectorAgreeToFirstOrderInDt)
