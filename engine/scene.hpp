@@ -49,6 +49,7 @@ struct PhysicsSpec {
     double mu_dynamic = 1.0;           // >= 0, <= mu_static
     std::optional<double> kn;          // F_H; unset = automatic from the rate (auto_kn)
     std::optional<double> kt;          // F_H; unset = kn / 2
+    std::optional<std::string> stiffness_table;  // kn, kt above came from this file's row of the rate
     double contact_relaxation_time = 1e-3;  // t_c (1/gamma_dot_ref); <= 0 selects zeta_c = 1/delta
 };
 

@@ -3,6 +3,8 @@
 // thrown as one engine::Error line "where: key = value ...; expected ..." (style.md 9).
 #include "engine/scene_parser.hpp"
 
+#include "engine/stiffness_table.hpp"
+
 #include "engine/error.hpp"
 #include "engine/toml_text_check.hpp"
 
@@ -574,7 +576,7 @@ void read_physics(const Context& ctx, Scene& s)
     auto& ph = s.physics;
     p.allow({"lubrication", "lub_regularisation", "lub_max_gap", "drag", "repulsion", "repulsion_length",
              "repulsion_prefactor", "contacts", "mu", "mu_static", "mu_dynamic", "kn", "kt",
-             "contact_relaxation_time"});
+             "stiffness_table", "contact_relaxation_time"});
     set_if(p.choice("lubrication", lubrication_names), ph.lubrication);
     set_if(p.number("lub_regularisation", open_open(0, 1)), ph.lub_regularisation);
     set_if(p.number("lub_max_gap", open_closed(0, 2)), ph.lub_max_gap);
@@ -613,6 +615,18 @@ void read_physics(const Context& ctx, Scene& s)
         }
     }
     ph.kt = p.number("kt", gt(0));  // unset = kn / 2
+    if (auto table = p.text("stiffness_table", "a stiffness table file")) {
+        if (p.has("kn") || p.has("kt"))
+            p.fail("stiffness_table", "physics.stiffness_table may not be combined with physics.kn or physics.kt; "
+                                      "expected either the table or the stiffnesses");
+        const std::filesystem::path path(*table);
+        if (ctx.base && path.is_relative() && !ctx.override_of("physics.stiffness_table"))
+            table = (*ctx.base / path).lexically_normal().string();
+        const StiffnessRow row = stiffness_for_rate(read_stiffness_table(*table), s.rate, *table);
+        ph.kn = row.kn;
+        ph.kt = row.kt;
+        ph.stiffness_table = *table;
+    }
     set_if(p.number("contact_relaxation_time", finite()), ph.contact_relaxation_time);
 }
 
@@ -825,6 +839,7 @@ std::string scene_to_toml(const Scene& s)
     o << "contacts = " << boolean(p.contacts) << "\n";
     o << "mu_static = " << number17(p.mu_static) << "\n";
     o << "mu_dynamic = " << number17(p.mu_dynamic) << "\n";
+    if (p.stiffness_table) o << "# kn, kt from the stiffness table " << *p.stiffness_table << "\n";
     o << "kn = " << (p.kn ? number17(*p.kn) : str("auto")) << "\n";
     if (p.kt) o << "kt = " << number17(*p.kt) << "\n";
     o << "contact_relaxation_time = " << number17(p.contact_relaxation_time) << "\n";

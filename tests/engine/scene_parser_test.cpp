@@ -5,6 +5,7 @@
 #include "engine/scene_parser.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -79,6 +80,8 @@ void expect_same_scene(const Scene& a, const Scene& b)
     EXPECT_EQ(p.contact_relaxation_time, q.contact_relaxation_time);
     const auto &n = a.numerics, &m = b.numerics;
     EXPECT_EQ(n.integrator, m.integrator);
+    EXPECT_EQ(n.contact_integrator, m.contact_integrator);
+    EXPECT_EQ(n.spring_dt_bound, m.spring_dt_bound);
     EXPECT_EQ(n.disp_max, m.disp_max);
     EXPECT_EQ(n.dt_min, m.dt_min);
     EXPECT_EQ(n.dt_max, m.dt_max);
@@ -110,7 +113,7 @@ TEST(SceneParser, UnknownKeyNamesTheLineAndTheAllowedKeys)
     EXPECT_EQ(error_of(base + "[physics]\nfriction = 1\n"),
               "scene.toml:7: unknown key physics.friction (allowed in [physics]: lubrication, "
               "lub_regularisation, lub_max_gap, drag, repulsion, repulsion_length, repulsion_prefactor, "
-              "contacts, mu, mu_static, mu_dynamic, kn, kt, contact_relaxation_time)");
+              "contacts, mu, mu_static, mu_dynamic, kn, kt, stiffness_table, contact_relaxation_time)");
     // The first unknown key in file order, not in alphabetical order.
     EXPECT_EQ(error_of(base + "[output]\nzz = 1\naa = 2\n").substr(0, 37),
               "scene.toml:7: unknown key output.zz (");
@@ -639,3 +642,48 @@ TEST(SceneParser, AnOverrideInsideAKeyThatIsNotATableNamesTheFileLine)
 }
 
 }  // namespace
+
+// physics.stiffness_table: the row of the scene's rate gives kn and kt, the path is relative to the
+// scene's folder, the resolved scene carries the values (and resumes without the file); combined
+// with kn it is refused.
+TEST(SceneParser, StiffnessTableGivesTheRowOfTheRate)
+{
+    const auto dir = std::filesystem::temp_directory_path() / ("suspflow_stiffness_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "k.txt") << "# rate kn kt\n0.02 3e4 1.5e4\n0.05 1e5 4e4  # a row comment\n";
+    std::ofstream(dir / "s.toml") << "[run]\nflow = \"shear\"\nrate = 0.05\n[particles.generator]\nn = 100\n"
+                                     "[physics]\nstiffness_table = \"k.txt\"\n";
+    const Scene s = engine::parse_scene_file((dir / "s.toml").string());
+    EXPECT_EQ(s.physics.kn, 1e5);
+    EXPECT_EQ(s.physics.kt, 4e4);
+    EXPECT_EQ(s.physics.stiffness_table, (dir / "k.txt").lexically_normal().string());
+    const Scene echo = engine::parse_scene_text(engine::scene_to_toml(s), "echo.toml");
+    EXPECT_EQ(echo.physics.kn, 1e5);
+    EXPECT_EQ(echo.physics.kt, 4e4);
+    const Scene other = engine::parse_scene_file((dir / "s.toml").string(), {"run.rate=0.02"});
+    EXPECT_EQ(other.physics.kn, 3e4);
+    try {
+        engine::parse_scene_file((dir / "s.toml").string(), {"physics.kn=1e5"});
+        ADD_FAILURE() << "kn with a stiffness table was accepted";
+    } catch (const engine::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("physics.stiffness_table may not be combined with physics.kn"),
+                  std::string::npos) << e.what();
+    }
+    std::filesystem::remove_all(dir);
+}
+
+TEST(SceneParser, ContactIntegratorAndSpringBoundTakeTheirNamesAndRange)
+{
+    EXPECT_EQ(engine::parse_scene_text(base, "s").numerics.contact_integrator, engine::ContactIntegrator::implicit_springs);
+    EXPECT_FALSE(engine::parse_scene_text(base, "s").numerics.spring_dt_bound.has_value());
+    const Scene e = engine::parse_scene_text(base + "[numerics]\ncontact_integrator = \"explicit\"\nspring_dt_bound = 0.5\n", "s");
+    EXPECT_EQ(e.numerics.contact_integrator, engine::ContactIntegrator::explicit_springs);
+    EXPECT_EQ(e.numerics.spring_dt_bound, 0.5);
+    expect_round_trip(e);
+    EXPECT_EQ(error_of(base + "[numerics]\ncontact_integrator = \"semi\"\n"),
+              "scene.toml:7: numerics.contact_integrator = \"semi\" is not allowed; expected one of implicit, explicit");
+    EXPECT_NE(error_of(base + "[numerics]\nspring_dt_bound = \"tight\"\n").find("expected \"auto\" or a number in [0, 1000]"),
+              std::string::npos);
+    EXPECT_NE(error_of(base + "[numerics]\nspring_dt_bound = -1\n").find("scene.toml:7: numerics.spring_dt_bound"),
+              std::string::npos);
+}
