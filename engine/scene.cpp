@@ -23,7 +23,7 @@ double resolved_kt(const Scene& scene)
 
 double auto_spring_dt_bound(ContactIntegrator integrator)
 {
-    return integrator == ContactIntegrator::explicit_springs ? 1.0 : 4.0;
+    return integrator == ContactIntegrator::explicit_springs ? 1.0 : 0.0;
 }
 
 double resolved_spring_dt_bound(const Scene& scene)

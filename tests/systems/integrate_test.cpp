@@ -21,12 +21,15 @@ struct Small {
 
     explicit Small(engine::FlowType flow, std::optional<double> fixed_dt = std::nullopt,
                    engine::Integrator integrator = engine::Integrator::predictor_corrector,
-                   std::optional<double> spring_dt_bound = 0.0)
+                   std::optional<double> spring_dt_bound = 0.0,
+                   engine::ContactIntegrator springs = engine::ContactIntegrator::implicit_springs)
     {
+        scene.numerics.contact_integrator = springs;
         scene.flow = flow;
         scene.rate = 0.05;
         scene.numerics.fixed_dt = fixed_dt;
         scene.numerics.spring_dt_bound = spring_dt_bound;
+        scene.numerics.dt_max = 0;   // the displacement rule alone
         scene.numerics.integrator = integrator;
         engine::GeneratorSpec g;
         g.n = 50;
@@ -82,11 +85,14 @@ TEST(Integrate, AdaptiveStepFollowsDispMaxAndLandsOnTheNextStop)
     EXPECT_NEAR(s.world.cell.shift, std::fmod(s.world.clock.time * s.world.cell.ly, s.world.cell.lx), 1e-12);
 }
 
-// The default spring bound (physics.md 8.5) caps the same step at bound / (kt abar M_t) of an
-// isolated contact of two spheres of radius 1, from the scene's law (kn auto at rate 0.05, kt = kn / 2).
+// With explicit springs the default spring bound (physics.md 8.5) caps the same step at
+// 1 / (kt abar M_t) of an isolated contact of two spheres of radius 1, from the scene's law (kn auto
+// at rate 0.05, kt = kn / 2); implicit springs take the displacement rule alone.
 TEST(Integrate, AdaptiveStepIsCappedByTheSpringBound)
 {
-    Small s(engine::FlowType::shear, std::nullopt, engine::Integrator::predictor_corrector, std::nullopt);
+    EXPECT_EQ(engine::auto_spring_dt_bound(engine::ContactIntegrator::implicit_springs), 0.0);
+    Small s(engine::FlowType::shear, std::nullopt, engine::Integrator::predictor_corrector, std::nullopt,
+            engine::ContactIntegrator::explicit_springs);
     s.program->evaluate(s.world);
     const double max_u = s.world.particles.velocity_na.colwise().norm().maxCoeff();
     s.world.integrator.next_stop = 1.0;
@@ -97,7 +103,7 @@ TEST(Integrate, AdaptiveStepIsCappedByTheSpringBound)
     const auto rate = systems::spring_rate(1, 1, law, systems::make_lubrication_law(s.scene.physics, law.kn), 1.0);
     EXPECT_NEAR(rate.mobility_t, 0.696, 1e-3);
     const double by_displacement = std::min(1e-3 / std::max(max_u, s.world.pairs.max_slip_speed), 1e-3);
-    const double bound = engine::auto_spring_dt_bound(engine::ContactIntegrator::implicit_springs);
+    const double bound = engine::auto_spring_dt_bound(engine::ContactIntegrator::explicit_springs);
     ASSERT_LT(bound / rate.rate, by_displacement) << "the bound must bind here to be tested";
     EXPECT_NEAR(s.world.clock.dt, bound / rate.rate, 1e-15);
 }
