@@ -122,11 +122,11 @@ def figure(runs, path):
                                    marker="o", capsize=2, label=f"implicit kn {kn:.0e}")
                 for r in runs:
                     if (r["flow"], r["rate"], r["kn"], r["integrator"]) == (flow, rate, kn, "explicit"):
-                        ax.axhline(r["kappa"], color=line[0].get_color(), ls="--", lw=0.8)
+                        ax.axhline(r["kappa"], color=line[0].get_color(), ls="--" if r["dt"] == "bound" else ":", lw=0.8)
         ax.set_xscale("log")
         ax.set_xlabel("dt (strain)")
         ax.set_ylabel("kappa / eta0")
-        ax.set_title(f"{flow}, rate {rate:g} (dashed: explicit at its bound)")
+        ax.set_title(f"{flow}, rate {rate:g}\n(dashed: explicit at its bound, dotted: explicit unbounded)", fontsize=9)
         ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

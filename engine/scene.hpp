@@ -60,8 +60,8 @@ struct NumericsSpec {
                                             // unset = "auto": auto_spring_dt_bound(contact_integrator)
     double disp_max = 1e-3;            // max non-affine displacement per step (a), > 0
     double dt_min = 0.0;               // optional clamps on the adaptive step (strain)
-    double dt_max = 2e-4;              // 0 = no clamp; 2e-4: the largest step within 5 % of the converged
-                                       // thickened kappa (docs/performance.md, implicit springs)
+    double dt_max = 2e-4;              // 0 = no clamp; 2e-4: the largest step the convergence study of
+                                       // docs/performance.md does not reject above thickening
     std::optional<double> fixed_dt;    // constant step (tests); disables the adaptive rule
     double skin = 0.2;                 // Verlet skin (a), > 0; cheapest measured (docs/performance.md)
     int threads = 0;                   // 0 = all cores
@@ -106,8 +106,8 @@ struct Scene {
 double auto_kn(double rate);
 
 // The largest spring rate times dt of each contact integrator by default (physics.md 8.5):
-// explicit 1 (half its stability limit); implicit 0, no bound: the displacement rule alone is the
-// cheapest step within 5 % of the converged kappa in the study of docs/performance.md.
+// explicit 1 (half its stability limit); implicit 0, no bound: its accuracy does not scale with kt,
+// and dt_max sets it (the study of docs/performance.md).
 double auto_spring_dt_bound(ContactIntegrator integrator);
 double resolved_spring_dt_bound(const Scene& scene);
 

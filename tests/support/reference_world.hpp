@@ -50,6 +50,19 @@ inline engine::Scene reference_scene(engine::FlowType flow, double rate)
     return s;
 }
 
+// Two spheres in a 30^3 box, far from every periodic image.
+inline engine::Configuration two_spheres(const Eigen::Vector3d& xi, double ai, const Eigen::Vector3d& xj, double aj)
+{
+    engine::Configuration c;
+    c.lx = c.ly = c.lz = 30;
+    c.position.resize(3, 2);
+    c.position.col(0) = xi;
+    c.position.col(1) = xj;
+    c.radius.resize(2);
+    c.radius << ai, aj;
+    return c;
+}
+
 struct Simulation {
     engine::World world;
     std::unique_ptr<engine::StepProgram> program;

@@ -31,18 +31,7 @@ using Vec3 = Eigen::Vector3d;
 
 using test_support::flow_name;
 
-// Two spheres in a 30^3 box, far from every periodic image.
-engine::Configuration two_spheres(const Vec3& xi, double ai, const Vec3& xj, double aj)
-{
-    engine::Configuration c;
-    c.lx = c.ly = c.lz = 30;
-    c.position.resize(3, 2);
-    c.position.col(0) = xi;
-    c.position.col(1) = xj;
-    c.radius.resize(2);
-    c.radius << ai, aj;
-    return c;
-}
+using test_support::two_spheres;
 
 // kn = 1e4, kt = 5e3, t_c = 1e-3 (hydrodynamic units), no repulsion.
 engine::Scene contact_scene(FlowType flow)

@@ -30,17 +30,7 @@ using Vec3 = Eigen::Vector3d;
 using Vec12 = systems::stiffness::Vec12;
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 
-engine::Configuration two_spheres(const Vec3& xi, double ai, const Vec3& xj, double aj)
-{
-    engine::Configuration c;
-    c.lx = c.ly = c.lz = 30;
-    c.position.resize(3, 2);
-    c.position.col(0) = xi;
-    c.position.col(1) = xj;
-    c.radius.resize(2);
-    c.radius << ai, aj;
-    return c;
-}
+using test_support::two_spheres;
 
 Mat12 full_stiffness(double kn_e, double kt_e, double ai, double aj, const Vec3& n)
 {
