@@ -4,7 +4,8 @@
 # contact-free start tests/reference/conf_N500_phi054.txt to strain STRAIN, averaged after
 # TRANSIENT; kt = kn / 2, t_c = 1e-3.  Each line of the plan is "flow rate kn integrator dt":
 # implicit springs at fixed steps, at the adaptive default ("auto") or at the displacement rule
-# alone ("disp": no spring bound); explicit springs at their stability bound ("bound").  Runs that finished are skipped; the table and
+# alone ("disp": no dt_max, no spring bound); explicit springs at their stability bound ("bound",
+# no dt_max) or at the displacement rule alone ("disp").  Runs that finished are skipped; the table and
 # figure follow (bench/contact_convergence.py).
 #   PLAN=bench/contact_convergence.plan JOBS=2 OUT=runs/convergence BUILD=build bench/contact_convergence.sh
 set -eu
@@ -19,7 +20,12 @@ grep -v '^#' "$PLAN" | grep . | xargs -P "$JOBS" -L 1 sh -c '
     dir="$OUT/$name"
     [ -f "$dir/summary.json" ] && exit 0
     step=""
-    case "$dt" in auto|bound) ;; disp) step="--set numerics.spring_dt_bound=0" ;; *) step="--set numerics.fixed_dt=$dt" ;; esac
+    case "$dt" in
+        auto) ;;
+        bound) step="--set numerics.dt_max=0" ;;
+        disp) step="--set numerics.spring_dt_bound=0 --set numerics.dt_max=0" ;;
+        *) step="--set numerics.fixed_dt=$dt" ;;
+    esac
     kt=$(awk "BEGIN { print $kn / 2 }")
     "$BUILD/apps/suspflow-$flow" --config tests/reference/conf_N500_phi054.txt --rate "$rate" \
         --strain "$STRAIN" --threads 1 --out "$dir" --overwrite --set physics.kn="$kn" --set physics.kt="$kt" \
