@@ -22,6 +22,7 @@ struct Stress {
     int contacts = 0;          // pairs with h <= 0
     int sliding = 0;           // contacts at the Coulomb limit
     double max_overlap = 0;    // max(a_i + a_j - r) over pairs (a), >= 0
+    double max_stretch = 0;    // max |xi| over contacts (a): the tangential spring's stretch
 };
 
 }  // namespace components

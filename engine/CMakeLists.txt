@@ -12,6 +12,7 @@ add_library(suspflow_engine
     microstructure_output.cpp
     scene.cpp
     scene_parser.cpp
+    stiffness_feedback.cpp
     stiffness_table.cpp
     toml_text_check.cpp
     units.cpp

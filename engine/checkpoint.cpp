@@ -69,9 +69,11 @@ void put_sample(BinaryWriter& w, const Sample& s)
         w.put(x);
     w.put_matrix(s.sigma_repulsive_units);
     w.put<std::int32_t>(s.solver_iterations);
+    for (double x : {s.max_stretch, s.kn, s.kt}) w.put(x);
 }
 
-void get_sample(BinaryReader& r, Sample& s)
+// Version 5 added the stretch and the stiffnesses in use (before: the scene's fixed kn, kt).
+void get_sample(BinaryReader& r, Sample& s, std::uint32_t version, const components::ContactStiffness& fixed)
 {
     s.strain = r.get<double>();
     for (auto* f : {&s.total, &s.hydro, &s.contact, &s.repulsive}) get_response(r, *f);
@@ -80,6 +82,12 @@ void get_sample(BinaryReader& r, Sample& s)
         *x = r.get<double>();
     r.get_matrix(s.sigma_repulsive_units, 3, 3);
     s.solver_iterations = r.get<std::int32_t>();
+    if (version >= 5) {
+        for (double* x : {&s.max_stretch, &s.kn, &s.kt}) *x = r.get<double>();
+    } else {
+        s.kn = fixed.kn;
+        s.kt = fixed.kt;
+    }
 }
 
 void put_world(BinaryWriter& w, const World& world)
@@ -164,6 +172,12 @@ void put_world(BinaryWriter& w, const World& world)
     w.put<std::int32_t>(st.contacts);
     w.put<std::int32_t>(st.sliding);
     w.put(st.max_overlap);
+    w.put(st.max_stretch);
+
+    const auto& k = world.stiffness;
+    w.tag("STIF");
+    for (double x : {k.kn, k.kt, k.window_start, k.largest_overlap, k.largest_stretch}) w.put(x);
+    w.put(k.adjustments);
 
     const auto& m = world.microstructure;
     w.tag("MICR");
@@ -282,6 +296,15 @@ void get_world(BinaryReader& r, World& world, std::uint64_t n, std::uint64_t n_p
     st.contacts = r.get<std::int32_t>();
     st.sliding = r.get<std::int32_t>();
     st.max_overlap = r.get<double>();
+    // Version 5: the stretch and the stiffness feedback (before: the scene's fixed kn, kt, which
+    // World::stiffness holds already).
+    if (version >= 5) {
+        st.max_stretch = r.get<double>();
+        auto& k = world.stiffness;
+        r.expect_tag("STIF");
+        for (double* x : {&k.kn, &k.kt, &k.window_start, &k.largest_overlap, &k.largest_stretch}) *x = r.get<double>();
+        k.adjustments = r.get<std::uint64_t>();
+    }
 
     auto& m = world.microstructure;
     r.expect_tag("MICR");
@@ -314,7 +337,7 @@ void put_loop(BinaryWriter& w, const LoopState& s)
     for (const auto& sample : s.samples) put_sample(w, sample);
 }
 
-void get_loop(BinaryReader& r, LoopState& s)
+void get_loop(BinaryReader& r, LoopState& s, std::uint32_t version, const components::ContactStiffness& fixed)
 {
     r.expect_tag("LOOP");
     s.output_index = r.get<std::int64_t>();
@@ -329,7 +352,7 @@ void get_loop(BinaryReader& r, LoopState& s)
     const auto n = r.get<std::uint64_t>();
     if (n > max_entries) r.fail(std::to_string(n) + " samples");
     s.samples.assign(n, Sample{});
-    for (auto& sample : s.samples) get_sample(r, sample);
+    for (auto& sample : s.samples) get_sample(r, sample, version, fixed);
 }
 
 // The scene text without its comment lines: the header names the file the scene came from,
@@ -384,6 +407,23 @@ std::string with_contact_integrator(const std::string& key)
     const std::size_t end = key.find('\n', at + 1);
     std::string out = key;
     out.insert(end == std::string::npos ? out.size() : end, "\ncontact_integrator = \"explicit\"\nspring_dt_bound = 0.0");
+    return out;
+}
+
+// The scene of a checkpoint from a build without the stiffness feedback: kn = "auto" was the
+// rate rule there, so the key reads auto_stiffness = "rate" (a resume passes that setting).
+std::string with_auto_stiffness(const std::string& key)
+{
+    if (key.find("\nauto_stiffness = ") != std::string::npos) return key;
+    std::size_t at = key.find("\nkt = ");
+    if (at == std::string::npos) at = key.find("\nkn = ");
+    if (at == std::string::npos) return key;
+    const std::size_t end = key.find('\n', at + 1);
+    PhysicsSpec defaults;
+    if (key.find("\nkn = \"auto\"") != std::string::npos) defaults.auto_stiffness = AutoStiffness::rate;
+    std::string out = key;
+    const std::string lines = stiffness_feedback_lines(defaults);
+    out.insert(end == std::string::npos ? out.size() : end, "\n" + lines.substr(0, lines.size() - 1));
     return out;
 }
 
@@ -506,13 +546,13 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     const Verified v = verify(bytes, source);
     BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
-    const std::string stored = with_contact_integrator(without_comment_lines(r.get_string()));
+    const std::string stored = with_auto_stiffness(with_contact_integrator(without_comment_lines(r.get_string())));
     const std::string wanted = without_comment_lines(scene_key);
     if (stored != wanted)
         throw Error(source + ": written for another scene (" + first_difference(stored, wanted) +
                     "); resume with the scene of that run or start a new run folder");
     get_world(r, world, v.n, v.n_pairs, v.version);
-    get_loop(r, loop);
+    get_loop(r, loop, v.version, world.stiffness);
     r.expect_tag("END.");
     if (!r.done()) r.fail("bytes after the end marker");
 }

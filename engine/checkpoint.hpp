@@ -2,7 +2,7 @@
 // A checkpoint holds every piece of state that the next step reads: particles, cell (LE shift
 // or KR basis and strain since the remap), the pair list with its contact springs and states,
 // the neighbour bookkeeping, clock, integrator, the solver's carried state (factored matrix,
-// warm starts), stress, microstructure histograms, and the run loop's own state (output
+// warm starts), stress, the contact stiffnesses and their feedback, microstructure histograms, and the run loop's own state (output
 // schedule, the samples averaged so far, the sizes of the output files).  What it leaves out
 // (pair forces, the numeric factor) is a pure function of it: StepProgram::restore rebuilds it.
 //
@@ -26,8 +26,10 @@ namespace engine {
 // Version 2 added the per-stage warm starts of the iterative solves, version 3 the automatic
 // solver's cost-model inputs, version 4 its latest limit (summary.json reports it); older files
 // still load (their stage warm starts are empty, so the first solves start from the last total
-// velocity; without the inputs the next pattern is analysed; the limit is 0 until the next solve).
-inline constexpr std::uint32_t checkpoint_format_version = 4;
+// velocity; without the inputs the next pattern is analysed; the limit is 0 until the next solve);
+// version 5 the contact stiffnesses in use and their feedback's window (older files hold the
+// scene's fixed kn, kt: their scene key says auto_stiffness = "rate" when kn is "auto").
+inline constexpr std::uint32_t checkpoint_format_version = 5;
 inline constexpr std::uint32_t oldest_checkpoint_format_version = 1;
 
 // The run loop's state between two steps.

@@ -3,7 +3,8 @@
 // coefficients), then step() repeatedly; evaluate() solves at the current state and computes
 // the stress (used at t = 0 and at the end); request_stress() makes the next step's predictor
 // solve also compute the stress (an output time was reached exactly); observe() samples the
-// microstructure at an output state; restore() resumes from a loaded checkpoint.
+// microstructure at an output state; restore() resumes from a loaded checkpoint (with the
+// stiffnesses it holds).
 #pragma once
 
 #include "engine/world.hpp"
@@ -27,6 +28,9 @@ public:
     // After a checkpoint was loaded into the world: recompute what the checkpoint leaves out
     // (the pair forces, the solver's factor) exactly as the interrupted run held them.
     virtual void restore(World& world) = 0;
+    // World::stiffness changed between two steps (physics.md 8.6): the laws take the new kn, kt
+    // and the pair forces of the current state are recomputed with them.
+    virtual void stiffness_changed(World& world) = 0;
     // Lines the run prints once before it starts (settings that give an unresolved answer).
     virtual std::vector<std::string> warnings() const { return {}; }
     virtual std::string schedule_dot() const = 0;

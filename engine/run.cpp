@@ -5,6 +5,7 @@
 #include "engine/interrupt.hpp"
 #include "engine/run_output.hpp"
 #include "engine/state_checks.hpp"
+#include "engine/stiffness_feedback.hpp"
 
 #include <unistd.h>
 
@@ -83,6 +84,7 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
     const double checkpoint_interval = scene.output.checkpoint_interval;
     const double transient = scene.output.transient ? *scene.output.transient : 0.5 * total;
     const std::string scene_key = checkpoint_scene_key(scene);
+    const StiffnessFeedback feedback = StiffnessFeedback::of(scene);
     const auto stop_requested = options.stop_requested ? options.stop_requested : [] { return interrupt_requested(); };
 
     for (const std::string& line : program.warnings()) log << line << '\n';
@@ -147,6 +149,8 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
                 Sample s = make_sample(world, scene, loop.dt_since_output / std::max<long>(loop.steps_since_output, 1));
                 s.strain = loop.output_index * interval;
                 out.write_sample(s);
+                if (feedback.take(world.stiffness, s.strain, s.max_overlap, s.max_stretch))
+                    program.stiffness_changed(world);
                 loop.pending_sample = false;
                 loop.dt_since_output = 0;
                 loop.steps_since_output = 0;

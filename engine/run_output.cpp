@@ -36,6 +36,9 @@ Sample make_sample(const World& world, const Scene& scene, double dt_in_use)
     s.contacts_per_particle = 2.0 * st.contacts / n;
     s.sliding_fraction = st.contacts > 0 ? static_cast<double>(st.sliding) / st.contacts : 0.0;
     s.max_overlap = st.max_overlap;
+    s.max_stretch = st.max_stretch;
+    s.kn = world.stiffness.kn;
+    s.kt = world.stiffness.kt;
     s.dt = dt_in_use;
     s.residual = world.linear.last_residual;
     s.solver_iterations = world.linear.last_iterations;
@@ -138,11 +141,11 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir, const std::vect
     series_ << "# suspflow time series; flow " << (shear ? "shear" : "extension") << ", rate eps_dot/eps_dot0 = "
             << scene.rate << "\n# units: strain = 2 eps_dot t; kappa, lambda0, lambda3, eta in eta0; p, N1, N2 in eta0 eps_dot;"
             << " angle in degrees; Z contacts per particle; max_overlap in a; dt in strain;"
-            << " residual: relative residual of the latest solve;"
+            << " residual: relative residual of the latest solve; max_stretch in a; kn, kt in F_H;"
             << " s??_FR: total stress in F_R(0)/a^2 (lab frame)\n";
     series_ << "strain\tkappa\tlambda0\tlambda3\tangle_deg\tp\t"
             << (shear ? "eta\tN1\tN2" : "eta_E") << "\tkappa_hydro\tkappa_contact\tkappa_repulsive\tp_contact\tp_repulsive\tZ\tsliding_fraction\tmax_overlap\tdt"
-            << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\tresidual\tpcg_iterations\torder\n";
+            << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\tresidual\tpcg_iterations\torder\tmax_stretch\tkn\tkt\n";
     if (scene.output.snapshot_interval > 0) snapshots_.open(snapshots, std::ios::trunc);
 }
 
@@ -174,7 +177,8 @@ void RunOutput::write_sample(const Sample& s)
          << s.max_overlap << '\t' << s.dt;
     const auto& f = s.sigma_repulsive_units;
     line << '\t' << f(0, 0) << '\t' << f(1, 1) << '\t' << f(2, 2) << '\t' << f(0, 1) << '\t' << f(0, 2) << '\t'
-         << f(1, 2) << '\t' << s.residual << '\t' << s.solver_iterations << '\t' << s.order << '\n';
+         << f(1, 2) << '\t' << s.residual << '\t' << s.solver_iterations << '\t' << s.order << '\t'
+         << s.max_stretch << '\t' << s.kn << '\t' << s.kt << '\n';
     // One write and a flush per row, so readers never see a partial line except a torn last one.
     series_ << line.str();
     series_.flush();
@@ -218,7 +222,7 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     const bool shear = scene_.flow == FlowType::shear;
     j << "{\n  \"flow\": \"" << (shear ? "shear" : "extension") << "\",\n  \"rate\": " << scene_.rate << ",\n";
     j << "  \"n_particles\": " << world.particles.size() << ",\n";
-    j << "  \"units\": \"kappa, lambda0, lambda3, eta in eta0; pressure, N1, N2 in eta0 eps_dot; angle in degrees; overlap in a\",\n";
+    j << "  \"units\": \"kappa, lambda0, lambda3, eta in eta0; pressure, N1, N2 in eta0 eps_dot; angle in degrees; overlap, stretch in a; kn, kt in F_H\",\n";
     entry("kappa", stat([](const Sample& s) { return s.total.kappa; }));
     entry("lambda0", stat([](const Sample& s) { return s.total.lambda0; }));
     entry("lambda3", stat([](const Sample& s) { return s.total.lambda3; }));
@@ -239,6 +243,11 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     double worst = 0;
     for (const auto& s : samples_) worst = std::max(worst, s.max_overlap);
     j << "  \"max_overlap_whole_run\": " << worst << ",\n";
+    entry("max_stretch", stat([](const Sample& s) { return s.max_stretch; }));
+    entry("kn", stat([](const Sample& s) { return s.kn; }));
+    entry("kt", stat([](const Sample& s) { return s.kt; }));
+    j << "  \"kn_final\": " << world.stiffness.kn << ",\n  \"kt_final\": " << world.stiffness.kt
+      << ",\n  \"stiffness_adjustments\": " << world.stiffness.adjustments << ",\n";
     double residual = 0;
     for (const auto& s : samples_) residual = std::max(residual, s.residual);
     j << "  \"max_residual_sampled\": " << residual << ",\n";

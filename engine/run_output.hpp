@@ -25,6 +25,8 @@ struct Sample {
     double residual = 0;                // latest solve: max relative residual over right-hand sides
     int solver_iterations = 0;          // latest solve: pcg iterations (0 = direct)
     double order = 0;                   // layer order of the output state (systems/microstructure)
+    double max_stretch = 0;             // largest tangential spring stretch |xi| (a)
+    double kn = 0, kt = 0;              // contact stiffnesses in use (F_H; physics.md 8.6)
 };
 
 Sample make_sample(const World& world, const Scene& scene, double dt_in_use);

@@ -11,6 +11,16 @@ double auto_kn(double rate)
     return 1e4 * std::min(grow, 100.0);
 }
 
+bool kn_feedback(const Scene& scene)
+{
+    return !scene.physics.kn && scene.physics.auto_stiffness == AutoStiffness::feedback;
+}
+
+bool kt_feedback(const Scene& scene)
+{
+    return kn_feedback(scene) && !scene.physics.kt;
+}
+
 double resolved_kn(const Scene& scene)
 {
     return scene.physics.kn ? *scene.physics.kn : auto_kn(scene.rate);

@@ -19,6 +19,9 @@ enum class Integrator { predictor_corrector, euler };
 // or forces of the step's start state only (stable while kt M_t dt < 2).
 enum class ContactIntegrator { implicit_springs, explicit_springs };
 enum class RepulsionPrefactor { derjaguin, unit };
+// What kn = "auto" means (physics.md 8.6): a feedback on overlap and stretch targets, or the
+// fixed rate rule auto_kn of older builds.
+enum class AutoStiffness { feedback, rate };
 enum class Ordering { automatic, amd, metis, cholmod };   // cholmod: CHOLMOD's own default choice
 enum class Solver { direct, pcg, block_jacobi, automatic };
 
@@ -50,6 +53,10 @@ struct PhysicsSpec {
     std::optional<double> kn;          // F_H; unset = automatic from the rate (auto_kn)
     std::optional<double> kt;          // F_H; unset = kn / 2
     std::optional<std::string> stiffness_table;  // kn, kt above came from this file's row of the rate
+    AutoStiffness auto_stiffness = AutoStiffness::feedback;  // the meaning of kn = "auto"
+    double overlap_target = 0.003;     // feedback: largest overlap of a window's output states (a), (0, 0.1]
+    double stretch_target = 0.0025;    // feedback with kt "auto" too: largest spring stretch |xi| (a), (0, 1]
+    double stiffness_window = 0.1;     // feedback: strain between adjustments, >= output.interval
     double contact_relaxation_time = 1e-3;  // t_c (1/gamma_dot_ref); <= 0 selects zeta_c = 1/delta
 };
 
@@ -101,9 +108,16 @@ struct Scene {
     OutputSpec output;
 };
 
-// Normal stiffness used when the scene leaves kn unset: 1e4 F_H up to rate 0.02, rising as
-// rate^2.5 to 1e5 at 0.05 and capped at 1e6, so overlaps stay below ~5% of a (issue 3 item 9).
+// The rate rule for kn: 1e4 F_H up to rate 0.02, rising as rate^2.5 to 1e5 at 0.05 and capped
+// at 1e6.  With auto_stiffness = "rate" it is kn; with "feedback" the value the feedback starts from.
 double auto_kn(double rate);
+
+// Whether the feedback of physics.md 8.6 moves kn (kn "auto" with auto_stiffness = "feedback")
+// and kt (kt "auto" as well).
+bool kn_feedback(const Scene& scene);
+bool kt_feedback(const Scene& scene);
+// The range the feedback keeps kn in (F_H); kt stays in half of it.
+inline constexpr double feedback_kn_min = 1e4, feedback_kn_max = 1e7;
 
 // The largest spring rate times dt of each contact integrator by default (physics.md 8.5):
 // explicit 1 (half its stability limit); implicit 0, no bound: its accuracy does not scale with kt,
@@ -111,7 +125,7 @@ double auto_kn(double rate);
 double auto_spring_dt_bound(ContactIntegrator integrator);
 double resolved_spring_dt_bound(const Scene& scene);
 
-// The resolved stiffnesses of a scene.
+// The resolved stiffnesses of a scene: with the feedback on, those it starts from.
 double resolved_kn(const Scene& scene);
 double resolved_kt(const Scene& scene);
 

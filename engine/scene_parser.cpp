@@ -184,6 +184,8 @@ const Choices<LubricationModel> lubrication_names{{"none", LubricationModel::non
                                                   {"tangential", LubricationModel::tangential}};
 const Choices<RepulsionPrefactor> prefactor_names{{"derjaguin", RepulsionPrefactor::derjaguin},
                                                   {"unit", RepulsionPrefactor::unit}};
+const Choices<AutoStiffness> auto_stiffness_names{{"feedback", AutoStiffness::feedback},
+                                                   {"rate", AutoStiffness::rate}};
 const Choices<Integrator> integrator_names{{"predictor-corrector", Integrator::predictor_corrector},
                                            {"euler", Integrator::euler}};
 const Choices<ContactIntegrator> contact_integrator_names{{"implicit", ContactIntegrator::implicit_springs},
@@ -576,7 +578,8 @@ void read_physics(const Context& ctx, Scene& s)
     auto& ph = s.physics;
     p.allow({"lubrication", "lub_regularisation", "lub_max_gap", "drag", "repulsion", "repulsion_length",
              "repulsion_prefactor", "contacts", "mu", "mu_static", "mu_dynamic", "kn", "kt",
-             "stiffness_table", "contact_relaxation_time"});
+             "stiffness_table", "auto_stiffness", "overlap_target", "stretch_target", "stiffness_window",
+             "contact_relaxation_time"});
     set_if(p.choice("lubrication", lubrication_names), ph.lubrication);
     set_if(p.number("lub_regularisation", open_open(0, 1)), ph.lub_regularisation);
     set_if(p.number("lub_max_gap", open_closed(0, 2)), ph.lub_max_gap);
@@ -627,7 +630,26 @@ void read_physics(const Context& ctx, Scene& s)
         ph.kt = row.kt;
         ph.stiffness_table = *table;
     }
+    set_if(p.choice("auto_stiffness", auto_stiffness_names), ph.auto_stiffness);
+    set_if(p.number("overlap_target", open_closed(0, 0.1)), ph.overlap_target);
+    set_if(p.number("stretch_target", open_closed(0, 1)), ph.stretch_target);
+    set_if(p.number("stiffness_window", gt(0)), ph.stiffness_window);
     set_if(p.number("contact_relaxation_time", finite()), ph.contact_relaxation_time);
+}
+
+// The feedback adjusts at output states, so its window holds at least one of them; the default
+// window grows to a longer output interval.
+void check_stiffness_window(const Context& ctx, Scene& s)
+{
+    if (s.physics.stiffness_window >= s.output.interval - 1e-12) return;
+    const Section p(ctx, ctx.root.get_as<toml::table>("physics"), "physics");
+    if (!p.has("stiffness_window")) {
+        s.physics.stiffness_window = s.output.interval;
+        return;
+    }
+    if (kn_feedback(s))
+        p.out_of_range("stiffness_window",
+                       "stiffness_window >= output.interval (" + short_number(s.output.interval) + ")");
 }
 
 void read_numerics(const Context& ctx, Scene& s)
@@ -723,6 +745,7 @@ Scene validate(const Context& ctx)
     read_physics(ctx, s);
     read_numerics(ctx, s);
     read_output(ctx, s);
+    check_stiffness_window(ctx, s);
     return s;
 }
 
@@ -800,6 +823,16 @@ dir = "runs/default"
     return text;
 }
 
+std::string stiffness_feedback_lines(const PhysicsSpec& p)
+{
+    std::ostringstream o;
+    o << "auto_stiffness = " << toml_quoted(name_of(auto_stiffness_names, p.auto_stiffness)) << "\n";
+    o << "overlap_target = " << number17(p.overlap_target) << "\n";
+    o << "stretch_target = " << number17(p.stretch_target) << "\n";
+    o << "stiffness_window = " << number17(p.stiffness_window) << "\n";
+    return o.str();
+}
+
 std::string scene_to_toml(const Scene& s)
 {
     std::string source = s.source;
@@ -842,6 +875,7 @@ std::string scene_to_toml(const Scene& s)
     if (p.stiffness_table) o << "# kn, kt from the stiffness table " << *p.stiffness_table << "\n";
     o << "kn = " << (p.kn ? number17(*p.kn) : str("auto")) << "\n";
     if (p.kt) o << "kt = " << number17(*p.kt) << "\n";
+    o << stiffness_feedback_lines(p);
     o << "contact_relaxation_time = " << number17(p.contact_relaxation_time) << "\n";
 
     const auto& n = s.numerics;

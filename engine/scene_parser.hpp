@@ -19,5 +19,7 @@ const std::string& default_scene_text();
 
 // The resolved scene as TOML (echoed into the run folder); parsing it gives the same Scene.
 std::string scene_to_toml(const Scene& scene);
+// The lines of [physics] for the stiffness feedback (physics.md 8.6), as scene_to_toml writes them.
+std::string stiffness_feedback_lines(const PhysicsSpec& physics);
 
 }  // namespace engine

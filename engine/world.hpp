@@ -9,6 +9,7 @@
 #include "components/linear.hpp"
 #include "components/microstructure.hpp"
 #include "components/pairs.hpp"
+#include "components/stiffness.hpp"
 #include "components/particles.hpp"
 #include "components/stress.hpp"
 
@@ -33,6 +34,7 @@ struct World {
     components::Flow flow;
     components::Linear linear;
     components::Stress stress;
+    components::ContactStiffness stiffness;
     components::Microstructure microstructure;
     components::Clock clock;
     components::IntegratorState integrator;

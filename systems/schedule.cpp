@@ -1,6 +1,7 @@
 #include "systems/schedule.hpp"
 
 #include "engine/pipeline.hpp"
+#include "engine/stiffness_feedback.hpp"
 #include "systems/contacts.hpp"
 #include "systems/deform.hpp"
 #include "systems/integrate.hpp"
@@ -28,25 +29,22 @@ public:
     Program(const engine::Scene& scene, engine::World& world, bool serial) : world_(world)
     {
         const auto& ph = scene.physics;
-        const double kn = engine::resolved_kn(scene);
+        physics_ = ph;
+        world.stiffness = engine::initial_stiffness(scene);
         law_.contacts = ph.contacts;
         law_.friction = ph.contacts && ph.mu_static > 0;
-        law_.kn = kn;
-        law_.kt = engine::resolved_kt(scene);
         law_.mu_static = ph.mu_static;
         law_.mu_dynamic = ph.mu_dynamic;
 
         neighbours_.skin = scene.numerics.skin;
         neighbours_.lub_max_gap = ph.lub_max_gap;
-        lubrication_.law = make_lubrication_law(ph, kn);
-        contacts_.law = law_;
-        contacts_.dashpot = lubrication_.law;
         const bool euler = scene.numerics.integrator == engine::Integrator::euler;
         implicit_ = ph.contacts && scene.numerics.contact_integrator == engine::ContactIntegrator::implicit_springs;
         law_.restick_on_reversal = implicit_;
         contacts_.implicit_springs = implicit_;
-        corrector_contacts_ = contacts_;
+        corrector_contacts_.implicit_springs = implicit_;
         corrector_contacts_.corrector = true;
+        take_stiffness(world.stiffness);
         repulsion_.law.scale = 1.0 / scene.rate;
         repulsion_.law.length = ph.repulsion_length;
         repulsion_.law.prefactor = ph.repulsion_prefactor;
@@ -73,7 +71,9 @@ public:
         control_.dt_max = scene.numerics.dt_max;
         control_.fixed_dt = scene.numerics.fixed_dt;
         euler_ = euler;
-        if (ph.contacts) bound_springs(scene, world, so.drag);
+        drag_ = so.drag;
+        spring_dt_bound_ = engine::resolved_spring_dt_bound(scene);
+        if (ph.contacts) bound_springs(scene, world);
 
         for (Pipeline* p : {&init_, &eval_, &step_, &restore_}) p->set_serial(serial);
         build_init();
@@ -94,9 +94,17 @@ public:
     void observe(engine::World& world, bool accumulate) override { Observe{}(world, accumulate); }
     void restore(engine::World& world) override
     {
+        take_stiffness(world.stiffness);
+        if (physics_.contacts) bound_springs_by(world);
         neighbours_.adopt(world);
         restore_.run();
         solve_.restore(world);
+    }
+    void stiffness_changed(engine::World& world) override
+    {
+        take_stiffness(world.stiffness);
+        if (physics_.contacts) bound_springs_by(world);
+        restore_.run();
     }
     std::vector<std::string> warnings() const override { return warnings_; }
     std::string schedule_dot() const override { return step_.to_dot(); }
@@ -104,6 +112,7 @@ public:
 
 private:
     engine::World& world_;
+    engine::PhysicsSpec physics_;
     ContactLaw law_;
     Neighbours neighbours_;
     Lubrication lubrication_;
@@ -113,27 +122,50 @@ private:
     Stress stress_;
     StepControl control_;
     bool with_repulsion_ = true, with_contacts_ = true, euler_ = false, implicit_ = false;
+    double drag_ = 1, spring_dt_bound_ = 0;
     std::vector<std::string> warnings_;
     bool stress_requested_ = false;
     Pipeline init_, eval_, step_, restore_;
 
     PairUpdate pair_update(PairStage stage) const { return PairUpdate{stage, neighbours_.lub_max_gap, law_}; }
 
-    // Bound the adaptive step by spring_dt_bound over the fastest spring rate of the radii present
-    // (physics.md 8.5); with explicit springs warn once when a fixed or minimum step passes the
-    // stability limit.
-    void bound_springs(const engine::Scene& scene, const engine::World& world, double drag)
+    // The stiffnesses in use enter the contact law, the dashpot (4 kn t_c) and both contact systems.
+    void take_stiffness(const components::ContactStiffness& k)
+    {
+        law_.kn = k.kn;
+        law_.kt = k.kt;
+        lubrication_.law = make_lubrication_law(physics_, k.kn);
+        contacts_.law = corrector_contacts_.law = law_;
+        contacts_.dashpot = corrector_contacts_.dashpot = lubrication_.law;
+    }
+
+    // The fastest spring rate of the radii present (physics.md 8.5).
+    SpringRate fastest_spring(const engine::World& world) const
     {
         const auto& radius = world.particles.radius;
         const double lo = radius.size() ? radius.minCoeff() : 1.0, hi = radius.size() ? radius.maxCoeff() : 1.0;
         SpringRate worst;
         for (const auto& [ai, aj] : {std::pair{lo, lo}, std::pair{lo, hi}, std::pair{hi, hi}}) {
-            const SpringRate r = spring_rate(ai, aj, law_, lubrication_.law, drag);
+            const SpringRate r = spring_rate(ai, aj, law_, lubrication_.law, drag_);
             if (r.rate > worst.rate) worst = r;
         }
+        return worst;
+    }
+
+    // Bound the adaptive step by spring_dt_bound over the fastest spring rate; returns that rate.
+    SpringRate bound_springs_by(const engine::World& world)
+    {
+        const SpringRate worst = fastest_spring(world);
+        control_.spring_dt_max = spring_dt_bound_ > 0 && worst.rate > 0 ? spring_dt_bound_ / worst.rate : 0.0;
+        return worst;
+    }
+
+    // The bound, and with explicit springs one warning when a fixed or minimum step passes the
+    // stability limit.
+    void bound_springs(const engine::Scene& scene, const engine::World& world)
+    {
+        const SpringRate worst = bound_springs_by(world);
         if (!(worst.rate > 0)) return;
-        const double bound = engine::resolved_spring_dt_bound(scene);
-        if (bound > 0) control_.spring_dt_max = bound / worst.rate;
         if (implicit_) return;
         const double forced = scene.numerics.fixed_dt ? *scene.numerics.fixed_dt : scene.numerics.dt_min;
         if (forced * worst.rate <= 2.0) return;
@@ -162,9 +194,9 @@ private:
 
     NodeId add_stage(Pipeline& p, PairStage stage)
     {
-        PairUpdate update = pair_update(stage);
+        // Built at each call: the law's stiffnesses may have moved since the graph was wired.
         return p.add(std::string(PairUpdate::name) + "_" + stage_name(stage), PairUpdate::access(),
-                     [update, this] { update(world_); });
+                     [stage, this] { pair_update(stage)(world_); });
     }
 
     static const char* stage_name(PairStage s)
@@ -183,9 +215,8 @@ private:
     {
         const NodeId nb = p.add_system(neighbours_, world_);
         if (before >= 0) p.after(before, nb);
-        PairUpdate refresh = pair_update(PairStage::refresh);
-        const NodeId rf = p.add("pair_update_refresh", PairUpdate::access(), [refresh, always_refresh, this] {
-            if (always_refresh || world_.neighbours.rebuilt_this_step) refresh(world_);
+        const NodeId rf = p.add("pair_update_refresh", PairUpdate::access(), [always_refresh, this] {
+            if (always_refresh || world_.neighbours.rebuilt_this_step) pair_update(PairStage::refresh)(world_);
         });
         p.after(nb, rf);
         return rf;

@@ -99,16 +99,18 @@ void Stress::operator()(engine::World& world) const
     out.valid = true;
 
     int contacts = 0, sliding = 0;
-    double overlap = 0;
+    double overlap = 0, stretch = 0;
     for (std::size_t p = 0; p < pairs.size(); ++p) {
         if (!pairs.contact[p]) continue;
         ++contacts;
         sliding += pairs.sliding[p];
         overlap = std::max(overlap, radius[pairs.i[p]] + radius[pairs.j[p]] - pairs.distance[p]);
+        stretch = std::max(stretch, pairs.xi.col(static_cast<Eigen::Index>(p)).norm());
     }
     out.contacts = contacts;
     out.sliding = sliding;
     out.max_overlap = overlap;
+    out.max_stretch = stretch;
 }
 
 }  // namespace systems

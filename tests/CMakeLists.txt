@@ -18,6 +18,7 @@ suspflow_test_binary(engine_tests
     engine/pipeline_test.cpp
     engine/response_functions_test.cpp
     engine/scene_parser_test.cpp
+    engine/stiffness_feedback_test.cpp
 )
 
 suspflow_test_binary(systems_tests
@@ -38,6 +39,7 @@ suspflow_test_binary(systems_tests
     systems/reference_steps_test.cpp
     systems/reference_t0_test.cpp
     systems/smoke_run_test.cpp
+    systems/stiffness_feedback_run_test.cpp
     systems/repulsion_law_test.cpp
     systems/resistance_functions_test.cpp
 )

@@ -78,6 +78,10 @@ void expect_same_scene(const Scene& a, const Scene& b)
     EXPECT_EQ(p.kn, q.kn);
     EXPECT_EQ(p.kt, q.kt);
     EXPECT_EQ(p.contact_relaxation_time, q.contact_relaxation_time);
+    EXPECT_EQ(p.auto_stiffness, q.auto_stiffness);
+    EXPECT_EQ(p.overlap_target, q.overlap_target);
+    EXPECT_EQ(p.stretch_target, q.stretch_target);
+    EXPECT_EQ(p.stiffness_window, q.stiffness_window);
     const auto &n = a.numerics, &m = b.numerics;
     EXPECT_EQ(n.integrator, m.integrator);
     EXPECT_EQ(n.contact_integrator, m.contact_integrator);
@@ -113,7 +117,8 @@ TEST(SceneParser, UnknownKeyNamesTheLineAndTheAllowedKeys)
     EXPECT_EQ(error_of(base + "[physics]\nfriction = 1\n"),
               "scene.toml:7: unknown key physics.friction (allowed in [physics]: lubrication, "
               "lub_regularisation, lub_max_gap, drag, repulsion, repulsion_length, repulsion_prefactor, "
-              "contacts, mu, mu_static, mu_dynamic, kn, kt, stiffness_table, contact_relaxation_time)");
+              "contacts, mu, mu_static, mu_dynamic, kn, kt, stiffness_table, auto_stiffness, overlap_target, "
+              "stretch_target, stiffness_window, contact_relaxation_time)");
     // The first unknown key in file order, not in alphabetical order.
     EXPECT_EQ(error_of(base + "[output]\nzz = 1\naa = 2\n").substr(0, 37),
               "scene.toml:7: unknown key output.zz (");
@@ -686,4 +691,41 @@ TEST(SceneParser, ContactIntegratorAndSpringBoundTakeTheirNamesAndRange)
               std::string::npos);
     EXPECT_NE(error_of(base + "[numerics]\nspring_dt_bound = -1\n").find("scene.toml:7: numerics.spring_dt_bound"),
               std::string::npos);
+}
+
+// The stiffness feedback (physics.md 8.6): its defaults, names, ranges, and a window that holds
+// at least one output state.
+TEST(SceneParser, StiffnessFeedbackKeysTakeTheirNamesAndRanges)
+{
+    const Scene d = engine::parse_scene_text(base, "s");
+    EXPECT_EQ(d.physics.auto_stiffness, engine::AutoStiffness::feedback);
+    EXPECT_TRUE(engine::kn_feedback(d));
+    EXPECT_TRUE(engine::kt_feedback(d));
+    const Scene r = engine::parse_scene_text(base + "[physics]\nauto_stiffness = \"rate\"\noverlap_target = 0.01\n"
+                                                    "stretch_target = 0.02\nstiffness_window = 0.5\n", "s");
+    EXPECT_EQ(r.physics.auto_stiffness, engine::AutoStiffness::rate);
+    EXPECT_FALSE(engine::kn_feedback(r));
+    EXPECT_EQ(r.physics.overlap_target, 0.01);
+    EXPECT_EQ(r.physics.stretch_target, 0.02);
+    EXPECT_EQ(r.physics.stiffness_window, 0.5);
+    expect_round_trip(r);
+    EXPECT_FALSE(engine::kt_feedback(engine::parse_scene_text(base + "[physics]\nkt = 1e4\n", "s")));
+    EXPECT_FALSE(engine::kn_feedback(engine::parse_scene_text(base + "[physics]\nkn = 1e4\n", "s")));
+    EXPECT_EQ(error_of(base + "[physics]\nauto_stiffness = \"rule\"\n"),
+              "scene.toml:7: physics.auto_stiffness = \"rule\" is not allowed; expected one of feedback, rate");
+    EXPECT_EQ(error_of(base + "[physics]\noverlap_target = 0\n"),
+              "scene.toml:7: physics.overlap_target = 0 is out of range; expected 0 < overlap_target <= 0.1");
+    EXPECT_EQ(error_of(base + "[physics]\noverlap_target = 0.2\n"),
+              "scene.toml:7: physics.overlap_target = 0.2 is out of range; expected 0 < overlap_target <= 0.1");
+    EXPECT_EQ(error_of(base + "[physics]\nstretch_target = -1e-3\n"),
+              "scene.toml:7: physics.stretch_target = -0.001 is out of range; expected 0 < stretch_target <= 1");
+    EXPECT_EQ(error_of(base + "[physics]\nstiffness_window = 0\n"),
+              "scene.toml:7: physics.stiffness_window = 0 is out of range; expected stiffness_window > 0");
+    EXPECT_EQ(error_of(base + "[physics]\nstiffness_window = 0.005\n"),
+              "scene.toml:7: physics.stiffness_window = 0.005 is out of range; expected stiffness_window >= "
+              "output.interval (0.01)");
+    EXPECT_EQ(engine::parse_scene_text(base + "[output]\ninterval = 0.2\n", "s").physics.stiffness_window, 0.2)
+        << "the default window grows to the output interval";
+    EXPECT_NO_THROW(engine::parse_scene_text(base + "[physics]\nkn = 1e5\nstiffness_window = 0.005\n", "s"))
+        << "a fixed kn has no window to check";
 }

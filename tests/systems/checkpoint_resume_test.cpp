@@ -90,13 +90,17 @@ Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stop
 }
 
 void expect_same_run(FlowType flow, double rate, double strain, const std::string& name, double stop_before,
-                     engine::Solver solver = engine::Solver::pcg, int switch_iterations = 50)
+                     engine::Solver solver = engine::Solver::pcg, int switch_iterations = 50,
+                     double stiffness_window = 0.1)
 {
     engine::Scene whole = test_support::small_run_scene(flow, rate, strain, name + "_whole");
     engine::Scene parts = test_support::small_run_scene(flow, rate, strain, name + "_parts");
     whole.numerics.solver = parts.numerics.solver = solver;
     whole.numerics.switch_iterations = parts.numerics.switch_iterations = switch_iterations;
+    whole.physics.stiffness_window = parts.physics.stiffness_window = stiffness_window;
     const Outcome a = run_whole(whole);
+    const std::string summary = test_support::read_file(whole.output.dir + "/summary.json");
+    EXPECT_EQ(summary.find("\"stiffness_adjustments\": 0,"), std::string::npos) << "the stiffness feedback moved kn";
 
     // A random step in the part of the run before `stop_before` (and after the first output),
     // and before the last step: a stop requested after the last step finds the run complete.
@@ -131,6 +135,13 @@ TEST(CheckpointResume, ShearInterruptedAtARandomStepRepeatsTheRunBitwise)
 TEST(CheckpointResume, ExtensionInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
 {
     expect_same_run(FlowType::extension, 0.02, 2.0, "resume_extension", 1.85);
+}
+
+// The stiffness feedback adjusts kn, kt every three outputs, so the stop falls inside a window
+// and the resumed run must take that window's maxima from the checkpoint.
+TEST(CheckpointResume, StiffnessFeedbackAdjustingEveryThreeOutputsRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_feedback", 0.3, engine::Solver::pcg, 50, 0.03);
 }
 
 // The automatic solver switches from block-Jacobi to the factor within the run (switch 50).
@@ -172,11 +183,12 @@ OldRun resume_old_run(std::uint32_t version)
     std::uint32_t found = 0;
     std::memcpy(&found, bytes.data() + 8, 4);
     EXPECT_EQ(found, version);
-    // Those builds had explicit springs without a spring bound on dt: the resumed run says so, as a
-    // user's would.
+    // Those builds had explicit springs without a spring bound on dt and kn "auto" by the rate rule:
+    // the resumed run says so, as a user's would.
     const engine::Scene scene = engine::parse_scene_file(
         (o.dir / "scene.toml").string(),
-        {"output.dir=" + o.dir.string(), "numerics.contact_integrator=explicit", "numerics.spring_dt_bound=0"});
+        {"output.dir=" + o.dir.string(), "numerics.contact_integrator=explicit", "numerics.spring_dt_bound=0",
+         "physics.auto_stiffness=rate"});
     o.loaded = test_support::setup_run(scene);
     engine::LoopState loop;
     engine::parse_checkpoint(bytes, name, engine::checkpoint_scene_key(scene), o.loaded->world, loop);
@@ -258,6 +270,26 @@ TEST_F(CheckpointFormat, RoundTripGivesTheSameBytes)
     EXPECT_EQ(fresh->world.clock.step, 40);
     EXPECT_GT(fresh->world.pairs.size(), 0u);
     EXPECT_TRUE(engine::serialize_checkpoint(fresh->world, loop, key) == bytes);
+}
+
+// The feedback's state (physics.md 8.6) in the middle of a window comes back field by field.
+TEST_F(CheckpointFormat, TheStiffnessFeedbackStateRoundTrips)
+{
+    engine::World& w = setup->world;
+    w.stiffness = {1.7e5, 6.1e4, 0.09, 0.0041, 0.0033, 7};
+    w.stress.max_stretch = 0.0029;
+    engine::LoopState loop;
+    const std::string written = engine::serialize_checkpoint(w, loop, key);
+    auto fresh = test_support::setup_run(scene);
+    engine::parse_checkpoint(written, "ck", key, fresh->world, loop);
+    const auto& k = fresh->world.stiffness;
+    EXPECT_EQ(k.kn, 1.7e5);
+    EXPECT_EQ(k.kt, 6.1e4);
+    EXPECT_EQ(k.window_start, 0.09);
+    EXPECT_EQ(k.largest_overlap, 0.0041);
+    EXPECT_EQ(k.largest_stretch, 0.0033);
+    EXPECT_EQ(k.adjustments, 7u);
+    EXPECT_EQ(fresh->world.stress.max_stretch, 0.0029);
 }
 
 TEST_F(CheckpointFormat, DamageIsRefusedWithTheReason)
