@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(suspflow VERSION 0.3.1 LANGUAGES CXX)
+project(suspflow VERSION 0.4.0 LANGUAGES CXX)
 
 # Release by default: the physics is only useful fast.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

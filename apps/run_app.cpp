@@ -5,6 +5,7 @@
 #include "engine/error.hpp"
 #include "engine/interrupt.hpp"
 #include "engine/run.hpp"
+#include "engine/run_lock.hpp"
 #include "engine/run_output.hpp"
 #include "engine/scene_parser.hpp"
 #include "engine/world_setup.hpp"
@@ -146,6 +147,32 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     } catch (const engine::Error& e) {
         std::cerr << program_name << ": " << e.what() << '\n';
         return 2;
+    }
+    // A bad configuration file (or generator box) is bad input, found before the folder is touched;
+    // a run resumed from a checkpoint takes its particles from there instead.
+    if (!(resume && engine::has_checkpoint(scene.output.dir))) {
+        try {
+            engine::check_scene_configuration(scene);
+        } catch (const engine::Error& e) {
+            std::cerr << program_name << ": " << e.what() << '\n';
+            return 2;
+        }
+    }
+    // The folder's one owner from here to the process's end, before anything in it is read for a
+    // resume or written; --print-schedule touches no folder.
+    std::optional<engine::RunFolderLock> lock;
+    try {
+        if (!print_schedule) lock.emplace(scene.output.dir);
+    } catch (const engine::RunFolderBusy& e) {
+        std::cerr << program_name << ": " << e.what() << '\n';
+        return engine::run_folder_busy_status;
+    } catch (const engine::Error& e) {
+        std::cerr << program_name << ": " << e.what() << '\n';
+        return 3;
+    }
+    if (resume && std::filesystem::exists(summary)) {   // again under the lock: the holder may just have finished
+        std::printf("%s: complete already (%s exists)\n", scene.output.dir.c_str(), summary.c_str());
+        return 0;
     }
 
     try {

@@ -1,12 +1,14 @@
 add_library(suspflow_engine
     cell_geometry.cpp
     configuration.cpp
+    file_io.cpp
     flow_setup.cpp
     packing.cpp
     pipeline.cpp
     checkpoint.cpp
     interrupt.cpp
     run.cpp
+    run_lock.cpp
     state_checks.cpp
     run_output.cpp
     microstructure_output.cpp

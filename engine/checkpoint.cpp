@@ -1,6 +1,7 @@
 #include "engine/checkpoint.hpp"
 
 #include "engine/binary_stream.hpp"
+#include "engine/file_io.hpp"
 #include "engine/scene_parser.hpp"
 
 #include <fcntl.h>
@@ -380,19 +381,6 @@ std::string first_difference(const std::string& a, const std::string& b)
     }
 }
 
-void write_all(int fd, const char* data, std::size_t size, const std::string& path)
-{
-    while (size > 0) {
-        const ssize_t k = ::write(fd, data, size);
-        if (k < 0) {
-            ::close(fd);
-            throw Error("cannot write " + path);
-        }
-        data += k;
-        size -= static_cast<std::size_t>(k);
-    }
-}
-
 }  // namespace
 
 namespace {
@@ -586,10 +574,7 @@ Configuration checkpoint_configuration(const std::string& dir)
 void write_checkpoint(const std::string& dir, const std::string& bytes)
 {
     const std::string path = dir + "/checkpoint.bin", tmp = path + ".tmp", prev = dir + "/checkpoint.prev.bin";
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0) throw Error("cannot write " + tmp);
-    write_all(fd, bytes.data(), bytes.size(), tmp);
-    if (::fsync(fd) != 0 || ::close(fd) != 0) throw Error("cannot flush " + tmp);
+    write_durably(tmp, bytes);   // on failure the previous checkpoint stays as it was
     std::error_code ec;
     if (fs::exists(path, ec)) fs::rename(path, prev, ec);
     fs::rename(tmp, path, ec);

@@ -189,9 +189,12 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
 
     result.steps = world.clock.step;
     result.wall_seconds = wall_before + seconds_since(t0);
-    out.write_summary(transient, result.steps, result.wall_seconds, world);
+    // Completion is the last write: every other output first, then summary.json, and only then
+    // are the checkpoints removed.  A failure before it leaves the latest checkpoint and no
+    // summary, so --resume finishes the run.
     if (observe) out.write_microstructure(world);
-    remove_checkpoints(dir);   // the run is complete: summary.json says so
+    out.write_summary(transient, result.steps, result.wall_seconds, world);
+    remove_checkpoints(dir);
     std::vector<double> kappas;
     for (const auto& s : out.samples()) {
         if (s.strain >= transient - 1e-12) kappas.push_back(s.total.kappa);

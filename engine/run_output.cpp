@@ -1,6 +1,8 @@
 #include "engine/run_output.hpp"
 
 #include "engine/error.hpp"
+#include "engine/file_io.hpp"
+#include "engine/run_lock.hpp"
 #include "engine/scene_parser.hpp"
 #include "engine/units.hpp"
 
@@ -75,7 +77,11 @@ MeanSem block_average(const std::vector<double>& v)
 void refuse_occupied_run_folder(const std::string& dir, bool overwrite)
 {
     std::error_code ec;
-    if (fs::exists(dir, ec) && !fs::is_empty(dir, ec) && !overwrite)
+    bool occupied = false;
+    if (fs::is_directory(dir, ec))
+        for (const auto& entry : fs::directory_iterator(dir, ec))
+            if (entry.path().filename() != run_lock_name) occupied = true;   // the lock alone is no run
+    if (occupied && !overwrite)
         throw Error("run folder " + dir +
                     " exists and is not empty; choose another --out, pass --overwrite to replace it, or --resume to "
                     "continue the run in it");
@@ -87,19 +93,6 @@ void prepare_run_folder(const std::string& dir, bool overwrite)
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw Error("cannot create run folder " + dir + ": " + ec.message());
-}
-
-void write_file_atomically(const std::string& path, const std::string& text)
-{
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::trunc);
-        if (!out) throw Error("cannot write " + tmp);
-        out << text;
-        out.flush();
-        if (!out) throw Error("write to " + tmp + " failed");
-    }
-    fs::rename(tmp, path);
 }
 
 namespace {
@@ -127,41 +120,36 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir, const std::vect
     if (resume_samples) {
         samples_ = *resume_samples;
         cut_back(series, series_bytes);
-        series_.open(series, std::ios::app);
-        if (!series_) throw Error("cannot append to " + series);
+        series_.open(series, false);
         if (scene.output.snapshot_interval > 0) {
             cut_back(snapshots, snapshot_bytes);
-            snapshots_.open(snapshots, std::ios::app);
+            snapshots_.open(snapshots, false);
         }
         return;
     }
-    series_.open(series, std::ios::trunc);
-    if (!series_) throw Error("cannot write " + series);
+    series_.open(series, true);
     const bool shear = scene.flow == FlowType::shear;
-    series_ << "# suspflow time series; flow " << (shear ? "shear" : "extension") << ", rate eps_dot/eps_dot0 = "
+    std::ostringstream header;
+    header << "# suspflow time series; flow " << (shear ? "shear" : "extension") << ", rate eps_dot/eps_dot0 = "
             << scene.rate << "\n# units: strain = 2 eps_dot t; kappa, lambda0, lambda3, eta in eta0; p, N1, N2 in eta0 eps_dot;"
             << " angle in degrees; Z contacts per particle; max_overlap in a; dt in strain;"
             << " residual: relative residual of the latest solve; max_stretch in a; kn, kt in F_H;"
             << " s??_FR: total stress in F_R(0)/a^2 (lab frame)\n";
-    series_ << "strain\tkappa\tlambda0\tlambda3\tangle_deg\tp\t"
+    header << "strain\tkappa\tlambda0\tlambda3\tangle_deg\tp\t"
             << (shear ? "eta\tN1\tN2" : "eta_E") << "\tkappa_hydro\tkappa_contact\tkappa_repulsive\tp_contact\tp_repulsive\tZ\tsliding_fraction\tmax_overlap\tdt"
             << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\tresidual\tpcg_iterations\torder\tmax_stretch\tkn\tkt\n";
-    if (scene.output.snapshot_interval > 0) snapshots_.open(snapshots, std::ios::trunc);
+    series_.append(header.str());
+    if (scene.output.snapshot_interval > 0) snapshots_.open(snapshots, true);
 }
 
 std::uint64_t RunOutput::series_bytes() const
 {
-    std::error_code ec;
-    const auto n = fs::file_size(dir_ + "/timeseries.tsv", ec);
-    return ec ? 0 : n;
+    return series_.size();
 }
 
 std::uint64_t RunOutput::snapshot_bytes() const
 {
-    std::error_code ec;
-    if (!snapshots_.is_open()) return 0;
-    const auto n = fs::file_size(dir_ + "/snapshots.xyz", ec);
-    return ec ? 0 : n;
+    return snapshots_.size();
 }
 
 void RunOutput::write_sample(const Sample& s)
@@ -179,14 +167,13 @@ void RunOutput::write_sample(const Sample& s)
     line << '\t' << f(0, 0) << '\t' << f(1, 1) << '\t' << f(2, 2) << '\t' << f(0, 1) << '\t' << f(0, 2) << '\t'
          << f(1, 2) << '\t' << s.residual << '\t' << s.solver_iterations << '\t' << s.order << '\t'
          << s.max_stretch << '\t' << s.kn << '\t' << s.kt << '\n';
-    // One write and a flush per row, so readers never see a partial line except a torn last one.
-    series_ << line.str();
-    series_.flush();
+    // One write per row, so readers never see a partial line except a torn last one.
+    series_.append(line.str());
 }
 
 void RunOutput::write_snapshot(const World& world)
 {
-    if (!snapshots_) return;
+    if (!snapshots_.is_open()) return;
     const auto& b = world.cell.basis;
     std::ostringstream out;
     out << std::setprecision(12) << world.particles.size() << "\nLattice=\"";
@@ -199,8 +186,7 @@ void RunOutput::write_snapshot(const World& world)
         out << (world.particles.species[k] ? "B " : "A ") << x(0, c) << ' ' << x(1, c) << ' ' << x(2, c) << ' '
             << world.particles.radius[c] << '\n';
     }
-    snapshots_ << out.str();
-    snapshots_.flush();
+    snapshots_.append(out.str());
 }
 
 void RunOutput::write_summary(double transient, long steps, double wall_seconds, const World& world)

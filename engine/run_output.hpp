@@ -6,10 +6,10 @@
 #pragma once
 
 #include "components/stress.hpp"
+#include "engine/file_io.hpp"
 #include "engine/scene.hpp"
 #include "engine/world.hpp"
 
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -64,11 +64,9 @@ public:
 private:
     const Scene& scene_;
     std::string dir_;
-    std::ofstream series_, snapshots_;
+    AppendFile series_, snapshots_;
     std::vector<Sample> samples_;
 };
 
-// Writes `text` to path atomically (temporary file, flush, rename).
-void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace engine

@@ -20,9 +20,10 @@ import campaign_spec as spec
 
 REPO = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
 EXIT_MEANING = {0: "complete", 2: "bad input", 3: "runtime error", 4: "numerical failure",
+                73: "running elsewhere (its folder is locked by another process)",
                 75: "interrupted (checkpointed; resumes)"}
 # Exit codes after which a run resumes on the next `run`/`slurm` without --retry-failed.
-RESUMABLE = {75}
+RESUMABLE = {73, 75}
 APP_ENV = {"OMP_THREAD_LIMIT": "1", "OPENBLAS_NUM_THREADS": "1"}
 
 
@@ -195,10 +196,10 @@ def write_status(root, rid, record):
     _write_atomically(paths(root, rid)["status"], json.dumps(record) + "\n")
 
 
-def is_locked(root, rid):
-    """True while some process (here or on a cluster node) is running the run."""
+def _held(path):
+    """True while some process holds an exclusive flock on path."""
     try:
-        fd = os.open(paths(root, rid)["lock"], os.O_RDONLY)
+        fd = os.open(path, os.O_RDONLY)
     except OSError:
         return False
     try:
@@ -208,6 +209,13 @@ def is_locked(root, rid):
         return True
     finally:
         os.close(fd)
+
+
+def is_locked(root, rid):
+    """True while some process (here or on a cluster node) is running the run: the campaign's
+    own lock, or the app's lock on the run folder (a run started by hand counts too)."""
+    p = paths(root, rid)
+    return _held(p["lock"]) or _held(os.path.join(p["run_dir"], "run.lock"))
 
 
 def state(root, rid):

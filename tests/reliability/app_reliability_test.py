@@ -5,12 +5,15 @@
   app_reliability_test.py BUILD_DIR kill9        20 kill -9 at random moments, each followed by --resume
   app_reliability_test.py BUILD_DIR refuse       a non-empty run folder needs --overwrite or --resume
   app_reliability_test.py BUILD_DIR determinism  1 and 2 threads, repeated: the same bytes (>= 2000 steps)
+  app_reliability_test.py BUILD_DIR lock         a second process on a running folder is refused; kill -9 leaves no lock
+  app_reliability_test.py BUILD_DIR diskfull     a full disk at each output: no summary.json, then --resume completes
 
 Every interrupted run must end with the same time series, snapshots, microstructure and summary
 (wall time aside) as the run left alone.  SUSPFLOW_TEST_SEED repeats the random moments.
 """
 import os
 import random
+import re
 import shutil
 import signal
 import subprocess
@@ -163,7 +166,8 @@ def test_refuse(root):
 
 
 def test_determinism(root):
-    for flow, strain in (("shear", 1.7), ("extension", 2.0)):
+    # Shear to 0.5 is 2500 steps at the default dt_max; extension crosses the remap at 1.925.
+    for flow, strain in (("shear", 0.5), ("extension", 2.0)):
         outs = []
         for k, threads in enumerate((1, 2, 2)):
             out = os.path.join(root, f"{flow}_t{threads}_{k}")
@@ -177,11 +181,150 @@ def test_determinism(root):
         check(not same_outputs(outs[1], outs[2]), f"{flow}: a repeated 2-thread run gives the same bytes")
 
 
+def rows_written(out):
+    try:
+        return sum(1 for l in read(os.path.join(out, "timeseries.tsv")).decode().splitlines() if l[:1].isdigit())
+    except FileNotFoundError:
+        return 0
+
+
+def wait_until(condition, p, timeout=60):
+    deadline = time.monotonic() + timeout
+    while p.poll() is None and time.monotonic() < deadline and not condition():
+        time.sleep(0.005)
+
+
+def test_lock(root):
+    flow, strain = "shear", 0.5
+    ref = reference(flow, strain, root)
+    out = os.path.join(root, "owned")
+    first = subprocess.Popen(command(flow, out, strain), env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True)
+    # The moment comes from the run's own progress: five rows written and a checkpoint on disk.
+    wait_until(lambda: rows_written(out) >= 5 and os.path.exists(os.path.join(out, "checkpoint.bin")), first)
+    check(first.poll() is None, "the first run is still running when the second starts")
+    host = os.uname().nodename
+    for extra in (["--resume"], ["--overwrite"]):
+        scene, series = read(os.path.join(out, "scene.toml")), read(os.path.join(out, "timeseries.tsv"))
+        start = time.monotonic()
+        r = run(flow, out, strain, *extra)
+        seconds = time.monotonic() - start
+        check(r.returncode == 73, f"a second process with {extra[0]} is refused with status 73 (rc {r.returncode})")
+        check(f"is in use by pid {first.pid} on {host}" in r.stderr and len(r.stderr.strip().splitlines()) == 1,
+              f"{extra[0]}: one line naming the holder's pid and host: {r.stderr.strip()!r}")
+        check(seconds < 5, f"{extra[0]}: refused at once ({seconds:.2f} s)")
+        # The owner goes on appending; a refused process that had truncated or rewritten would
+        # break the prefix.
+        check(read(os.path.join(out, "scene.toml")) == scene and read(os.path.join(out, "timeseries.tsv")).startswith(series),
+              f"{extra[0]}: the refused process changed nothing the first one wrote")
+    first.communicate()
+    check(first.returncode == 0, f"the first run completes (rc {first.returncode})")
+    diff = same_outputs(ref, out)
+    check(not diff, f"the owner's outputs are those of an undisturbed run {diff}")
+
+    # kill -9 leaves the lock file (with the dead pid) but no lock.
+    out = os.path.join(root, "killed")
+    p = subprocess.Popen(command(flow, out, strain), env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    wait_until(lambda: os.path.exists(os.path.join(out, "checkpoint.bin")), p)
+    p.kill()
+    p.wait()
+    check(f"pid {p.pid}" in read(os.path.join(out, "run.lock")).decode(), "the lock file names the killed process")
+    r = run(flow, out, strain, "--resume")
+    check(r.returncode == 0 and "resuming from" in r.stderr, f"a lock left by kill -9 does not block --resume (rc {r.returncode})")
+    diff = same_outputs(ref, out)
+    check(not diff, f"resumed after kill -9: the outputs of an undisturbed run {diff}")
+
+
+SKIPPED = 77   # ctest SKIP_RETURN_CODE
+
+
+def mount_tmpfs(path, size):
+    return subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "suspflow_test", path],
+                          capture_output=True, text=True)
+
+
+def test_diskfull(root):
+    """The run folder on a tmpfs of a given size: the first write that finds no space fails.
+    More space only moves that write later, so a bisection over the size (to one page) finds
+    every output at which a run can meet a full disk.  Each failure must exit 3 naming the file
+    and the reason, leave no summary.json unless every output exists, and, once the space is
+    freed, --resume must complete with the outputs of an undisturbed run."""
+    flow, strain = "shear", 0.1
+    # One checkpoint (at 0.05) and a g(r) larger than it, so the last outputs need more space
+    # than any checkpoint did and a full disk can meet each of them.
+    small = ["--set", "output.gr_range=3", "--set", "output.checkpoint_interval=0.05"]
+    ref = os.path.join(root, "reference")
+    r = run(flow, ref, strain, *small)
+    check(r.returncode == 0, f"the undisturbed run completes (rc {r.returncode})")
+    mnt = os.path.join(root, "mnt")
+    os.makedirs(mnt)
+    probe = mount_tmpfs(mnt, "64k")
+    if probe.returncode != 0:
+        print(f"skipped: cannot mount a tmpfs here ({probe.stderr.strip() or 'mount failed'}); run as root to test a full disk")
+        return SKIPPED
+    subprocess.run(["umount", mnt], capture_output=True)
+    outputs = ["timeseries.tsv", "snapshots.xyz", "checkpoint.bin", "pair_distribution_lab.tsv",
+               "pair_distribution_principal.tsv", "contact_angles.tsv", "summary.json"]
+    page = 4 << 10
+    seen = {}   # size -> the file the run failed at ("complete" when it fitted)
+    resumed = set()
+
+    def attempt(size):
+        if size in seen:
+            return seen[size]
+        check(mount_tmpfs(mnt, str(size)).returncode == 0, f"mount a tmpfs of {size} bytes")
+        try:
+            out = os.path.join(mnt, "run")
+            r = run(flow, out, strain, *small)
+            if r.returncode == 0:
+                seen[size] = "complete"
+                return "complete"
+            found = re.search(r"(?:write to|cannot write|flush of) \S*?/run/([\w.]+?)(?:\.tmp)?[: ]", r.stderr)
+            stage = found.group(1) if found else "?"
+            seen[size] = stage
+            check(r.returncode == 3 and "No space left on device" in r.stderr and found is not None,
+                  f"{size >> 10} KiB: exit 3 naming the file and the reason (rc {r.returncode}: {r.stderr.strip()[-200:]!r})")
+            have = set(os.listdir(out)) if os.path.isdir(out) else set()
+            check("summary.json" not in have or all(o in have for o in outputs),
+                  f"{size >> 10} KiB, full at {stage}: no summary.json unless every output exists ({sorted(have)})")
+            if stage not in resumed:
+                resumed.add(stage)
+                subprocess.run(["mount", "-o", "remount,size=256m", mnt], capture_output=True)
+                r = run(flow, out, strain, *small, "--resume")
+                check(r.returncode == 0, f"full at {stage}: --resume after freeing space completes (rc {r.returncode}) {r.stderr[-200:]}")
+                diff = same_outputs(ref, out)
+                check(not diff, f"full at {stage}: the resumed outputs are those of an undisturbed run {diff}")
+            return stage
+        finally:
+            subprocess.run(["umount", mnt], capture_output=True)
+
+    def bisect(a, b):
+        if attempt(a) == attempt(b) or b - a <= page:
+            return
+        m = (a + b) // 2 // page * page
+        bisect(a, m)
+        bisect(m, b)
+
+    try:
+        lo, hi = 2 * page, 16 << 20
+        check(attempt(hi) == "complete", "the run fits in 16 MiB")
+        bisect(lo, hi)
+    finally:
+        subprocess.run(["umount", mnt], capture_output=True)
+    stages = sorted(set(seen.values()) - {"complete"})
+    print(f"{len(seen)} sizes tried; a full disk was met at: {stages}")
+    for o in outputs:
+        check(o in stages, f"a full disk was met writing {o}")
+
+
 root = tempfile.mkdtemp(prefix=f"suspflow_{WHAT}_")
 try:
-    {"signals": test_signals, "kill9": test_kill9, "refuse": test_refuse, "determinism": test_determinism}[WHAT](root)
+    status = {"signals": test_signals, "kill9": test_kill9, "refuse": test_refuse, "determinism": test_determinism,
+              "lock": test_lock, "diskfull": test_diskfull}[WHAT](root)
 finally:
     shutil.rmtree(root, ignore_errors=True)
+if status == SKIPPED and not failures:
+    sys.exit(SKIPPED)
 if failures:
     print(f"{len(failures)} check(s) failed (seed {seed})")
     sys.exit(1)
