@@ -75,15 +75,20 @@ set_tests_properties(paper_table PROPERTIES LABELS long TIMEOUT 0
 # The include direction of design.md 2 (components <- engine <- systems, systems never each other).
 add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)
 
-# The apps: bad input is one clear line and a non-zero exit, before anything runs.
+# The apps: bad input is one clear line and exit status 2, before anything runs.  Each test
+# checks the status and the message (tests/apps/expect_exit.sh); the expect_exit_* tests show
+# that a wrong status or a wrong message fails it.
+set(EXPECT_EXIT ${CMAKE_CURRENT_SOURCE_DIR}/apps/expect_exit.sh)
 add_test(NAME app_shear_rejects_a_negative_rate
-    COMMAND suspflow-shear --rate -1 --out ${PROJECT_BINARY_DIR}/app_test_never_written)
-set_tests_properties(app_shear_rejects_a_negative_rate PROPERTIES
-    PASS_REGULAR_EXPRESSION "run.rate = -1 is out of range; expected")
+    COMMAND ${EXPECT_EXIT} 2 "run.rate = -1 is out of range; expected"
+            $<TARGET_FILE:suspflow-shear> --rate -1 --out ${PROJECT_BINARY_DIR}/app_test_never_written)
 add_test(NAME app_extension_rejects_an_unknown_key
-    COMMAND suspflow-extension --set physics.frction=1 --out ${PROJECT_BINARY_DIR}/app_test_never_written)
-set_tests_properties(app_extension_rejects_an_unknown_key PROPERTIES
-    PASS_REGULAR_EXPRESSION "unknown key physics.frction")
+    COMMAND ${EXPECT_EXIT} 2 "unknown key physics.frction"
+            $<TARGET_FILE:suspflow-extension> --set physics.frction=1 --out ${PROJECT_BINARY_DIR}/app_test_never_written)
+add_test(NAME expect_exit_fails_on_status_0_with_the_message
+    COMMAND sh -c "! ${EXPECT_EXIT} 2 'out of range' sh -c 'echo x is out of range; exit 0'")
+add_test(NAME expect_exit_fails_on_status_2_without_the_message
+    COMMAND sh -c "! ${EXPECT_EXIT} 2 'out of range' sh -c 'echo something else; exit 2'")
 # The bad-input corpus (truncated, wrong types, NaN, huge N, overlaps, outside the box, binary
 # junk): exit 2, one line naming the file and line, nothing written (tests/data/bad_inputs).
 # Both apps share the parsing (apps/run_app.cpp), so one runs the corpus.
@@ -92,25 +97,24 @@ add_test(NAME app_shear_rejects_the_bad_input_corpus
             ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_inputs)
 set_tests_properties(app_shear_rejects_the_bad_input_corpus PROPERTIES TIMEOUT 120
     ENVIRONMENT "OMP_THREAD_LIMIT=1;OPENBLAS_NUM_THREADS=1")
-add_test(NAME app_check_refuses_a_box_thinner_than_the_interaction_range
-    COMMAND suspflow-shear --check --set particles.generator.n=2)
-set_tests_properties(app_check_refuses_a_box_thinner_than_the_interaction_range PROPERTIES
-    WILL_FAIL TRUE)
-add_test(NAME app_check_names_the_smallest_n
-    COMMAND sh -c "$<TARGET_FILE:suspflow-shear> --check --set particles.generator.n=2 2>&1; test $? -eq 2")
-set_tests_properties(app_check_names_the_smallest_n PROPERTIES PASS_REGULAR_EXPRESSION "use more particles, N >= 21")
+add_test(NAME app_check_refuses_a_box_thinner_than_the_interaction_range_naming_the_smallest_n
+    COMMAND ${EXPECT_EXIT} 2 "is thinner than twice the interaction range.*use more particles, N >= 21"
+            $<TARGET_FILE:suspflow-shear> --check --set particles.generator.n=2)
 # Explicit springs at a fixed step past their stability bound: one warning line naming kt*M_t*dt.
 add_test(NAME app_explicit_springs_warn_once_when_unresolved
     COMMAND sh -c "$<TARGET_FILE:suspflow-shear> --set particles.generator.n=100 --set particles.generator.aspect=[1,1,1] --strain 0.002 --set numerics.contact_integrator=explicit --set numerics.fixed_dt=1e-3 --set physics.kn=1e5 --threads 1 --out ${CMAKE_CURRENT_BINARY_DIR}/explicit_warning_run --overwrite 2>&1 | grep -c 'warning: explicit springs are unresolved: numerics.fixed_dt = 0.001 gives kt[*]M_t[*]dt = ' | grep -qx 1 && echo warned-once")
 set_tests_properties(app_explicit_springs_warn_once_when_unresolved PROPERTIES PASS_REGULAR_EXPRESSION "warned-once")
-add_test(NAME app_shear_prints_its_schedule COMMAND suspflow-shear --print-schedule
-    --set particles.generator.n=100 --set particles.generator.aspect=[1,1,1])
-set_tests_properties(app_shear_prints_its_schedule PROPERTIES
-    PASS_REGULAR_EXPRESSION "solve_predictor.*solve_corrector")
+add_test(NAME app_shear_prints_its_schedule
+    COMMAND ${EXPECT_EXIT} 0 "solve_corrector"
+            $<TARGET_FILE:suspflow-shear> --print-schedule --set particles.generator.n=100 --set particles.generator.aspect=[1,1,1])
 
 # Workflow tools (scripts/suspflow-analyze, scripts/figures.py) on synthetic run folders.
 add_test(NAME analysis_and_figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
 set_tests_properties(analysis_and_figures PROPERTIES LABELS python ENVIRONMENT MPLBACKEND=Agg)
+# summary.json's averages against a hand computation from each flow's timeseries.tsv.
+add_test(NAME summary_averages_by_hand
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_summary_averages.py ${PROJECT_BINARY_DIR})
+set_tests_properties(summary_averages_by_hand PROPERTIES LABELS python)
 # The figures behind the paper's claims (suspflow-analyze --claims) on constructed runs.
 add_test(NAME analysis_claims COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
 set_tests_properties(analysis_claims PROPERTIES LABELS python)

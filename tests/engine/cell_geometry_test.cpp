@@ -223,7 +223,6 @@ TEST(CellGeometry, MinimumImageEqualsBruteForceSearch)
     for (const CellKind kind : {CellKind::lees_edwards, CellKind::kraynik_reinelt}) {
         const Flow flow = kind == CellKind::lees_edwards ? engine::make_shear_flow() : engine::make_extension_flow();
         for (const double lz : {10.0, 2.5}) {
-            int trials = 0;
             for (int strain = 0; strain < 200; ++strain) {
                 Cell cell = engine::make_cell(kind, 10.0, 10.0, lz);
                 const double period = kind == CellKind::lees_edwards ? cell.lx / cell.ly
@@ -231,7 +230,7 @@ TEST(CellGeometry, MinimumImageEqualsBruteForceSearch)
                 // Random strain over the period, and the period end itself (before the remap).
                 engine::advance_cell(cell, flow, strain == 0 ? period : u01(rng) * period);
                 const double safe = 0.45 * std::min(cell.lx, lz);
-                for (int t = 0; t < 100; ++t, ++trials) {
+                for (int t = 0; t < 100; ++t) {
                     const Eigen::Vector3d xi = uniform_in_cell(cell, rng);
                     const Eigen::Vector3d sep = uniform_in_ball(safe, rng);
                     const Eigen::Vector3d wi = engine::wrap(cell, xi), wj = engine::wrap(cell, xi + sep);
@@ -258,7 +257,6 @@ TEST(CellGeometry, MinimumImageEqualsBruteForceSearch)
                     EXPECT_LT((m - m.array().round().matrix()).norm(), 1e-9);
                 }
             }
-            EXPECT_EQ(trials, 20000);
         }
     }
 }
@@ -270,15 +268,24 @@ TEST(CellGeometry, AffineFieldIsContinuousAcrossTheBoundary)
     std::uniform_int_distribution<int> offset(-2, 2);
     for (const CellKind kind : {CellKind::lees_edwards, CellKind::kraynik_reinelt}) {
         const Flow flow = kind == CellKind::lees_edwards ? engine::make_shear_flow() : engine::make_extension_flow();
+        int crossings = 0;
         for (int k = 0; k < 50; ++k) {
             Cell cell = engine::make_cell(kind, 9.0, 9.0, 3.0);
             engine::advance_cell(cell, flow, 0.05 + 1.8 * u01(rng));
-            // u_inf(x + s) = u_inf(x) + L s for every lattice vector s ...
-            for (int t = 0; t < 20; ++t) {
-                const Eigen::Vector3d x = uniform_in_cell(cell, rng);
-                const Eigen::Vector3d s = cell.basis * Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
-                const Eigen::Vector3d lhs = flow.grad_u * (x + s), rhs = flow.grad_u * x + flow.grad_u * s;
-                EXPECT_LT((lhs - rhs).norm(), 1e-12 * (1 + lhs.norm()));
+            // A pair's affine relative velocity L r, with r the minimum image of the wrapped
+            // positions, does not jump when one of the two crosses the boundary and is wrapped
+            // (with the Lees-Edwards offset or the tilted Kraynik-Reinelt lattice): moving j by d
+            // changes L r by L d only.
+            for (int t = 0; t < 40; ++t) {
+                const Eigen::Vector3d xi = uniform_in_cell(cell, rng);
+                const Eigen::Vector3d xj = engine::wrap(cell, xi + Eigen::Vector3d(1.5, -1.0, 0.5));
+                const Eigen::Vector3d d(0.9 * (u01(rng) - 0.5), 0.9 * (u01(rng) - 0.5), 0.9 * (u01(rng) - 0.5));
+                const Eigen::Vector3d wi = engine::wrap(cell, xi), wj = engine::wrap(cell, xj + d);
+                crossings += (wj - (xj + d)).norm() > 1.0;
+                const Eigen::Vector3d r0 = engine::minimum_image(cell, xj - wi).r;
+                const Eigen::Vector3d r1 = engine::minimum_image(cell, wj - wi).r;
+                ASSERT_LT((r0 - Eigen::Vector3d(1.5, -1.0, 0.5)).norm(), 1e-9);
+                EXPECT_LT((flow.grad_u * (r1 - r0) - flow.grad_u * d).norm(), 1e-9);
             }
             // ... and the lattice vectors move with that field: dL_k/dt = L L_k.
             const double h = 1e-6;
@@ -290,6 +297,7 @@ TEST(CellGeometry, AffineFieldIsContinuousAcrossTheBoundary)
             const Eigen::Matrix3d rate = (after.basis - before.basis) / (2 * h);
             EXPECT_LT((rate - flow.grad_u * cell.basis).norm(), 1e-6 * cell.basis.norm());
         }
+        EXPECT_GT(crossings, 100) << "j must often be wrapped across a face for the test to mean something";
     }
 }
 

@@ -50,7 +50,7 @@ void expect_valid_packing(const engine::Configuration& c, const engine::Generato
     EXPECT_EQ((c.radius.array() == s.size_ratio).count(), s.size_ratio == 1 ? s.n : counts.large);
     EXPECT_NEAR(volume_fraction(c), s.phi, 1e-12);
     const double overlap = test_support::brute_force_max_overlap(c, -1e300);
-    EXPECT_LE(overlap, 1e-3);
+    EXPECT_LT(overlap, 0.0) << "every pair has a surface gap (the radii were inflated while relaxing)";
     EXPECT_NEAR(engine::max_surface_overlap(c), overlap, 1e-12);  // the cell list agrees
     const double box[3] = {c.lx, c.ly, c.lz};
     for (Eigen::Index i = 0; i < c.position.cols(); ++i)

@@ -299,6 +299,21 @@ class InterruptAndResume(unittest.TestCase):
                 log = f.read()
             self.assertRegex(log, r"resuming from .*checkpoint.bin at strain 0\.[1-9]")
             self.assertEqual(log.count("=== exit"), 2)
+            # The resumed run's results are those of the same campaign run without a stop.
+            whole = os.path.join(tmp, "whole")
+            path = small_campaign(tmp, "whole.toml", whole, "flow = [\"shear\"]\nrate = [0.02]\nseed = [1]\n", 1.0, 0.5)
+            self.assertEqual(campaign("expand", path).returncode, 0)
+            r = campaign("run", whole)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+
+            def results(folder):
+                out = {}
+                for name in ("timeseries.tsv", "pair_distribution_lab.tsv", "pair_distribution_principal.tsv",
+                             "contact_angles.tsv", "summary.json"):
+                    with open(os.path.join(folder, "runs", rid, name)) as f:
+                        out[name] = [l for l in f if "wall_seconds" not in l]
+                return out
+            self.assertEqual(results(root), results(whole), "interrupted and resumed == uninterrupted, bitwise")
 
 
 class TimeLeft(unittest.TestCase):

@@ -71,7 +71,7 @@ std::pair<std::unique_ptr<test_support::RunSetup>, engine::RunResult> resume_to_
 }
 
 // Stops after `stop_step` steps, then resumes in a fresh setup; returns the final state.
-Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stopped_at)
+Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stopped_at, std::int64_t* remaps_at_stop)
 {
     {
         auto r = test_support::setup_run(scene);
@@ -83,6 +83,7 @@ Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stop
         EXPECT_TRUE(fs::exists(scene.output.dir + "/checkpoint.bin"));
         EXPECT_FALSE(fs::exists(scene.output.dir + "/summary.json"));
         *stopped_at = r->world.clock.time;
+        *remaps_at_stop = r->world.cell.remaps;
     }
     const auto [r, result] = resume_to_end(scene);
     EXPECT_DOUBLE_EQ(result.resumed_from, *stopped_at);
@@ -109,7 +110,8 @@ void expect_same_run(FlowType flow, double rate, double strain, const std::strin
     const long stop_step = std::uniform_int_distribution<long>(a.steps / 20 + 1, std::max(last, a.steps / 20 + 2))(rng);
     std::cout << name << ": interrupted after step " << stop_step << " of " << a.steps << '\n';
     double stopped_at = 0;
-    const Outcome b = run_interrupted(parts, stop_step, &stopped_at);
+    std::int64_t remaps_at_stop = -1;
+    const Outcome b = run_interrupted(parts, stop_step, &stopped_at, &remaps_at_stop);
 
     EXPECT_EQ(a.steps, b.steps);
     EXPECT_TRUE(a.state == b.state) << "final states differ (stopped at step " << stop_step << ")";
@@ -121,7 +123,8 @@ void expect_same_run(FlowType flow, double rate, double strain, const std::strin
     EXPECT_FALSE(fs::exists(parts.output.dir + "/checkpoint.bin")) << "a complete run keeps no checkpoint";
     if (flow == FlowType::extension) {
         EXPECT_GE(a.remaps, 1) << "the run must cross a Kraynik-Reinelt remap";
-        EXPECT_LT(stopped_at, 1.9248473002) << "interrupted before the remap, resumed across it";
+        EXPECT_EQ(remaps_at_stop, 0) << "interrupted before the remap (at strain " << stopped_at << ")";
+        EXPECT_EQ(b.remaps, a.remaps) << "and resumed across it";
     }
     fs::remove_all(whole.output.dir);
     fs::remove_all(parts.output.dir);

@@ -217,6 +217,43 @@ TEST(Contacts, ConstantSlipSaturatesAtTheStaticThenTheDynamicCoulombLimit)
     }
 }
 
+// mu_d < mu_s is a memory, not only a force level: a contact that slid and then stopped holds its
+// spring at mu_d f_n and sticks; driven again it must climb back to mu_s f_n before it slides,
+// which takes (mu_s - mu_d) f_n / (kt abar |v| dt) steps; with mu_d = mu_s it slides at once.
+TEST(Contacts, AfterAStopASlidContactSticksUntilTheStaticLimitAgain)
+{
+    const double ai = 1.0, aj = 1.4, abar = 1.2, kn = 1e4, kt = 5e3, dt = 1e-3;
+    const Vec3 n = Vec3(1, 2, 2) / 3.0;
+    const double r = (2 - 0.01) * abar;
+    const Vec3 xi0(15, 15, 15), zero = Vec3::Zero();
+    const Vec3 ui(0.1, -0.2, 0.3), uj(0.4, 0.1, -0.1), oi(0.2, 0.0, -0.1), oj(0.0, 0.3, 0.1);
+    for (const double mu_d : {0.5, 1.0}) {
+        SCOPED_TRACE("mu_s 1, mu_d " + std::to_string(mu_d));
+        Bench bench(xi0, ai, xi0 + r * n, aj, 1.0, mu_d, dt);
+        auto& w = bench.world();
+        const double fn = kn * abar * abar * 0.01;
+        const Vec3 v = slip(n, ui, oi, ai, uj, oj, aj);
+        int k = 0;
+        while (w.pairs.sliding[0] == 0 && k < 200) {
+            bench.step(ui, oi, uj, oj);
+            ++k;
+        }
+        ASSERT_EQ(w.pairs.sliding[0], 1) << "slides once past mu_s f_n";
+        for (int rest = 0; rest < 5; ++rest) bench.step(zero, zero, zero, zero);
+        EXPECT_EQ(w.pairs.sliding[0], 0) << "at rest the spring holds";
+        EXPECT_NEAR(kt * abar * w.pairs.xi.col(0).norm(), mu_d * fn, 1e-12 * fn) << "at the dynamic level";
+        int again = 0;
+        while (w.pairs.sliding[0] == 0 && again < 200) {
+            bench.step(ui, oi, uj, oj);
+            ++again;
+        }
+        // The spring grows by kt abar |v| dt per step from mu_d f_n; it slides at the first step past mu_s f_n.
+        const int expected = static_cast<int>(std::floor((1.0 - mu_d) * fn / (kt * abar * v.norm() * dt))) + 1;
+        EXPECT_EQ(again, expected);
+        EXPECT_NEAR(kt * abar * w.pairs.xi.col(0).norm(), mu_d * fn, 1e-12 * fn);
+    }
+}
+
 TEST(Contacts, SpringStaysInTheTangentPlaneAndWithinTheCoulombLimitWhileTheNormalTurns)
 {
     const double ai = 1.0, aj = 1.4, abar = 1.2, kn = 1e4, kt = 5e3, dt = 1e-3;

@@ -7,10 +7,14 @@
 #include "systems/contacts.hpp"
 #include "systems/lubrication.hpp"
 #include "systems/schedule.hpp"
+#include "tests/support/reference_world.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <vector>
 
 namespace {
 
@@ -68,6 +72,40 @@ TEST(Integrate, KraynikReineltStepLandsExactlyOnThePeriodAndRemaps)
     }
 }
 
+// The remap changes the lattice, not the suspension: the stress of the state just after it
+// differs from the state before by no more than one step's change elsewhere.  A remap that left
+// a pair's image shift or the cell strain behind would change the minimum images and jump.
+TEST(Integrate, StressIsContinuousAcrossAKraynikReineltRemap)
+{
+    Small s(engine::FlowType::extension, 0.013);
+    std::vector<Eigen::Matrix3d> stress;
+    std::vector<std::int64_t> remaps;
+    auto sample = [&] {
+        s.program->evaluate(s.world);
+        stress.push_back(s.world.stress.total());
+        remaps.push_back(s.world.cell.remaps);
+    };
+    sample();
+    while (s.world.cell.remaps == 0) {
+        s.program->step(s.world);
+        sample();
+    }
+    for (int k = 0; k < 3; ++k) {
+        s.program->step(s.world);
+        sample();
+    }
+    const std::size_t at = std::find(remaps.begin(), remaps.end(), 1) - remaps.begin();   // first state after it
+    ASSERT_GE(at, 3u);
+    double largest_elsewhere = 0;
+    for (std::size_t k = at - 3; k + 1 < stress.size(); ++k)
+        if (k + 1 != at) largest_elsewhere = std::max(largest_elsewhere, (stress[k + 1] - stress[k]).norm());
+    const double across = (stress[at] - stress[at - 1]).norm();
+    std::cout << "stress change across the remap " << across << ", largest of the steps around it "
+              << largest_elsewhere << '\n';
+    EXPECT_GT(largest_elsewhere, 0);
+    EXPECT_LT(across, 2.0 * largest_elsewhere);
+}
+
 TEST(Integrate, AdaptiveStepFollowsDispMaxAndLandsOnTheNextStop)
 {
     Small s(engine::FlowType::shear);
@@ -108,22 +146,58 @@ TEST(Integrate, AdaptiveStepIsCappedByTheSpringBound)
     EXPECT_NEAR(s.world.clock.dt, bound / rate.rate, 1e-15);
 }
 
-TEST(Integrate, EulerAndPredictorCorrectorAgreeToFirstOrderInDt)
+// The order of each integrator, measured: three lubricated spheres (gaps 0.2 and 0.28, inside
+// the lubrication range and out of contact for the whole window, so the right-hand side is smooth)
+// after the same strain with steps h, h/2 and h/4, direct solves (no solver tolerance enters);
+// the successive differences of the positions fall by 2^p.  (In the 50-sphere suspension of
+// Small the same measurement gives about 1 for the predictor-corrector with lubrication on and 2
+// with it off, which points at pairs crossing the lubrication cutoff, where the resistance jumps.)
+Eigen::Matrix3Xd positions_after(engine::FlowType flow, engine::Integrator integrator, int steps, double strain)
 {
-    Small pc(engine::FlowType::shear, 1e-4), eu(engine::FlowType::shear, 1e-4, engine::Integrator::euler);
-    for (int k = 0; k < 10; ++k) {
-        pc.program->step(pc.world);
-        eu.program->step(eu.world);
+    engine::Scene scene = test_support::reference_scene(flow, 0.05);
+    scene.numerics.integrator = integrator;
+    scene.numerics.fixed_dt = strain / steps;
+    scene.numerics.solver = engine::Solver::direct;
+    engine::Configuration c = test_support::two_spheres({15, 15, 15}, 1.0, Eigen::Vector3d(15, 15, 15) + 2.2 * Eigen::Vector3d(0.8, 0.6, 0.0), 1.0);
+    c.position.conservativeResize(3, 3);
+    c.radius.conservativeResize(3);
+    c.position.col(2) = Eigen::Vector3d(15, 15, 15) + 2.56 * Eigen::Vector3d(-0.6, 0.8, 0.0);
+    c.radius(2) = 1.2;   // abar 1.1: gap 2.56 / 1.1 - 2 = 0.327
+    auto sim = test_support::make_simulation(scene, c);
+    auto& w = sim->world;
+    w.integrator.next_stop = 1e300;
+    for (int k = 0; k < steps; ++k) {
+        sim->program->step(w);
+        for (std::size_t p = 0; p < w.pairs.size(); ++p) EXPECT_EQ(w.pairs.contact[p], 0);
     }
-    const double diff = (pc.world.particles.position - eu.world.particles.position).cwiseAbs().maxCoeff();
-    EXPECT_GT(diff, 0.0);
-    EXPECT_LT(diff, 1e-4);   // O(dt) per unit time over 1e-3 strain
-    // Two solves per predictor-corrector step, one per Euler step (direct or iterative; an
-    // iterative solve that hands over to a factorisation, as the automatic switch does, counts
-    // among both and once among the fallbacks).
-    const auto solves = [](const components::Linear& l) { return l.solves + l.pcg_solves - l.pcg_fallbacks; };
-    EXPECT_EQ(solves(pc.world.linear), 2u * 10u);
-    EXPECT_EQ(solves(eu.world.linear), 10u);
+    EXPECT_NEAR(w.clock.time, strain, 1e-15);
+    EXPECT_EQ(w.linear.solves, static_cast<std::uint64_t>(steps) * (integrator == engine::Integrator::euler ? 1u : 2u))
+        << "one solve per Euler step, two per predictor-corrector step";
+    return w.particles.position;
+}
+
+double measured_order(engine::FlowType flow, engine::Integrator integrator)
+{
+    const double strain = 0.04;
+    const Eigen::Matrix3Xd x1 = positions_after(flow, integrator, 8, strain),
+                           x2 = positions_after(flow, integrator, 16, strain),
+                           x4 = positions_after(flow, integrator, 32, strain);
+    const double e1 = (x1 - x2).cwiseAbs().maxCoeff(), e2 = (x2 - x4).cwiseAbs().maxCoeff();
+    std::cout << "differences " << e1 << " " << e2 << ", order " << std::log2(e1 / e2) << '\n';
+    EXPECT_GT(e2, 1e-11) << "the differences must stand above round-off";
+    return std::log2(e1 / e2);
+}
+
+TEST(Integrate, EulerIsFirstOrderInDt)
+{
+    for (const auto flow : {engine::FlowType::shear, engine::FlowType::extension})
+        EXPECT_NEAR(measured_order(flow, engine::Integrator::euler), 1.0, 0.2);
+}
+
+TEST(Integrate, PredictorCorrectorIsSecondOrderInDt)
+{
+    for (const auto flow : {engine::FlowType::shear, engine::FlowType::extension})
+        EXPECT_NEAR(measured_order(flow, engine::Integrator::predictor_corrector), 2.0, 0.2);
 }
 
 }  // namespace

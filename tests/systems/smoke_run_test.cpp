@@ -1,6 +1,7 @@
-// Smoke run (issue 3 item 9, short version): N = 100, strain 1, rate 0.02, disp_max 2e-3, both flows, through
-// the whole run loop and output; kappa finite, positive and above the solvent value 2 eta0,
-// maximum overlap below 0.05 a, run folder complete.
+// Smoke run: N = 100, rate 0.02, disp_max 2e-3, both flows (shear to strain 1, extension to 2,
+// across the first Kraynik-Reinelt remap at 1.925), through the whole run loop and output; kappa
+// finite, positive and above the solvent value 2 eta0, maximum overlap below 0.05 a, run folder
+// complete.
 #include "engine/packing.hpp"
 #include "engine/run.hpp"
 #include "engine/world_setup.hpp"
@@ -22,7 +23,7 @@ void smoke(engine::FlowType flow, const std::string& name)
     engine::Scene scene;
     scene.flow = flow;
     scene.rate = 0.02;
-    scene.strain = 1.0;
+    scene.strain = flow == engine::FlowType::extension ? 2.0 : 1.0;
     scene.numerics.disp_max = 2e-3;   // half the steps of the default; still a full physics run
     engine::GeneratorSpec g;
     g.n = 100;
@@ -43,7 +44,10 @@ void smoke(engine::FlowType flow, const std::string& name)
     EXPECT_TRUE(std::isfinite(r.kappa_mean));
     EXPECT_GT(r.kappa_mean, 2.0);
     EXPECT_LT(r.max_overlap, 0.05);
-    EXPECT_NEAR(world.clock.time, 1.0, 1e-12);
+    EXPECT_NEAR(world.clock.time, scene.strain, 1e-12);
+    if (flow == engine::FlowType::extension) {
+        EXPECT_EQ(world.cell.remaps, 1) << "the run crosses the first remap";
+    }
     for (const char* f : {"timeseries.tsv", "summary.json", "scene.toml", "snapshots.xyz"})
         EXPECT_TRUE(std::filesystem::exists(scene.output.dir + "/" + f)) << f;
     // summary.json says which path the solves took: the default solver switches by cost, so its

@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""summary.json against a hand computation from timeseries.tsv, in both flows.
+
+  test_summary_averages.py BUILD_DIR
+
+Each run (N = 100, rate 0.05, strain 0.3, output.transient = 0.12) writes its time series and
+its summary.  The mean of every averaged quantity must be the plain mean of its column over the
+rows at strain >= transient, and its error the standard error of up to ten contiguous block
+means (docs/physics.md 10): an averaging window off by one row, a wrong block split or a
+column taken for another fails here.
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+BUILD = sys.argv[1]
+ENV = dict(os.environ, OMP_THREAD_LIMIT="1", OPENBLAS_NUM_THREADS="1")
+TRANSIENT = 0.12
+COLUMNS = {"kappa": "kappa", "lambda0": "lambda0", "lambda3": "lambda3", "angle": "angle_deg", "pressure": "p",
+           "kappa_contact": "kappa_contact", "contacts_per_particle": "Z", "sliding_fraction": "sliding_fraction",
+           "max_overlap": "max_overlap", "order": "order", "kn": "kn"}
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what, flush=True)
+    if not ok:
+        failures.append(what)
+
+
+def series(path):
+    with open(path) as f:
+        lines = [l.rstrip("\n").split("\t") for l in f if not l.startswith("#")]
+    names = lines[0]
+    return [dict(zip(names, map(float, row))) for row in lines[1:]]
+
+
+def by_hand(values):
+    n = len(values)
+    mean = sum(values) / n
+    blocks = min(10, n)
+    means = []
+    for b in range(blocks):
+        part = values[b * n // blocks:(b + 1) * n // blocks]
+        means.append(sum(part) / len(part))
+    var = sum((m - mean) ** 2 for m in means) / (blocks - 1)
+    return mean, math.sqrt(var / blocks)
+
+
+def close(a, b):
+    return abs(a - b) <= 1e-7 * max(abs(a), abs(b), 1e-9) + 1e-12
+
+
+root = tempfile.mkdtemp(prefix="suspflow_summary_")
+for flow in ("shear", "extension"):
+    out = os.path.join(root, flow)
+    app = os.path.join(BUILD, "apps", f"suspflow-{flow}")
+    r = subprocess.run([app, "--set", "particles.generator.n=100", "--set", "particles.generator.aspect=[1,1,1]",
+                        "--set", "numerics.disp_max=4e-3", "--set", f"output.transient={TRANSIENT}",
+                        "--set", "output.snapshot_interval=0", "--rate", "0.05", "--strain", "0.3", "--out", out,
+                        "--threads", "1"], env=ENV, capture_output=True, text=True)
+    check(r.returncode == 0, f"{flow}: the run completes (rc {r.returncode}) {r.stderr[-200:]}")
+    rows = series(os.path.join(out, "timeseries.tsv"))
+    with open(os.path.join(out, "summary.json")) as f:
+        summary = json.load(f)
+    window = [row for row in rows if row["strain"] >= TRANSIENT - 1e-12]
+    check(summary["samples_averaged"] == len(window) and len(window) == 19,
+          f"{flow}: {summary['samples_averaged']} samples averaged, the {len(window)} rows at strain >= {TRANSIENT}")
+    check(summary["averaging_window"] == [TRANSIENT, rows[-1]["strain"]],
+          f"{flow}: averaging window {summary['averaging_window']}")
+    columns = dict(COLUMNS, **({"eta": "eta", "N1": "N1", "N2": "N2"} if flow == "shear" else {"eta_E": "eta_E"}))
+    for key, column in columns.items():
+        mean, sem = by_hand([row[column] for row in window])
+        got = summary[key]
+        check(close(got["mean"], mean) and close(got["sem"], sem),
+              f"{flow} {key}: summary {got['mean']:.10g} ± {got['sem']:.6g}, by hand {mean:.10g} ± {sem:.6g}")
+    worst = max(row["max_overlap"] for row in rows)
+    check(close(summary["max_overlap_whole_run"], worst), f"{flow}: max_overlap_whole_run {worst:.6g} over every row")
+    check(close(summary["kn_final"], rows[-1]["kn"]), f"{flow}: kn_final is the last row's kn")
+
+subprocess.run(["rm", "-rf", root])
+if failures:
+    print(f"{len(failures)} check(s) failed")
+    sys.exit(1)
+print("all checks passed")
