@@ -62,6 +62,21 @@ void restart_with_one_thread_libraries(char** argv)
     execv("/proc/self/exe", argv);   // returns only on failure: then run as we are
 }
 
+// A scene file that names the other flow is refused rather than silently run as this one.
+void refuse_another_flow(const std::string& scene_file, const std::vector<std::string>& sets, engine::FlowType flow)
+{
+    engine::Scene own;
+    try {
+        own = engine::parse_scene_file(scene_file, sets);   // without the app's flow
+    } catch (const engine::Error&) {
+        return;   // no flow of its own, or bad input the full parse reports
+    }
+    if (own.flow == flow) return;
+    const char* named = own.flow == engine::FlowType::shear ? "shear" : "extension";
+    throw engine::Error(scene_file + ": run.flow = \"" + named + "\" is another flow than this app's; run it with suspflow-" +
+                        named + ", or remove run.flow from the scene");
+}
+
 }  // namespace
 
 int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char** argv)
@@ -92,32 +107,56 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     cli.add_flag("--check", check,
                  "validate the scene and its configuration file (or the generator's box), print one line and exit");
     cli.add_flag("--print-schedule", print_schedule, "print the step graph (Graphviz dot) and exit");
-    cli.footer("Exit status: 0 complete (or already complete), 2 bad input, 3 other error, 4 numerical failure "
-               "(last good checkpoint written), 75 interrupted by SIGINT/SIGTERM/SIGUSR1 (checkpoint written; "
-               "rerun with --resume).");
+    cli.footer("Exit status: 0 complete (or already complete), 2 bad input or usage, 3 other error, 4 numerical "
+               "failure (last good checkpoint written), 73 the run folder is in use by another process, 75 "
+               "interrupted by SIGINT/SIGTERM/SIGUSR1 (checkpoint written; rerun with --resume).");
+    cli.set_version_flag("--version", std::string(program_name) + " " SUSPFLOW_VERSION " (" SUSPFLOW_BUILD ")");
     try {
         cli.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
+    } catch (const CLI::CallForHelp& e) {
         return cli.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return cli.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return cli.exit(e);
+    } catch (const CLI::ParseError& e) {
+        // A usage slip is bad input like any other: one line, status 2.
+        std::cerr << program_name << ": " << e.what() << " (see " << program_name << " --help)\n";
+        return 2;
     }
 
-    // Command-line options become overrides of the scene, applied before validation.
+    // Command-line options become overrides of the scene, applied before validation; a message
+    // about one names the option as it was typed.
     std::vector<std::string> overrides = sets;
+    std::vector<std::pair<std::string, std::string>> typed;   // override -> the option as typed
+    auto from_option = [&](const char* option, const std::string& assignment) {
+        overrides.push_back(assignment);
+        const auto& given = cli.get_option(option)->results();
+        typed.emplace_back(assignment, std::string(option) + " " + (given.empty() ? std::string() : given.back()));
+    };
     overrides.push_back(std::string("run.flow=") + toml_string(flow_name));
-    if (rate) overrides.push_back("run.rate=" + number(*rate));
-    if (strain) overrides.push_back("run.strain=" + number(*strain));
-    if (config) overrides.push_back("particles.config=" + toml_string(*config));
-    if (seed) overrides.push_back("particles.generator.seed=" + number(*seed));
-    if (threads) overrides.push_back("numerics.threads=" + number(*threads));
-    if (out) overrides.push_back("output.dir=" + toml_string(*out));
+    if (rate) from_option("--rate", "run.rate=" + number(*rate));
+    if (strain) from_option("--strain", "run.strain=" + number(*strain));
+    if (config) from_option("--config", "particles.config=" + toml_string(*config));
+    if (seed) from_option("--seed", "particles.generator.seed=" + number(*seed));
+    if (threads) from_option("--threads", "numerics.threads=" + number(*threads));
+    if (out) from_option("--out", "output.dir=" + toml_string(*out));
     if (overwrite) overrides.push_back("output.overwrite=true");
+    auto as_typed = [&](std::string message) {
+        for (const auto& [assignment, option] : typed) {
+            const std::string prefix = "--set " + assignment + ":";
+            if (message.rfind(prefix, 0) == 0) return option + ":" + message.substr(prefix.size());
+        }
+        return message;
+    };
 
     engine::Scene scene;
     try {
+        if (!scene_file.empty()) refuse_another_flow(scene_file, sets, flow);
         scene = scene_file.empty() ? engine::parse_scene_text(engine::default_scene_text(), "<default scene>", overrides)
                                    : engine::parse_scene_file(scene_file, overrides);
     } catch (const engine::Error& e) {
-        std::cerr << program_name << ": " << e.what() << '\n';
+        std::cerr << program_name << ": " << as_typed(e.what()) << '\n';
         return 2;
     }
 
@@ -129,6 +168,8 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     if (check) {
         try {
             engine::check_scene_configuration(scene);
+            // The folder as a run would find it: occupied needs --resume or --overwrite.
+            if (!resume) engine::refuse_occupied_run_folder(scene.output.dir, scene.output.overwrite);
         } catch (const engine::Error& e) {
             std::cerr << program_name << ": " << e.what() << '\n';
             return 2;

@@ -85,6 +85,22 @@ add_test(NAME app_shear_rejects_a_negative_rate
 add_test(NAME app_extension_rejects_an_unknown_key
     COMMAND ${EXPECT_EXIT} 2 "unknown key physics.frction"
             $<TARGET_FILE:suspflow-extension> --set physics.frction=1 --out ${PROJECT_BINARY_DIR}/app_test_never_written)
+# Usage slips are bad input too (status 2, one line); messages quote the option as typed.
+add_test(NAME app_refuses_an_unknown_option_with_status_2
+    COMMAND ${EXPECT_EXIT} 2 "argument was not expected: --rates .see suspflow-shear --help" $<TARGET_FILE:suspflow-shear> --rates 0.05)
+add_test(NAME app_refuses_a_value_that_is_not_a_number_with_status_2
+    COMMAND ${EXPECT_EXIT} 2 "Could not convert: --rate = abc" $<TARGET_FILE:suspflow-shear> --rate abc)
+add_test(NAME app_names_the_option_as_typed
+    COMMAND ${EXPECT_EXIT} 2 "^suspflow-shear: --rate -1: run.rate = -1 is out of range; expected rate > 0$"
+            $<TARGET_FILE:suspflow-shear> --rate -1 --out ${PROJECT_BINARY_DIR}/app_test_never_written)
+add_test(NAME app_prints_its_version
+    COMMAND ${EXPECT_EXIT} 0 "^suspflow-extension ${PROJECT_VERSION} \\(" $<TARGET_FILE:suspflow-extension> --version)
+add_test(NAME app_refuses_a_scene_of_the_other_flow
+    COMMAND ${EXPECT_EXIT} 2 "run.flow = \"shear\" is another flow than this app's; run it with suspflow-shear"
+            $<TARGET_FILE:suspflow-extension> ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes/shear_n100.toml --check)
+add_test(NAME app_check_reports_an_occupied_run_folder
+    COMMAND ${EXPECT_EXIT} 2 "run folder .* exists and is not empty"
+            $<TARGET_FILE:suspflow-shear> --check --out ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes)
 add_test(NAME expect_exit_fails_on_status_0_with_the_message
     COMMAND sh -c "! ${EXPECT_EXIT} 2 'out of range' sh -c 'echo x is out of range; exit 0'")
 add_test(NAME expect_exit_fails_on_status_2_without_the_message

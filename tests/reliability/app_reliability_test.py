@@ -162,7 +162,9 @@ def test_refuse(root):
     check(r.returncode == 0 and os.path.exists(os.path.join(out, "summary.json")),
           "--resume in a folder without a checkpoint starts the run there")
     r = run("shear", out, 0.01, "--check")
-    check(r.returncode == 0 and "scene ok" in r.stdout, "--check validates without running")
+    check(r.returncode == 2 and "not empty" in r.stderr, "--check reports the occupied folder as a run would (rc 2)")
+    r = run("shear", out, 0.01, "--check", "--resume")
+    check(r.returncode == 0 and "scene ok" in r.stdout, "--check --resume validates without running")
 
 
 def test_determinism(root):
