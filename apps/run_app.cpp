@@ -160,6 +160,12 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
         return 2;
     }
 
+    try {
+        if (const auto note = engine::thicken_thin_generator_box(scene)) std::cerr << program_name << ": " << *note << '\n';
+    } catch (const engine::Error& e) {
+        std::cerr << program_name << ": " << e.what() << '\n';
+        return 2;
+    }
     if (overwrite && resume) {
         std::cerr << program_name << ": --overwrite and --resume exclude each other\n";
         return 2;

@@ -75,7 +75,10 @@ int main(int argc, char** argv)
     app.add_option("--large-volume-fraction", spec.large_volume_fraction,
                    "phi2/phi of the large species")
         ->capture_default_str();
-    app.add_option("--aspect", aspect_text, "box aspect Lx:Ly:Lz")->capture_default_str();
+    auto* aspect_option = app.add_option("--aspect", aspect_text,
+                                         "box aspect Lx:Ly:Lz (unset: 5:5:1, its third entry raised when N is "
+                                         "too small for that box)")
+                              ->capture_default_str();
     app.add_option("--seed", spec.seed, "random seed")->capture_default_str();
     app.add_option("--out", out, "configuration file to write")->required();
     app.add_option("--lub-max-gap", lub_max_gap,
@@ -117,6 +120,9 @@ int main(int argc, char** argv)
 
         // Range of the widest tracked pair (two large spheres, physics.md 4.2) plus the skin.
         const double interaction_range = (2.0 + lub_max_gap) * spec.size_ratio + typical_skin;
+        if (aspect_option->count() == 0)
+            if (const auto note = engine::thicken_thin_box(spec, interaction_range))
+                std::cerr << "suspflow-init: note: " << *note << '\n';
         const auto config = engine::generate_packing(spec, interaction_range);
         engine::write_configuration(out, config);
 

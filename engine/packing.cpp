@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -86,42 +87,51 @@ void validate(const GeneratorSpec& s, double interaction_range)
         bad("interaction range = " + shortest(interaction_range) + " is out of range; expected >= 0");
 }
 
-// The thinnest-edge refusal, with an aspect that would work: raise the thin entries to a
-// common value c on a grid of round numbers until every edge reaches 2 r_c (the thinnest
-// edge grows monotonically with c, and c = max entry is the cube).
-[[noreturn]] void refuse_thin_box(const GeneratorSpec& s, const std::array<double, 3>& edges,
-                                  double volume, double interaction_range)
+// The aspect that works: raise the thin entries to a common value c on a grid of round numbers
+// until every edge reaches 2 r_c (the thinnest edge grows monotonically with c, and c = max
+// entry is the cube); empty when even the cube is too thin.
+std::optional<std::array<double, 3>> raised_aspect(const GeneratorSpec& s, double volume, double interaction_range)
 {
     const double need = 2.0 * interaction_range;
-    std::ostringstream msg;
-    msg << "box " << fmt(edges[0], 3) << " x " << fmt(edges[1], 3) << " x " << fmt(edges[2], 3)
-        << " a (N = " << s.n << ", phi = " << shortest(s.phi) << ", aspect "
-        << aspect_text(s.aspect, ":") << ") is thinner than twice the interaction range "
-        << fmt(interaction_range, 3) << " a; ";
-
-    const double cube_edge = std::cbrt(volume);
-    if (cube_edge < need) {
-        const double n_min = std::ceil(s.n * std::pow(need / cube_edge, 3) * (1 + 1e-12));
-        msg << "no aspect helps (even a cube would have edge " << fmt(cube_edge, 3)
-            << " a); use more particles, N >= " << static_cast<long long>(n_min);
-        throw Error(msg.str());
-    }
+    if (std::cbrt(volume) < need) return std::nullopt;
     const double a_min = *std::min_element(s.aspect.begin(), s.aspect.end());
     const double a_max = *std::max_element(s.aspect.begin(), s.aspect.end());
     const double step = std::pow(10.0, std::floor(std::log10(a_min)));
-    std::array<double, 3> best{a_max, a_max, a_max};
     for (long k = std::lround(a_min / step) + 1;; ++k) {
         const double c = std::min(k * step, a_max);
         std::array<double, 3> trial{};
         for (int d = 0; d < 3; ++d) trial[d] = std::max(s.aspect[d], c);
         const auto e = edges_for(trial, volume);
-        if (*std::min_element(e.begin(), e.end()) >= need || c >= a_max) {
-            best = trial;
-            break;
-        }
+        if (*std::min_element(e.begin(), e.end()) >= need || c >= a_max) return trial;
+    }
+}
+
+std::string thin_box_text(const GeneratorSpec& s, const std::array<double, 3>& edges, double interaction_range)
+{
+    std::ostringstream msg;
+    msg << "box " << fmt(edges[0], 3) << " x " << fmt(edges[1], 3) << " x " << fmt(edges[2], 3)
+        << " a (N = " << s.n << ", phi = " << shortest(s.phi) << ", aspect "
+        << aspect_text(s.aspect, ":") << ") is thinner than twice the interaction range "
+        << fmt(interaction_range, 3) << " a";
+    return msg.str();
+}
+
+// The thinnest-edge refusal, with an aspect that would work.
+[[noreturn]] void refuse_thin_box(const GeneratorSpec& s, const std::array<double, 3>& edges,
+                                  double volume, double interaction_range)
+{
+    std::ostringstream msg;
+    msg << thin_box_text(s, edges, interaction_range) << "; ";
+    const auto best = raised_aspect(s, volume, interaction_range);
+    if (!best) {
+        const double need = 2.0 * interaction_range, cube_edge = std::cbrt(volume);
+        const double n_min = std::ceil(s.n * std::pow(need / cube_edge, 3) * (1 + 1e-12));
+        msg << "no aspect helps (even a cube would have edge " << fmt(cube_edge, 3)
+            << " a); use more particles, N >= " << static_cast<long long>(n_min);
+        throw Error(msg.str());
     }
     msg << "use a thicker aspect such as particles.generator.aspect = ["
-        << aspect_text(best, ", ") << "] (suspflow-init --aspect " << aspect_text(best, ":") << ")";
+        << aspect_text(*best, ", ") << "] (suspflow-init --aspect " << aspect_text(*best, ":") << ")";
     throw Error(msg.str());
 }
 
@@ -351,6 +361,19 @@ SpeciesCounts species_counts(const GeneratorSpec& spec)
                     std::to_string(spec.n) + ", size ratio " + shortest(beta) +
                     "); lengths are in units of the small radius, so expected at least one");
     return counts;
+}
+
+std::optional<std::string> thicken_thin_box(GeneratorSpec& spec, double interaction_range)
+{
+    validate(spec, interaction_range);
+    const auto edges = packing_box(spec);
+    if (*std::min_element(edges.begin(), edges.end()) >= 2.0 * interaction_range) return std::nullopt;
+    const auto best = raised_aspect(spec, edges[0] * edges[1] * edges[2], interaction_range);
+    if (!best) return std::nullopt;   // the check refuses it, naming the N that would do
+    const std::string note = thin_box_text(spec, edges, interaction_range) + "; using aspect " +
+                             aspect_text(*best, ":") + " instead";
+    spec.aspect = *best;
+    return note;
 }
 
 std::array<double, 3> packing_box(const GeneratorSpec& spec)

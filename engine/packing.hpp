@@ -5,17 +5,24 @@
 #include "engine/scene.hpp"
 
 #include <array>
+#include <optional>
+#include <string>
 
 namespace engine {
 
 // Box from N, phi, the size ratio and the aspect (physics.md 12).  Throws engine::Error when
 // the thinnest box edge is below twice `interaction_range` (suggesting a thicker aspect).
-// Deterministic for a given seed; max overlap below 1e-3 a for phi up to 0.60 or more.
+// Deterministic for a given seed; a surface gap between every pair for phi up to 0.60 or more.
 Configuration generate_packing(const GeneratorSpec& spec, double interaction_range);
 
 // The checks generate_packing makes before it relaxes anything (parameters, box edges against
 // the interaction range): what `--check` runs.  Throws engine::Error like generate_packing.
 void check_generator(const GeneratorSpec& spec, double interaction_range);
+
+// A box thinner than twice the interaction range, when a thicker aspect (the thin entries raised
+// to a common round value) makes it fit: sets that aspect and returns the one-line note saying
+// so.  Empty when the box fits, or when no aspect helps (check_generator then refuses it).
+std::optional<std::string> thicken_thin_box(GeneratorSpec& spec, double interaction_range);
 
 // Species numbers from the volume fractions (physics.md 12): N1 small spheres of radius 1 and
 // N2 = N - N1 large ones of radius size_ratio, N1 = round(N b^3 (1-x) / (b^3 (1-x) + x)) with

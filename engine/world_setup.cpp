@@ -52,6 +52,14 @@ void check_scene_configuration(const Scene& scene)
     check_generator(g, scene_interaction_range(scene, g.size_ratio));
 }
 
+std::optional<std::string> thicken_thin_generator_box(Scene& scene)
+{
+    if (!scene.particles.generator) return std::nullopt;
+    auto& g = *scene.particles.generator;
+    const auto note = thicken_thin_box(g, scene_interaction_range(scene, g.size_ratio));
+    return note ? std::optional<std::string>("note: " + *note) : std::nullopt;
+}
+
 Configuration scene_configuration(const Scene& scene)
 {
     if (scene.particles.config) return read_configuration(*scene.particles.config);

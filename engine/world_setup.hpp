@@ -7,6 +7,9 @@
 #include "engine/scene.hpp"
 #include "engine/world.hpp"
 
+#include <optional>
+#include <string>
+
 namespace engine {
 
 void setup_world(World& world, const Scene& scene, const Configuration& config);
@@ -17,6 +20,12 @@ Configuration scene_configuration(const Scene& scene);
 // Validates what scene_configuration would use without generating: reads the configuration
 // file, or checks the generator's parameters and box (apps' --check).
 void check_scene_configuration(const Scene& scene);
+
+// A generated box too thin for its N (below twice the interaction range) takes the thinnest
+// aspect with the same long edges that fits; returns the one-line note saying so, which the apps
+// print (the run folder's scene.toml records the aspect).  Where no aspect helps nothing changes
+// and check_scene_configuration refuses the scene, naming the N that would do.
+std::optional<std::string> thicken_thin_generator_box(Scene& scene);
 
 // The largest interaction range of a scene's particles plus the Verlet skin (a).
 double scene_interaction_range(const Scene& scene, double largest_radius);

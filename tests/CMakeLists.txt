@@ -101,6 +101,13 @@ add_test(NAME app_refuses_a_scene_of_the_other_flow
 add_test(NAME app_check_reports_an_occupied_run_folder
     COMMAND ${EXPECT_EXIT} 2 "run folder .* exists and is not empty"
             $<TARGET_FILE:suspflow-shear> --check --out ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes)
+# Every shipped scene passes --check as it is and after a newcomer's first edits (small N).
+add_test(NAME starter_scenes_check_as_they_are_and_at_small_n
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/starter_scenes_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/scenes)
+add_test(NAME init_raises_the_default_aspect_for_a_small_n
+    COMMAND ${EXPECT_EXIT} 0 "note: box .* is thinner than twice the interaction range .*; using aspect 5:5:3 instead"
+            $<TARGET_FILE:suspflow-init> --n 150 --phi 0.5 --size-ratio 1.4 --overwrite
+            --out ${CMAKE_CURRENT_BINARY_DIR}/init_small_n.txt)
 add_test(NAME expect_exit_fails_on_status_0_with_the_message
     COMMAND sh -c "! ${EXPECT_EXIT} 2 'out of range' sh -c 'echo x is out of range; exit 0'")
 add_test(NAME expect_exit_fails_on_status_2_without_the_message

@@ -235,3 +235,26 @@ TEST(Packing, ReadsBackThroughTheConfigurationFile)
 }
 
 }  // namespace
+
+// A generated box too thin for its N takes the thinnest aspect with the same long edges that fits
+// (the third entry raised) and says so in one note; a box that fits, or one no aspect can save,
+// is left as it is (check_generator refuses the second, naming the N that would do).
+TEST(Packing, AThinBoxIsThickenedWithANote)
+{
+    auto s = spec(150, 0.5, 1.4, 1, {5, 5, 1});
+    const double range = (2.0 + 0.5) * 1.4 + 0.2;
+    const auto note = engine::thicken_thin_box(s, range);
+    ASSERT_TRUE(note.has_value());
+    EXPECT_NE(note->find("is thinner than twice the interaction range 3.7 a; using aspect 5:5:3 instead"), std::string::npos)
+        << *note;
+    EXPECT_EQ(s.aspect, (std::array<double, 3>{5, 5, 3}));
+    const auto edges = engine::packing_box(s);
+    EXPECT_GE(*std::min_element(edges.begin(), edges.end()), 2 * range);
+    EXPECT_NO_THROW(engine::check_generator(s, range));
+    auto raised_once = s;
+    EXPECT_FALSE(engine::thicken_thin_box(raised_once, range).has_value()) << "a box that fits keeps its aspect";
+    auto hopeless = spec(2, 0.54, 1.0, 1, {5, 5, 2});
+    EXPECT_FALSE(engine::thicken_thin_box(hopeless, 2.7).has_value());
+    EXPECT_EQ(hopeless.aspect, (std::array<double, 3>{5, 5, 2}));
+    EXPECT_THROW(engine::check_generator(hopeless, 2.7), engine::Error);
+}

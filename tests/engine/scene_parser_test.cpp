@@ -575,7 +575,7 @@ TEST(SceneParser, ExampleScenesParse)
 {
     const Scene shear = engine::parse_scene_file(source_dir + "/scenes/shear.toml");
     EXPECT_EQ(shear.flow, engine::FlowType::shear);
-    EXPECT_EQ(shear.output.transient, 5.0);
+    EXPECT_FALSE(shear.output.transient.has_value()) << "half the strain, as the default";
     const Scene ext = engine::parse_scene_file(source_dir + "/scenes/extension.toml");
     EXPECT_EQ(ext.flow, engine::FlowType::extension);
     EXPECT_EQ(ext.particles.generator->n, 2000);
@@ -728,4 +728,20 @@ TEST(SceneParser, StiffnessFeedbackKeysTakeTheirNamesAndRanges)
         << "the default window grows to the output interval";
     EXPECT_NO_THROW(engine::parse_scene_text(base + "[physics]\nkn = 1e5\nstiffness_window = 0.005\n", "s"))
         << "a fixed kn has no window to check";
+}
+
+// scenes/shear.toml says it writes every key at its default: resolved, it is the scene of the
+// two required keys alone (every line of scene_to_toml but the comments).
+TEST(SceneParser, TheTemplateSceneHoldsTheRealDefaults)
+{
+    auto without_comments = [](const std::string& text) {
+        std::istringstream in(text);
+        std::string line, out;
+        while (std::getline(in, line))
+            if (line.rfind('#', 0) != 0) out += line + "\n";
+        return out;
+    };
+    const Scene shear = engine::parse_scene_file(source_dir + "/scenes/shear.toml");
+    const Scene bare = engine::parse_scene_text("[run]\nflow = \"shear\"\nrate = 0.02\n[particles.generator]\n", "bare");
+    EXPECT_EQ(without_comments(engine::scene_to_toml(shear)), without_comments(engine::scene_to_toml(bare)));
 }
