@@ -208,6 +208,20 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     const bool shear = scene_.flow == FlowType::shear;
     j << "{\n  \"flow\": \"" << (shear ? "shear" : "extension") << "\",\n  \"rate\": " << scene_.rate << ",\n";
     j << "  \"n_particles\": " << world.particles.size() << ",\n";
+    // The suspension as it ran, measured from the particles and the cell (so a run from a
+    // configuration file is grouped with generated ones): phi, a2/a1, the large spheres' share.
+    {
+        const auto& a = world.particles.radius;
+        double solid = 0, large = 0;
+        const double a_min = a.size() ? a.minCoeff() : 1.0, a_max = a.size() ? a.maxCoeff() : 1.0;
+        for (Eigen::Index k = 0; k < a.size(); ++k) {
+            const double v = 4.0 / 3.0 * pi * a[k] * a[k] * a[k];
+            solid += v;
+            if (a_max > a_min && a[k] == a_max) large += v;
+        }
+        j << "  \"phi\": " << solid / world.cell.volume() << ",\n  \"size_ratio\": " << a_max / a_min
+          << ",\n  \"large_volume_fraction\": " << (solid > 0 ? large / solid : 0.0) << ",\n";
+    }
     j << "  \"units\": \"kappa, lambda0, lambda3, eta in eta0; pressure, N1, N2 in eta0 eps_dot; angle in degrees; overlap, stretch in a; kn, kt in F_H\",\n";
     entry("kappa", stat([](const Sample& s) { return s.total.kappa; }));
     entry("lambda0", stat([](const Sample& s) { return s.total.lambda0; }));

@@ -127,7 +127,8 @@ class Run:
         self.folder, self.summary = folder, summary
         s, sc = summary or {}, scene or {}
         # summary.json is authoritative for what it has; the scene supplies the rest.
-        self.key = (s.get("flow", sc.get("flow")), _round(sc.get("phi")), _round(sc.get("size_ratio")),
+        self.key = (s.get("flow", sc.get("flow")), _round(s.get("phi", sc.get("phi"))),
+                    _round(s.get("size_ratio", sc.get("size_ratio"))),
                     _round(s.get("rate", sc.get("rate"))), s.get("n_particles", sc.get("n")))
         self.seed = sc.get("seed")
         self.strain = s.get("strain", sc.get("strain"))

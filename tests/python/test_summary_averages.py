@@ -7,7 +7,8 @@ Each run (N = 100, rate 0.05, strain 0.3, output.transient = 0.12) writes its ti
 its summary.  The mean of every averaged quantity must be the plain mean of its column over the
 rows at strain >= transient, and its error the standard error of up to ten contiguous block
 means (docs/physics.md 10): an averaging window off by one row, a wrong block split or a
-column taken for another fails here.
+column taken for another fails here.  The suspension's phi, a2/a1 and large-sphere share are
+measured into summary.json, also for a run from a configuration file.
 """
 import json
 import math
@@ -80,6 +81,30 @@ for flow in ("shear", "extension"):
     worst = max(row["max_overlap"] for row in rows)
     check(close(summary["max_overlap_whole_run"], worst), f"{flow}: max_overlap_whole_run {worst:.6g} over every row")
     check(close(summary["kn_final"], rows[-1]["kn"]), f"{flow}: kn_final is the last row's kn")
+
+    check(close(summary["phi"], 0.54) and summary["size_ratio"] == 1 and summary["large_volume_fraction"] == 0,
+          f"{flow}: the suspension measured: phi {summary['phi']}, a2/a1 {summary['size_ratio']}")
+
+# A run from a configuration file reports the suspension it ran (the scene has no generator), so
+# the analysis groups it with generated runs of the same phi and a2/a1.
+conf = os.path.join(root, "conf.txt")
+r = subprocess.run([os.path.join(BUILD, "apps", "suspflow-init"), "--n", "100", "--phi", "0.5", "--size-ratio", "1.4",
+                    "--aspect", "1:1:1", "--out", conf], env=ENV, capture_output=True, text=True)
+check(r.returncode == 0, f"suspflow-init writes a configuration (rc {r.returncode}) {r.stderr[-200:]}")
+out = os.path.join(root, "from_config")
+r = subprocess.run([os.path.join(BUILD, "apps", "suspflow-shear"), "--config", conf, "--strain", "0.02",
+                    "--set", "output.snapshot_interval=0", "--out", out, "--threads", "1"], env=ENV,
+                   capture_output=True, text=True)
+check(r.returncode == 0, f"the run from the configuration completes (rc {r.returncode}) {r.stderr[-200:]}")
+with open(os.path.join(out, "summary.json")) as f:
+    summary = json.load(f)
+check(close(summary["phi"], 0.5) and close(summary["size_ratio"], 1.4) and abs(summary["large_volume_fraction"] - 0.5) < 0.01,
+      f"from a configuration: phi {summary['phi']}, a2/a1 {summary['size_ratio']}, "
+      f"large volume fraction {summary['large_volume_fraction']}")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+import suspflow_analysis  # noqa: E402
+run = suspflow_analysis.Run(out, summary, suspflow_analysis.read_scene(os.path.join(out, "scene.toml")))
+check(run.key[1:3] == (0.5, 1.4), f"the analysis groups it at phi 0.5, a2/a1 1.4: key {run.key}")
 
 subprocess.run(["rm", "-rf", root])
 if failures:
