@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""accuracy_trade.py: table and Pareto plot of the speed-accuracy trade (issue 5 item 5).
+"""accuracy_trade.py: table and Pareto plot of the speed-accuracy trade.
 
 usage: accuracy_trade.py OUT   (the folder of bench/accuracy_trade.sh)
 

@@ -1,5 +1,5 @@
 #!/bin/sh
-# accuracy_trade.sh: the speed-accuracy trade of issue 5 item 5.  Every knob setting runs from
+# accuracy_trade.sh: the speed-accuracy trade.  Every knob setting runs from
 # the same contact-free start (tests/reference/conf_N500_phi054.txt, phi = 0.54, rate RATE):
 #   traj: to strain TRAJ_STRAIN; final positions against the tight reference (trajectory error)
 #   bias: to strain BIAS_STRAIN; time-averaged kappa against the tight reference, with sems

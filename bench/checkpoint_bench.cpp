@@ -1,4 +1,4 @@
-// checkpoint_bench.cpp: what checkpoints cost (issue 6 item 1).  The run loop serialises the
+// checkpoint_bench.cpp: what checkpoints cost.  The run loop serialises the
 // state at every output time (the "last good" copy written when a fault stops the run) and
 // writes it to disk every checkpoint_interval; restore() refactorises on resume.  Per N (after
 // 20 steps at rate 0.02, so the pair list and the pcg factor are in use): serialise, write

@@ -1,5 +1,5 @@
 #!/bin/sh
-# kn_sweep.sh: contact-stiffness convergence above thickening (issue 5 item 5).  Simple shear
+# kn_sweep.sh: contact-stiffness convergence above thickening.  Simple shear
 # at RATE from the contact-free start tests/reference/conf_N500_phi054.txt, one run per kn
 # (hydrodynamic units; the dashpot time t_c stays fixed), then one table row per run.
 #   KNS="1e4 3e4 1e5 3e5" RATE=0.05 STRAIN=4 JOBS=2 OUT=runs/kn BUILD=build

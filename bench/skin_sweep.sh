@@ -1,5 +1,5 @@
 #!/bin/sh
-# skin_sweep.sh: the neighbour skin's cost in every solver regime (issue 5 item 5).  The skin
+# skin_sweep.sh: the neighbour skin's cost in every solver regime.  The skin
 # leaves the trajectory unchanged (the lists always hold every pair within r_c); it trades
 # rebuilds (and, on the factor paths, a symbolic analysis plus a factorisation per rebuild)
 # against the size of the pair lists.  Each case runs every skin in SKINS, one run at a time,

@@ -1,4 +1,4 @@
-// solver_bench.cpp: the pieces of one solve of the 6N x 6N resistance matrix (issue 5 item 3)
+// solver_bench.cpp: the pieces of one solve of the 6N x 6N resistance matrix
 // at phi = 0.54, rate 0.02, after 20 steps from a contact-free start: numeric factorisation,
 // a triangular solve of one right-hand side with that factor, and one symmetric mat-vec,
 // for each fill-reducing ordering (0 AMD, 1 METIS = "auto", 2 CHOLMOD's own default choice);

@@ -1,4 +1,4 @@
-// step_bench.cpp: one full predictor-corrector step (issue 3 item 10) at phi = 0.54, rate 0.02,
+// step_bench.cpp: one full predictor-corrector step at phi = 0.54, rate 0.02,
 // from a contact-free random start, both flows, 1 and 2 threads.  Counters: steps/s,
 // particle_steps/s, strain/s, and seconds per step of every system and solver phase.
 // Args: N, flow (0 shear, 1 extension), threads, solver (0 direct, 1 pcg: the scene default,
@@ -88,7 +88,7 @@ void full_step(benchmark::State& state)
               solver_of(state.range(3)));
 }
 
-// Scaling with N (issue 5 item 6): default settings with the pcg or the block-Jacobi solver,
+// Scaling with N: default settings with the pcg or the block-Jacobi solver,
 // shear, one thread, fixed step counts.
 void scaling_step(benchmark::State& state)
 {

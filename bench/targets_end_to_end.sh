@@ -1,5 +1,5 @@
 #!/bin/sh
-# targets_end_to_end.sh: issue 5 item 7 measured end to end: strain per wall-hour of whole app
+# targets_end_to_end.sh: the speed targets measured end to end: strain per wall-hour of whole app
 # runs (one thread, one at a time) at rate RATE for N = 500 and 2000 in both flows, with the
 # default settings and with the fast one (disp_max 2e-3), from the generator's random start
 # (phi = 0.54, box 5:5:2, seed 1).  Prints one table row per run from its summary.json.

@@ -5,7 +5,7 @@
 # SECONDS, interrupts both (SIGUSR1: finish the step, checkpoint) and prints the step and
 # strain each reached.  The second pass swaps the start order.  Nothing else should run.
 #   bench/thickened_ab.sh OLD_BIN NEW_BIN SCENE RUN_FOLDER [SECONDS] [PASSES]
-# e.g. (session 7: a study run at phi 0.54, extension, rate 0.1, from its checkpoint at strain 5)
+# e.g. (a study run at phi 0.54, extension, rate 0.1, from its checkpoint at strain 5)
 #   bench/thickened_ab.sh /work/campaign/bin-0.1.0/suspflow-extension build/apps/suspflow-extension \
 #       /work/campaign/paper_study/scenes/phi0.54_ratio1_extension_rate0.1_seed2.toml /tmp/exp/a 60 2
 set -eu

@@ -1,5 +1,5 @@
 #!/bin/sh
-# paper_table.sh: the runs of issue 3 item 9 (the paper's physics, measured) and their table.
+# paper_table.sh: the runs of the paper's physics, measured, and their table.
 # Monodisperse phi = 0.54, mu = 1, rates 0.005 0.01 0.02 0.05, both flows; bidisperse a2/a1 = 1.4
 # at 0.005 and 0.05 (shear and extension). Environment knobs (defaults = the issue's protocol):
 #   N=500 STRAIN=10 JOBS=2 OUT=runs/paper EXTRA="--set numerics.disp_max=2e-3" BUILD=build

@@ -1,4 +1,4 @@
-"""suspflow_claims: the numbers behind each claim of the paper's section 3 (issue 4 item 6).
+"""suspflow_claims: the numbers behind each claim of the paper's section 3.
 
 From the ensemble points of suspflow_analysis (runs grouped over seeds) it forms, per group of
 (phi, a2/a1, N) and flow, the figures the docs judge each claim by, so the judgement can be

@@ -44,13 +44,13 @@ suspflow_test_binary(systems_tests
     systems/resistance_functions_test.cpp
 )
 
-# Checkpoints, exact resume and loud, safe failures (issue 6).
+# Checkpoints, exact resume and loud, safe failures.
 suspflow_test_binary(reliability_tests
     systems/checkpoint_resume_test.cpp
     systems/run_faults_test.cpp
 )
 
-# Stability at the extremes (issue 6 item 6): short runs at the edges of the parameter space,
+# Stability at the extremes: short runs at the edges of the parameter space,
 # about 20 minutes on 2 cores (N = 32000 and 104 Kraynik-Reinelt remaps dominate).  Label `long`.
 add_test(NAME extremes_matrix COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/extremes_matrix.py
     --build ${PROJECT_BINARY_DIR} --root ${PROJECT_BINARY_DIR}/runs/extremes --out ${PROJECT_BINARY_DIR}/runs/extremes/table.md)
@@ -66,7 +66,7 @@ foreach(part signals kill9 refuse determinism lock diskfull)
     set_tests_properties(app_reliability_${part} PROPERTIES LABELS reliability TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
 
-# The paper's physics, measured (issue 3 item 9): twelve N = 500 runs of strain 10 at the
+# The paper's physics, measured: twelve N = 500 runs of strain 10 at the
 # reference code's disp_max, as in docs/results.md (about 2 hours on 2 cores). Label `long`.
 add_test(NAME paper_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/paper_table.sh)
 set_tests_properties(paper_table PROPERTIES LABELS long TIMEOUT 0

@@ -1,5 +1,5 @@
-// block_jacobi.hpp: what the block-Jacobi solve path needs beside the stored upper triangle of R
-// (issue 5 item 6): a block copy of the upper triangle, so that the mat-vec runs as small dense
+// block_jacobi.hpp: what the block-Jacobi solve path needs beside the stored upper triangle of R:
+// a block copy of the upper triangle, so that the mat-vec runs as small dense
 // products in a fixed order (bitwise the same on any thread count; the factor-preconditioned
 // path iterates with it too), and the inverses of the particles' diagonal blocks, the preconditioner.  Work and memory are
 // linear in N, with no factorisation: the path for large N, where a sparse Cholesky factor of the

@@ -200,7 +200,7 @@ OldRun resume_old_run(std::uint32_t version)
     return o;
 }
 
-// A run interrupted by the build of session 6 (format version 1, before the per-stage warm
+// A run interrupted by an early build (format version 1, before the per-stage warm
 // starts; stopped at step 309) resumes with this build: the upgrade keeps the runs in progress.
 // Its stage warm starts load empty, so the first solves start from the last total velocity, as
 // that build's did.

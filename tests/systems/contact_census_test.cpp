@@ -1,5 +1,5 @@
 // contact_census_test.cpp: the contact number Z and the sliding fraction of the time series
-// (issue 4 item 2) count what physics.md 5 defines. After 20 predictor-corrector steps from
+// count what physics.md 5 defines. After 20 predictor-corrector steps from
 // conf_N500_contacts.txt at rate 0.05 with friction (mu = 1), every pair is classified again
 // from its own gap and spring: a contact is h = r / abar - 2 <= 0 (5.1), and a sliding one has
 // its tangential spring force at the Coulomb limit kt abar |xi| = mu kn abar^2 (-h) (5.2) while

@@ -1,4 +1,4 @@
-// microstructure_test.cpp: the observables of physics.md 11 (issue 4 items 1-3).
+// microstructure_test.cpp: the observables of physics.md 11.
 // Uniform random points give g(r1, r2) = 1 within the counting error in every bin, in
 // sheared and extended cells and with a window wider than half the cell (periodic images);
 // a simple cubic lattice gives peaks exactly at the lattice distances; g_c(theta) of

@@ -1,4 +1,4 @@
-// Known answers for 20 fixed predictor-corrector steps with friction (issue 3 item 5):
+// Known answers for 20 fixed predictor-corrector steps with friction:
 // tests/reference/steps_known_answers_friction.json from conf_N500_contacts.txt, both flows:
 // stresses at the output steps, positions, springs and contact counts after 20 steps.
 #include "engine/units.hpp"

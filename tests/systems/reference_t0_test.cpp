@@ -1,4 +1,4 @@
-// Known answers at t = 0 (issue 3 item 7): the stress of two N = 500 configurations, split by
+// Known answers at t = 0: the stress of two N = 500 configurations, split by
 // force origin, and the response functions, for both flows and every rate listed in
 // tests/reference/t0_known_answers*.json, within the files' tolerance.
 #include "engine/units.hpp"

@@ -1,4 +1,4 @@
-// solve_block_jacobi_test.cpp: the block-Jacobi solve path (issue 5 item 6): conjugate gradients
+// solve_block_jacobi_test.cpp: the block-Jacobi solve path: conjugate gradients
 // preconditioned by the particles' diagonal blocks, with no factorisation.  Its block
 // mat-vec equals the stored triangle's symmetric product, its answer equals the direct solve of
 // the same matrix to the tolerance asked for, a frictional trajectory follows the direct one,

@@ -1,4 +1,4 @@
-// solve_pcg_test.cpp: the pcg solve path (issue 5 item 3): conjugate gradients preconditioned
+// solve_pcg_test.cpp: the pcg solve path: conjugate gradients preconditioned
 // by the factor of an earlier matrix and warm-started from the last solution.  Its answer
 // equals the direct solve of the same matrix to the tolerance asked for, the tolerance knob
 // trades iterations for error, the refactorisation threshold controls how often the matrix is
