@@ -385,17 +385,23 @@ std::string first_difference(const std::string& a, const std::string& b)
 
 namespace {
 
+// `lines` inserted after the line that starts at the first "\n<anchor>" of a scene key.
+std::string with_lines_after(const std::string& key, const std::string& anchor, const std::string& lines)
+{
+    const std::size_t at = key.find("\n" + anchor);
+    if (at == std::string::npos) return key;
+    const std::size_t end = key.find('\n', at + 1);
+    std::string out = key;
+    out.insert(end == std::string::npos ? out.size() : end, "\n" + lines);
+    return out;
+}
+
 // The scene of a checkpoint from a build without numerics.contact_integrator: explicit springs
 // without a spring bound on dt, the only kind that build had.
 std::string with_contact_integrator(const std::string& key)
 {
     if (key.find("\ncontact_integrator = ") != std::string::npos) return key;
-    const std::size_t at = key.find("\nintegrator = ");
-    if (at == std::string::npos) return key;
-    const std::size_t end = key.find('\n', at + 1);
-    std::string out = key;
-    out.insert(end == std::string::npos ? out.size() : end, "\ncontact_integrator = \"explicit\"\nspring_dt_bound = 0.0");
-    return out;
+    return with_lines_after(key, "integrator = ", "contact_integrator = \"explicit\"\nspring_dt_bound = 0.0");
 }
 
 // The scene of a checkpoint from a build without the stiffness feedback: kn = "auto" was the
@@ -403,16 +409,11 @@ std::string with_contact_integrator(const std::string& key)
 std::string with_auto_stiffness(const std::string& key)
 {
     if (key.find("\nauto_stiffness = ") != std::string::npos) return key;
-    std::size_t at = key.find("\nkt = ");
-    if (at == std::string::npos) at = key.find("\nkn = ");
-    if (at == std::string::npos) return key;
-    const std::size_t end = key.find('\n', at + 1);
     PhysicsSpec defaults;
     if (key.find("\nkn = \"auto\"") != std::string::npos) defaults.auto_stiffness = AutoStiffness::rate;
-    std::string out = key;
-    const std::string lines = stiffness_feedback_lines(defaults);
-    out.insert(end == std::string::npos ? out.size() : end, "\n" + lines.substr(0, lines.size() - 1));
-    return out;
+    std::string lines = stiffness_feedback_lines(defaults);
+    lines.pop_back();   // its last newline
+    return with_lines_after(key, key.find("\nkt = ") != std::string::npos ? "kt = " : "kn = ", lines);
 }
 
 }  // namespace

@@ -94,10 +94,8 @@ public:
     void observe(engine::World& world, bool accumulate) override { Observe{}(world, accumulate); }
     void restore(engine::World& world) override
     {
-        take_stiffness(world.stiffness);
-        if (physics_.contacts) bound_springs_by(world);
         neighbours_.adopt(world);
-        restore_.run();
+        stiffness_changed(world);   // the loaded stiffnesses, and the forces of the loaded state
         solve_.restore(world);
     }
     void stiffness_changed(engine::World& world) override
