@@ -5,6 +5,7 @@
 #include "engine/error.hpp"
 #include "engine/interrupt.hpp"
 #include "engine/run.hpp"
+#include "engine/run_configuration.hpp"
 #include "engine/run_lock.hpp"
 #include "engine/run_output.hpp"
 #include "engine/scene_parser.hpp"
@@ -245,6 +246,7 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
             return 0;
         }
         engine::prepare_run_folder(scene.output.dir, scene.output.overwrite || resume);
+        engine::keep_configuration_in_run_folder(scene, scene.output.dir, resume);
         std::cerr << program_name << ": " << flow_name << ", N = " << world.particles.size() << ", rate "
                   << scene.rate << ", strain " << scene.strain << ", kn " << engine::resolved_kn(scene) << ", "
                   << n_threads << " threads -> " << scene.output.dir << '\n';

@@ -8,6 +8,7 @@ add_library(suspflow_engine
     checkpoint.cpp
     interrupt.cpp
     run.cpp
+    run_configuration.cpp
     run_lock.cpp
     state_checks.cpp
     run_output.cpp

@@ -2,6 +2,7 @@
 
 #include "engine/binary_stream.hpp"
 #include "engine/file_io.hpp"
+#include "engine/run_configuration.hpp"
 #include "engine/scene_parser.hpp"
 
 #include <fcntl.h>
@@ -416,11 +417,26 @@ std::string with_auto_stiffness(const std::string& key)
     return with_lines_after(key, key.find("\nkt = ") != std::string::npos ? "kt = " : "kn = ", lines);
 }
 
+// The configuration line of a scene key as the run folder's copy names it: the particles of a
+// resumed run come from the checkpoint, and the file they started from lies in the run folder
+// under one name, wherever the scene that started the run pointed.
+std::string with_run_folder_configuration(const std::string& key)
+{
+    const std::size_t at = key.find("\nconfig = ");
+    if (at == std::string::npos) return key;
+    const std::size_t end = key.find('\n', at + 1);
+    std::string out = key;
+    out.replace(at + 1, (end == std::string::npos ? out.size() : end) - at - 1,
+                std::string("config = \"") + run_configuration_name + "\"");
+    return out;
+}
+
 }  // namespace
 
 std::string checkpoint_scene_key(const Scene& scene)
 {
     Scene s = scene;
+    if (s.particles.config) s.particles.config = run_configuration_name;
     s.output.dir = "";
     s.output.overwrite = false;
     s.numerics.threads = 0;
@@ -535,7 +551,8 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     const Verified v = verify(bytes, source);
     BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
-    const std::string stored = with_auto_stiffness(with_contact_integrator(without_comment_lines(r.get_string())));
+    const std::string stored =
+        with_run_folder_configuration(with_auto_stiffness(with_contact_integrator(without_comment_lines(r.get_string()))));
     const std::string wanted = without_comment_lines(scene_key);
     if (stored != wanted)
         throw Error(source + ": written for another scene (" + first_difference(stored, wanted) +

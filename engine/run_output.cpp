@@ -2,6 +2,7 @@
 
 #include "engine/error.hpp"
 #include "engine/file_io.hpp"
+#include "engine/run_configuration.hpp"
 #include "engine/run_lock.hpp"
 #include "engine/scene_parser.hpp"
 #include "engine/units.hpp"
@@ -115,7 +116,7 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir, const std::vect
                      std::uint64_t series_bytes, std::uint64_t snapshot_bytes)
     : scene_(scene), dir_(dir)
 {
-    write_file_atomically(dir + "/scene.toml", scene_to_toml(scene));
+    write_file_atomically(dir + "/scene.toml", scene_to_toml(scene_as_recorded_in(scene, dir)));
     const std::string series = dir + "/timeseries.tsv", snapshots = dir + "/snapshots.xyz";
     if (resume_samples) {
         samples_ = *resume_samples;

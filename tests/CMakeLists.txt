@@ -104,6 +104,12 @@ add_test(NAME app_check_reports_an_occupied_run_folder
 # Every shipped scene passes --check as it is and after a newcomer's first edits (small N).
 add_test(NAME starter_scenes_check_as_they_are_and_at_small_n
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/starter_scenes_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/scenes)
+# A run from a configuration file keeps a copy: its folder's scene.toml checks, reruns bitwise
+# and resumes after the original file is gone.
+add_test(NAME app_run_folder_reproduces_a_run_from_a_configuration_file
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/self_contained_run_folder_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(app_run_folder_reproduces_a_run_from_a_configuration_file PROPERTIES TIMEOUT 120
+    ENVIRONMENT "OMP_THREAD_LIMIT=1;OPENBLAS_NUM_THREADS=1")
 add_test(NAME init_raises_the_default_aspect_for_a_small_n
     COMMAND ${EXPECT_EXIT} 0 "note: box .* is thinner than twice the interaction range .*; using aspect 5:5:3 instead"
             $<TARGET_FILE:suspflow-init> --n 150 --phi 0.5 --size-ratio 1.4 --overwrite
