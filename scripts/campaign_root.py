@@ -16,6 +16,7 @@ import subprocess
 import tempfile
 import time
 
+import campaign_origins
 import campaign_spec as spec
 
 REPO = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
@@ -84,6 +85,20 @@ def validate_scene(bin_dir, flow, scene_path):
 
 # ---------------------------------------------------------------- expand
 
+def _invalid_runs(campaign, bad):
+    """The refusal: one line per distinct message (told against the campaign file where the key
+    came from it), with the runs it concerns; a message shared by many runs is listed once."""
+    by_message = {}
+    for r, m in bad:
+        by_message.setdefault(m, []).append(r.id)
+    lines = [f"{os.path.relpath(campaign.path)}: {len(bad)} of {len(campaign.runs)} expanded scenes are invalid; "
+             "nothing written:"]
+    for m, ids in by_message.items():
+        runs = ids[0] if len(ids) == 1 else f"{ids[0]} and {len(ids) - 1} more"
+        lines.append(f"  {runs}: {m}")
+    return "\n".join(lines)
+
+
 def expand(campaign, bin_dir, force=False, jobs=None):
     """Validate every resolved scene with the app, then write the campaign folder. Nothing is
     written when any scene is invalid; the RootError lists every invalid run."""
@@ -104,13 +119,12 @@ def expand(campaign, bin_dir, force=False, jobs=None):
         with concurrent.futures.ThreadPoolExecutor(jobs or os.cpu_count() or 1) as pool:
             checks = list(pool.map(lambda r: (r, validate_scene(bin_dir, r.flow, os.path.join(stage, f"{r.id}.toml"))),
                                    campaign.runs))
-        bad = [(r, msg.replace(stage + os.sep, "")) for r, (ok, msg) in checks if not ok]
+        bad = [(r, campaign_origins.retold(campaign, texts[r.id], msg.replace(stage + os.sep, "")))
+               for r, (ok, msg) in checks if not ok]
     finally:
         shutil.rmtree(stage, ignore_errors=True)
     if bad:
-        lines = [f"{os.path.relpath(campaign.path)}: {len(bad)} of {len(campaign.runs)} expanded scenes are invalid; "
-                 "nothing written:"] + [f"  {r.id}: {m}" for r, m in bad]
-        raise RootError("\n".join(lines))
+        raise RootError(_invalid_runs(campaign, bad))
 
     for sub in ("scenes", "runs", "logs"):
         os.makedirs(os.path.join(root, sub), exist_ok=True)

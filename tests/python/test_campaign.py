@@ -137,8 +137,25 @@ class Expand(unittest.TestCase):
             r = campaign("expand", small_campaign(tmp, "bad.toml", root, "flow = [\"shear\"]\nrate = [0.02]\nphi = [0.5, 0.8]\n"))
             self.assertEqual(r.returncode, 2, r.stderr)
             self.assertIn("1 of 2 expanded scenes are invalid; nothing written", r.stderr)
-            self.assertRegex(r.stderr, r"phi0.8_shear_rate0.02: .*particles.generator.phi = 0.8 is out of range")
+            self.assertRegex(r.stderr, r"phi0.8_shear_rate0.02: suspflow-shear: \S*bad.toml:\d+: "
+                                       r"particles.generator.phi = 0.8 is out of range")
             self.assertFalse(os.path.exists(root))
+
+    def test_a_bad_key_is_told_against_the_line_of_the_campaign_file_that_set_it(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = small_campaign(tmp, "typo.toml", tmp + "/out",
+                                  "flow = [\"shear\", \"extension\"]\nphysics.frction = [0.5]\n")
+            line = next(n for n, text in enumerate(open(path), start=1) if text.startswith("physics.frction"))
+            r = campaign("expand", path)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            for app in ("suspflow-shear", "suspflow-extension"):
+                self.assertRegex(r.stderr, rf"{app}: \S*typo.toml:{line}: unknown key physics.frction")
+            # A key of the base scene is told against the base scene.
+            base = write(tmp, "base.toml", open(BASE).read().replace("[output]", "[output]\nintervall = 0.01", 1))
+            line = next(n for n, text in enumerate(open(base), start=1) if text.startswith("intervall"))
+            path = write(tmp, "fromb.toml", open(path).read().replace(BASE, base).replace("physics.frction = [0.5]\n", ""))
+            r = campaign("expand", path)
+            self.assertRegex(r.stderr, rf": \S*base.toml:{line}: unknown key output.intervall")
 
     def test_a_flow_that_is_not_a_flow_is_refused(self):
         with tempfile.TemporaryDirectory() as tmp:
