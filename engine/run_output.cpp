@@ -131,13 +131,17 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir, const std::vect
     series_.open(series, true);
     const bool shear = scene.flow == FlowType::shear;
     std::ostringstream header;
+    // Column names are summary.json's keys for the same quantities (docs/outputs.md).
     header << "# suspflow time series; flow " << (shear ? "shear" : "extension") << ", rate eps_dot/eps_dot0 = "
-            << scene.rate << "\n# units: strain = 2 eps_dot t; kappa, lambda0, lambda3, eta in eta0; p, N1, N2 in eta0 eps_dot;"
-            << " angle in degrees; Z contacts per particle; max_overlap in a; dt in strain;"
-            << " residual: relative residual of the latest solve; max_stretch in a; kn, kt in F_H;"
-            << " s??_FR: total stress in F_R(0)/a^2 (lab frame)\n";
-    header << "strain\tkappa\tlambda0\tlambda3\tangle_deg\tp\t"
-            << (shear ? "eta\tN1\tN2" : "eta_E") << "\tkappa_hydro\tkappa_contact\tkappa_repulsive\tp_contact\tp_repulsive\tZ\tsliding_fraction\tmax_overlap\tdt"
+            << scene.rate << "\n# units: strain = 2 eps_dot t; kappa, lambda0, lambda3, " << (shear ? "eta" : "eta_E")
+            << " in eta0; pressure" << (shear ? ", N1, N2" : "") << " in eta0 eps_dot; angle in degrees;"
+            << " contacts_per_particle = 2 contacts / N; max_overlap in a; dt in strain;"
+            << " residual: relative residual of the latest solve; order: largest |sum exp(i k.x)|/N over the"
+            << " cell's in-plane reciprocal vectors of wavelength 1.5-2.5 a; max_stretch in a; kn, kt in F_H;"
+            << " s??_FR: total stress in F_R(0)/a^2 (lab frame); docs/outputs.md defines every column\n";
+    header << "strain\tkappa\tlambda0\tlambda3\tangle\tpressure\t" << (shear ? "eta\tN1\tN2" : "eta_E")
+            << "\tkappa_hydro\tkappa_contact\tkappa_repulsive\tpressure_contact\tpressure_repulsive"
+            << "\tcontacts_per_particle\tsliding_fraction\tmax_overlap\tdt"
             << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\tresidual\tpcg_iterations\torder\tmax_stretch\tkn\tkt\n";
     series_.append(header.str());
     if (scene.output.snapshot_interval > 0) snapshots_.open(snapshots, true);
@@ -223,7 +227,8 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
         j << "  \"phi\": " << solid / world.cell.volume() << ",\n  \"size_ratio\": " << a_max / a_min
           << ",\n  \"large_volume_fraction\": " << (solid > 0 ? large / solid : 0.0) << ",\n";
     }
-    j << "  \"units\": \"kappa, lambda0, lambda3, eta in eta0; pressure, N1, N2 in eta0 eps_dot; angle in degrees; overlap, stretch in a; kn, kt in F_H\",\n";
+    j << "  \"units\": \"kappa, lambda0, lambda3, " << (shear ? "eta" : "eta_E") << " in eta0; pressure"
+      << (shear ? ", N1, N2" : "") << " in eta0 eps_dot; angle in degrees; overlap, stretch in a; kn, kt in F_H\",\n";
     entry("kappa", stat([](const Sample& s) { return s.total.kappa; }));
     entry("lambda0", stat([](const Sample& s) { return s.total.lambda0; }));
     entry("lambda3", stat([](const Sample& s) { return s.total.lambda3; }));
@@ -237,6 +242,8 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     entry("kappa_hydro", stat([](const Sample& s) { return s.hydro.kappa; }));
     entry("kappa_contact", stat([](const Sample& s) { return s.contact.kappa; }));
     entry("kappa_repulsive", stat([](const Sample& s) { return s.repulsive.kappa; }));
+    entry("pressure_contact", stat([](const Sample& s) { return s.contact.pressure; }));
+    entry("pressure_repulsive", stat([](const Sample& s) { return s.repulsive.pressure; }));
     entry("contacts_per_particle", stat([](const Sample& s) { return s.contacts_per_particle; }));
     entry("sliding_fraction", stat([](const Sample& s) { return s.sliding_fraction; }));
     entry("max_overlap", stat([](const Sample& s) { return s.max_overlap; }));

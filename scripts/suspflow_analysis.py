@@ -69,8 +69,13 @@ def _open_text(path):
     return gzip.open(path, "rt") if path.endswith(".gz") else open(path)
 
 
+# Time-series columns of archived runs under the names summary.json gives them now.
+ARCHIVED_COLUMNS = {"angle_deg": "angle", "p": "pressure", "Z": "contacts_per_particle",
+                    "p_contact": "pressure_contact", "p_repulsive": "pressure_repulsive"}
+
+
 def read_timeseries(path, warn=sys.stderr):
-    """timeseries.tsv as {column name: numpy array}.
+    """timeseries.tsv as {column name: numpy array}, archived column names read as today's.
 
     A run killed while writing (kill -9, power loss) can leave one torn last line without its
     newline: it is dropped with a warning; a damaged line anywhere else is an error."""
@@ -87,6 +92,7 @@ def read_timeseries(path, warn=sys.stderr):
             raise ValueError(f"{data.shape[1]} columns, header has {len(names)}")
     except (OSError, EOFError, IndexError, ValueError) as e:
         raise AnalysisError(f"cannot read {path}: {e}") from None
+    names = [ARCHIVED_COLUMNS.get(name, name) for name in names]
     return {name: data[:, i] if data.size else np.array([]) for i, name in enumerate(names)}
 
 
@@ -165,9 +171,11 @@ class Point:
             m = len(values)
             if m == 0:
                 continue
+            # One rule for a point's error in every table and figure: over M >= 2 runs the spread
+            # of the runs (std, and sem = std / sqrt(M)); a lone run's own block-average sem.
             std = float(np.std(values, ddof=1)) if m > 1 else math.nan
-            self.stats[q] = {"mean": float(np.mean(values)), "std": std,
-                             "sem": std / math.sqrt(m), "M": m}
+            sem = std / math.sqrt(m) if m > 1 else next(v[1] for v in (r.value(q) for r in self.runs) if v is not None)
+            self.stats[q] = {"mean": float(np.mean(values)), "std": std, "sem": sem, "M": m}
 
     def mean(self, q):
         return self.stats[q]["mean"] if q in self.stats else math.nan
@@ -176,9 +184,8 @@ class Point:
         """Error bar: std over runs; the run's own (block) sem when there is one run."""
         if q not in self.stats:
             return math.nan
-        if self.stats[q]["M"] > 1:
-            return self.stats[q]["std"]
-        return next(v[1] for v in (r.value(q) for r in self.runs) if v is not None)
+        st = self.stats[q]
+        return st["std"] if st["M"] > 1 else st["sem"]
 
 
 def find_run_folders(paths):
@@ -287,12 +294,11 @@ def to_json(points):
 
 
 def markdown_table(points):
-    lines = ["| flow | phi | a2/a1 | rate | N | kappa/eta0 (mean ± std) | M | failed |",
+    lines = ["| flow | phi | size_ratio | rate | N | kappa/eta0 (mean ± error) | M | failed |",
              "|---|---|---|---|---|---|---|---|"]
     for p in points:
-        st = p.stats.get("kappa")
-        kappa = "n/a" if st is None else f"{st['mean']:.4g} ± " + (
-            "n/a" if math.isnan(st["std"]) else f"{st['std']:.2g}")
+        st, err = p.stats.get("kappa"), p.error("kappa")
+        kappa = "n/a" if st is None else f"{st['mean']:.4g} ± " + ("n/a" if math.isnan(err) else f"{err:.2g}")
         lines.append(f"| {' | '.join(_fmt(x) for x in p.key)} | {kappa} | {len(p.runs)} | {len(p.failed)} |")
     return "\n".join(lines)
 
@@ -333,7 +339,7 @@ def flow_comparison_table(points):
     """Shear beside extension at each (phi, a2/a1, rate): the table the paper's section 3 reads.
     ± is the std over runs (the run's block sem when it is alone); the ratio's ± is its
     standard error; eps_dot kappa/p and eps_dot lambda0/p are extension's (p in eta0 eps_dot)."""
-    lines = ["| phi | a2/a1 | rate | runs (shear, ext) | kappa shear | kappa ext | ext/shear | Z shear | Z ext "
+    lines = ["| phi | size_ratio | rate | runs (shear, ext) | kappa shear | kappa ext | ext/shear | Z shear | Z ext "
              "| angle shear (deg) | angle ext (deg) | eps kappa/p ext | eps lambda0/p ext |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for shear, ext in flow_pairs(points):

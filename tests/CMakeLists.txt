@@ -140,6 +140,10 @@ add_test(NAME app_shear_prints_its_schedule
 # Workflow tools (scripts/suspflow-analyze, scripts/figures.py) on synthetic run folders.
 add_test(NAME analysis_and_figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
 set_tests_properties(analysis_and_figures PROPERTIES LABELS python ENVIRONMENT MPLBACKEND=Agg)
+# docs/outputs.md lists every file, column and key a run writes, and nothing it does not write.
+add_test(NAME outputs_are_documented
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_outputs_documented.py ${PROJECT_BINARY_DIR})
+set_tests_properties(outputs_are_documented PROPERTIES LABELS python)
 # summary.json's averages against a hand computation from each flow's timeseries.tsv.
 add_test(NAME summary_averages_by_hand
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_summary_averages.py ${PROJECT_BINARY_DIR})

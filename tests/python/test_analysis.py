@@ -90,8 +90,18 @@ class Analyze(unittest.TestCase):
 
     def test_runs_and_prints_a_table(self):
         self.assertEqual(self.result.returncode, 0, self.result.stderr)
-        self.assertIn("| flow | phi | a2/a1 | rate | N | kappa/eta0 (mean ± std) | M | failed |", self.result.stdout)
+        self.assertIn("| flow | phi | size_ratio | rate | N | kappa/eta0 (mean ± error) | M | failed |", self.result.stdout)
         self.assertEqual(len(self.result.stdout.strip().splitlines()), 2 + 7)
+
+    def test_a_lone_run_has_one_error_bar_in_every_table(self):
+        lone = [(k, e) for k, e in independent_points().items() if len(e["runs"]) == 1 and "kappa" in e["runs"][0]]
+        self.assertTrue(lone, "the fixture has a point of one run")
+        flows = run(ANALYZE, "--flows", FIXTURE).stdout
+        for (flow, ratio, rate), entry in lone:
+            kappa = entry["runs"][0]["kappa"]
+            text = f"{kappa['mean']:.4g} ± {kappa['sem']:.2g}"
+            self.assertIn(text, self.result.stdout, (flow, ratio, rate))
+            self.assertIn(f"{kappa['mean']:.3g} ± {kappa['sem']:.2g}", flows, (flow, ratio, rate))
 
     def test_grouping_runs_and_failures(self):
         expected = independent_points()
@@ -116,8 +126,13 @@ class Analyze(unittest.TestCase):
                 m = len(values)
                 mean = sum(values) / m
                 self.assertAlmostEqual(float(row[f"{q}_mean"]), mean, delta=1e-8 * max(1, abs(mean)))
-                if m == 1:
-                    self.assertEqual((row[f"{q}_std"], row[f"{q}_sem"]), ("n/a", "n/a"))
+                if m == 1:   # a lone run: no spread; its error is its own block sem, in every tool
+                    sem = next(s[q]["sem"] for s in entry["runs"] if q in s)
+                    self.assertEqual(row[f"{q}_std"], "n/a")
+                    if sem is None or (isinstance(sem, float) and math.isnan(sem)):
+                        self.assertEqual(row[f"{q}_sem"], "n/a")
+                    else:
+                        self.assertAlmostEqual(float(row[f"{q}_sem"]), sem, delta=1e-8 * max(1, abs(sem)))
                     continue
                 std = math.sqrt(sum((v - mean) ** 2 for v in values) / (m - 1))
                 self.assertAlmostEqual(float(row[f"{q}_std"]), std, delta=1e-8 * max(1, std))

@@ -20,9 +20,6 @@ import tempfile
 BUILD = sys.argv[1]
 ENV = dict(os.environ, OMP_THREAD_LIMIT="1", OPENBLAS_NUM_THREADS="1")
 TRANSIENT = 0.12
-COLUMNS = {"kappa": "kappa", "lambda0": "lambda0", "lambda3": "lambda3", "angle": "angle_deg", "pressure": "p",
-           "kappa_contact": "kappa_contact", "contacts_per_particle": "Z", "sliding_fraction": "sliding_fraction",
-           "max_overlap": "max_overlap", "order": "order", "kn": "kn"}
 failures = []
 
 
@@ -72,9 +69,13 @@ for flow in ("shear", "extension"):
           f"{flow}: {summary['samples_averaged']} samples averaged, the {len(window)} rows at strain >= {TRANSIENT}")
     check(summary["averaging_window"] == [TRANSIENT, rows[-1]["strain"]],
           f"{flow}: averaging window {summary['averaging_window']}")
-    columns = dict(COLUMNS, **({"eta": "eta", "N1": "N1", "N2": "N2"} if flow == "shear" else {"eta_E": "eta_E"}))
-    for key, column in columns.items():
-        mean, sem = by_hand([row[column] for row in window])
+    # Every averaged quantity of summary.json is the time-series column of the same name.
+    averaged = [key for key, v in summary.items() if isinstance(v, dict) and set(v) == {"mean", "sem"}]
+    check(len(averaged) >= 18 and all(key in rows[0] for key in averaged),
+          f"{flow}: each of the {len(averaged)} averaged quantities has its column: "
+          f"{[key for key in averaged if key not in rows[0]] or 'none missing'}")
+    for key in averaged:
+        mean, sem = by_hand([row[key] for row in window if key in row])
         got = summary[key]
         check(close(got["mean"], mean) and close(got["sem"], sem),
               f"{flow} {key}: summary {got['mean']:.10g} ± {got['sem']:.6g}, by hand {mean:.10g} ± {sem:.6g}")
