@@ -38,6 +38,7 @@ suspflow_test_binary(systems_tests
     systems/microstructure_test.cpp
     systems/reference_steps_test.cpp
     systems/reference_t0_test.cpp
+    systems/cluster_known_answer_test.cpp
     systems/smoke_run_test.cpp
     systems/stiffness_feedback_run_test.cpp
     systems/repulsion_law_test.cpp
@@ -71,6 +72,14 @@ endforeach()
 add_test(NAME paper_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/paper_table.sh)
 set_tests_properties(paper_table PROPERTIES LABELS long TIMEOUT 0
     ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};OUT=${PROJECT_BINARY_DIR}/runs/paper;EXTRA=--set numerics.disp_max=2e-3")
+
+# The independent Python implementation behind the bidisperse known answers reproduces the
+# three monodisperse reference files within their tolerances (about a minute; label `long`).
+add_test(NAME independent_implementation_reproduces_the_monodisperse_references
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/independent/check_monodisperse.py
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/reference/independent)
+set_tests_properties(independent_implementation_reproduces_the_monodisperse_references PROPERTIES LABELS long
+    TIMEOUT 600 ENVIRONMENT "OMP_THREAD_LIMIT=1;OPENBLAS_NUM_THREADS=1")
 
 # The include direction of design.md 2 (components <- engine <- systems, systems never each other).
 add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)

@@ -5,6 +5,10 @@
 //   Q = dV.R.dV - 2 dV.b_E + sum_lub E:M:E >= 0,
 // and, without repulsion, V (sigma - 2 eta0 D):D = sum E:M:E - dV.R.dV >= 0.
 // Hydrodynamic units: sigma in F_H/a^2, 2 eta0 D = 2D/(6 pi), V in a^3.
+// Both sides use the code's coefficients, so this proves the stress consistent with the
+// resistance matrix (a stresslet term of the wrong family breaks it), not the coefficients
+// themselves: those are checked against the independent dense system of
+// cluster_known_answer_test.cpp and the bidisperse reference files.
 #include "engine/units.hpp"
 #include "systems/shared/resistance_functions.hpp"
 #include "systems/solve.hpp"

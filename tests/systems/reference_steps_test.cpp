@@ -1,6 +1,8 @@
-// Known answers for 20 fixed predictor-corrector steps with friction:
-// tests/reference/steps_known_answers_friction.json from conf_N500_contacts.txt, both flows:
-// stresses at the output steps, positions, springs and contact counts after 20 steps.
+// Known answers for 20 fixed predictor-corrector steps with friction, both flows: stresses at the
+// output steps, positions, springs and contact counts after 20 steps, for the monodisperse
+// conf_N500_contacts.txt (steps_known_answers_friction.json) and the bidisperse
+// conf_N400_bidisperse14.txt (steps_known_answers_friction_bidisperse.json, from
+// tests/reference/independent, written from physics.md alone).
 #include "engine/units.hpp"
 #include "tests/support/reference_world.hpp"
 
@@ -19,7 +21,7 @@ int count(const std::vector<std::uint8_t>& flags)
     return n;
 }
 
-void run_case(const nlohmann::json& ref, const nlohmann::json& c)
+void run_case(const nlohmann::json& ref, const nlohmann::json& c, const std::string& conf_name)
 {
     const auto& proto = ref.at("protocol");
     const std::string flow = c.at("flow");
@@ -30,7 +32,7 @@ void run_case(const nlohmann::json& ref, const nlohmann::json& c)
     scene.physics.kt = proto.at("kt").get<double>();
     scene.numerics.fixed_dt = proto.at("dt").get<double>();
     const int steps = proto.at("K").get<int>();
-    const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    const auto config = engine::read_configuration(test_support::reference_path(conf_name));
     auto sim = test_support::make_simulation(scene, config);
     auto& w = sim->world;
     w.integrator.next_stop = 1e300;
@@ -70,7 +72,8 @@ void run_case(const nlohmann::json& ref, const nlohmann::json& c)
     }
     const Eigen::Vector3d sum = w.particles.position.rowwise().sum();
     for (int a = 0; a < 3; ++a)
-        EXPECT_NEAR(sum[a], c.at("positions_after_K_sum").at(static_cast<std::size_t>(a)).get<double>(), 500 * 1e-10);
+        EXPECT_NEAR(sum[a], c.at("positions_after_K_sum").at(static_cast<std::size_t>(a)).get<double>(),
+                    static_cast<double>(w.particles.size()) * 1e-10);
     EXPECT_EQ(count(w.pairs.contact), c.at("n_contacts_after_K").get<int>());
     EXPECT_EQ(count(w.pairs.sliding), c.at("n_sliding_after_K").get<int>());
     double xi_abs = 0;
@@ -79,16 +82,27 @@ void run_case(const nlohmann::json& ref, const nlohmann::json& c)
     EXPECT_NEAR(xi_abs, c.at("xi_after_K_sum_abs").get<double>(), 1e-9);
 }
 
-TEST(ReferenceSteps, TwentyPredictorCorrectorStepsWithFrictionMatchInShear)
+void run_file_case(const char* file, int index, const char* conf_name)
 {
-    const auto ref = test_support::load_json("steps_known_answers_friction.json");
-    run_case(ref, ref.at("cases").at(0));
+    const auto ref = test_support::load_json(file);
+    run_case(ref, ref.at("cases").at(static_cast<std::size_t>(index)), conf_name);
 }
 
-TEST(ReferenceSteps, TwentyPredictorCorrectorStepsWithFrictionMatchInExtension)
+constexpr const char* mono = "steps_known_answers_friction.json";
+constexpr const char* bidisperse = "steps_known_answers_friction_bidisperse.json";
+
+TEST(ReferenceSteps, TwentyPredictorCorrectorStepsWithFrictionMatchInShear) { run_file_case(mono, 0, "conf_N500_contacts.txt"); }
+
+TEST(ReferenceSteps, TwentyPredictorCorrectorStepsWithFrictionMatchInExtension) { run_file_case(mono, 1, "conf_N500_contacts.txt"); }
+
+TEST(ReferenceSteps, TwentyStepsWithFrictionMatchForBidisperseSpheresInShear)
 {
-    const auto ref = test_support::load_json("steps_known_answers_friction.json");
-    run_case(ref, ref.at("cases").at(1));
+    run_file_case(bidisperse, 0, "conf_N400_bidisperse14.txt");
+}
+
+TEST(ReferenceSteps, TwentyStepsWithFrictionMatchForBidisperseSpheresInExtension)
+{
+    run_file_case(bidisperse, 1, "conf_N400_bidisperse14.txt");
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
-// Known answers at t = 0: the stress of two N = 500 configurations, split by
-// force origin, and the response functions, for both flows and every rate listed in
-// tests/reference/t0_known_answers*.json, within the files' tolerance.
+// Known answers at t = 0: the stress of two N = 500 monodisperse configurations and of an
+// N = 400 bidisperse one (a2/a1 = 1.4, with contacts), split by force origin, and the response
+// functions, for both flows and every rate listed in tests/reference/t0_known_answers*.json,
+// within the files' tolerance.  The bidisperse answers come from tests/reference/independent,
+// written from physics.md alone.
 #include "engine/units.hpp"
 #include "tests/support/reference_world.hpp"
 
@@ -48,6 +50,11 @@ TEST(ReferenceT0, ContactFreeConfigurationMatchesKnownStresses)
 TEST(ReferenceT0, ConfigurationWithContactsMatchesKnownStresses)
 {
     check_file("t0_known_answers_contacts.json", "conf_N500_contacts.txt");
+}
+
+TEST(ReferenceT0, BidisperseConfigurationWithContactsMatchesKnownStresses)
+{
+    check_file("t0_known_answers_bidisperse.json", "conf_N400_bidisperse14.txt");
 }
 
 }  // namespace

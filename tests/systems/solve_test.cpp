@@ -129,7 +129,10 @@ TEST(Solve, RelativeResidualIsBelow1e10ForEachRightHandSideOnTheDenseConfigurati
     RecordProperty("max_relative_residual", sci(worst));
 }
 
-TEST(Solve, CholmodSolutionEqualsDenseLltSolveOfIndependentlyAssembledSystemForFortySpheres)
+// The storage and the factorisation, not the coefficients: the dense side adds the same pair
+// blocks directly.  The coefficients are proven against an independent dense system in
+// cluster_known_answer_test.cpp and by the reference tests.
+TEST(Solve, CholmodSolutionEqualsDenseLltSolveOfTheSamePairBlocksAddedDirectlyForFortySpheres)
 {
     double worst = 0;
     for (const double ratio : {1.0, 1.4}) {
