@@ -1,5 +1,6 @@
 #!/bin/sh
-# paper_table.sh: the runs of the paper's physics, measured, and their table.
+# paper_table.sh: the runs of the paper's physics, measured, their table, and the physics
+# asserted within bands (scripts/paper_table_check.py).
 # Monodisperse phi = 0.54, mu = 1, rates 0.005 0.01 0.02 0.05, both flows; bidisperse a2/a1 = 1.4
 # at 0.005 and 0.05 (shear and extension). Environment knobs (defaults = the protocol):
 #   N=500 STRAIN=10 JOBS=2 OUT=runs/paper EXTRA="--set numerics.disp_max=2e-3" BUILD=build
@@ -31,4 +32,6 @@ while read -r flow ratio rate; do
     [ -f "$OUT/${flow}_ratio${ratio}_rate${rate}/summary.json" ] || { echo "missing: $OUT/${flow}_ratio${ratio}_rate${rate}" >&2; missing=1; }
 done < "$jobs_file"
 /usr/bin/python3 scripts/summarize_runs.py "$OUT"/*/summary.json
+# The physics the table names, within stated bands (a missing run fails there too).
+/usr/bin/python3 scripts/paper_table_check.py "$OUT" || exit 1
 exit "$missing"

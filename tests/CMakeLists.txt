@@ -67,8 +67,9 @@ foreach(part signals kill9 refuse determinism lock diskfull)
     set_tests_properties(app_reliability_${part} PROPERTIES LABELS reliability TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
 
-# The paper's physics, measured: twelve N = 500 runs of strain 10 at the
-# reference code's disp_max, as in docs/results.md (about 2 hours on 2 cores). Label `long`.
+# The paper's physics, measured: twelve N = 500 runs of strain 10 at the reference code's
+# disp_max, as in docs/results.md (about 2 hours on 2 cores), each run required and the
+# physics asserted within the bands of scripts/paper_table_check.py. Label `long`.
 add_test(NAME paper_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/paper_table.sh)
 set_tests_properties(paper_table PROPERTIES LABELS long TIMEOUT 0
     ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};OUT=${PROJECT_BINARY_DIR}/runs/paper;EXTRA=--set numerics.disp_max=2e-3")
@@ -149,6 +150,10 @@ add_test(NAME app_shear_prints_its_schedule
 # Workflow tools (scripts/suspflow-analyze, scripts/figures.py) on synthetic run folders.
 add_test(NAME analysis_and_figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
 set_tests_properties(analysis_and_figures PROPERTIES LABELS python ENVIRONMENT MPLBACKEND=Agg)
+# The paper-table bands pass the recorded single-seed table and fail each injected fault.
+add_test(NAME paper_table_bands_catch_their_faults
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_table_check.py)
+set_tests_properties(paper_table_bands_catch_their_faults PROPERTIES LABELS python)
 # docs/outputs.md lists every file, column and key a run writes, and nothing it does not write.
 add_test(NAME outputs_are_documented
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_outputs_documented.py ${PROJECT_BINARY_DIR})
