@@ -7,7 +7,8 @@
 #   2. submits 2 longer runs (strain 3), and while they run sends one task the time-limit
 #      warning (scancel --batch --signal=USR1, the path of --signal=B:USR1@WARN) and cancels the
 #      other (scancel); checks both stopped incomplete with a checkpoint, that a resubmission
-#      is refused while jobs are queued, then resubmits and checks both resume and finish;
+#      is refused while jobs are queued, then resubmits and checks both resume and finish with
+#      outputs bitwise equal to the same runs never interrupted;
 #   3. submits a run longer than its 1-minute limit and checks that the warning of
 #      --signal=B:USR1@45 stops it with a checkpoint (exit 75) before the limit.
 # Stops the daemons it started on exit. About a minute on 2 cores. ctest -L slurm, or run it directly;
@@ -174,6 +175,16 @@ wait_jobs "$ROOT2" 300
 for id in "$WARNED" "$CANCELLED"; do
     grep -q "resuming from .*checkpoint.bin at strain" "$ROOT2/logs/$id.log" || fail "$id did not resume from its checkpoint"
     ok "$id: $(grep -o "resuming from .*" "$ROOT2/logs/$id.log" | tail -n 1)"
+done
+# A resumed run is the run never interrupted: the same scene run whole here gives bitwise the
+# same time series and microstructure.
+for id in "$WARNED" "$CANCELLED"; do
+    OMP_THREAD_LIMIT=1 OPENBLAS_NUM_THREADS=1 "$SUSPFLOW_BIN/suspflow-shear" "$ROOT2/scenes/$id.toml" --threads 1 \
+        --out "$WORK/whole/$id" > "$WORK/whole_$id.out" 2>&1 || fail "uninterrupted $id: $(tail -n 2 "$WORK/whole_$id.out")"
+    for f in timeseries.tsv pair_distribution_lab.tsv pair_distribution_principal.tsv contact_angles.tsv; do
+        cmp -s "$ROOT2/runs/$id/$f" "$WORK/whole/$id/$f" || fail "$id: the resumed $f differs from the uninterrupted run's"
+    done
+    ok "$id: resumed outputs bitwise equal to the uninterrupted run's"
 done
 "$CAMPAIGN" aggregate "$ROOT2" > /dev/null
 [ -s "$ROOT2/aggregate/table.tsv" ] || fail "no aggregate for the resubmitted campaign"
