@@ -63,7 +63,12 @@ void restart_with_one_thread_libraries(char** argv)
     execv("/proc/self/exe", argv);   // returns only on failure: then run as we are
 }
 
-// A scene file that names the other flow is refused rather than silently run as this one.
+const char* flow_word(engine::FlowType flow)
+{
+    return flow == engine::FlowType::shear ? "shear" : flow == engine::FlowType::extension ? "extension" : "mixed";
+}
+
+// A scene file that names another flow is refused rather than silently run as this one.
 void refuse_another_flow(const std::string& scene_file, const std::vector<std::string>& sets, engine::FlowType flow)
 {
     engine::Scene own;
@@ -73,7 +78,7 @@ void refuse_another_flow(const std::string& scene_file, const std::vector<std::s
         return;   // no flow of its own, or bad input the full parse reports
     }
     if (own.flow == flow) return;
-    const char* named = own.flow == engine::FlowType::shear ? "shear" : "extension";
+    const char* named = flow_word(own.flow);
     throw engine::Error(scene_file + ": run.flow = \"" + named + "\" is another flow than this app's; run it with suspflow-" +
                         named + ", or remove run.flow from the scene");
 }
@@ -83,11 +88,11 @@ void refuse_another_flow(const std::string& scene_file, const std::vector<std::s
 int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char** argv)
 {
     restart_with_one_thread_libraries(argv);
-    const char* flow_name = flow == engine::FlowType::shear ? "shear" : "extension";
+    const char* flow_name = flow_word(flow);
     CLI::App cli{std::string("suspflow: dense suspension rheology in ") + flow_name +
                  " (Seto, Giusteri & Martiniello model). Without a scene file the embedded default scene runs."};
     std::string scene_file;
-    std::optional<double> rate, strain;
+    std::optional<double> rate, strain, beta3;
     std::optional<std::string> config, out;
     std::optional<long long> seed;
     std::optional<int> threads;
@@ -96,6 +101,8 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     cli.add_option("scene", scene_file, "TOML scene file (default: the embedded default scene)");
     cli.add_option("--rate", rate, "imposed rate eps_dot/eps_dot0 (> 0)");
     cli.add_option("--strain", strain, "total strain 2 eps_dot t (> 0)");
+    if (flow == engine::FlowType::mixed)
+        cli.add_option("--beta3", beta3, "vorticity parameter, 0 <= beta3 < 1 (0: planar extension; required)");
     cli.add_option("--config", config, "initial configuration file (replaces the generator)");
     cli.add_option("--seed", seed, "generator seed");
     cli.add_option("--threads", threads, "worker threads (0 = all cores)");
@@ -138,6 +145,7 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     overrides.push_back(std::string("run.flow=") + toml_string(flow_name));
     if (rate) from_option("--rate", "run.rate=" + number(*rate));
     if (strain) from_option("--strain", "run.strain=" + number(*strain));
+    if (beta3) from_option("--beta3", "run.beta3=" + number(*beta3));
     if (config) from_option("--config", "particles.config=" + toml_string(*config));
     if (seed) from_option("--seed", "particles.generator.seed=" + number(*seed));
     if (threads) from_option("--threads", "numerics.threads=" + number(*threads));

@@ -1,6 +1,7 @@
 // suspflow_init.cpp: the suspflow-init command: writes a random overlap-free configuration
 // (engine/packing.hpp, physics.md 12) to a file in the format of engine/configuration.hpp.
 // Errors go to stderr as one "suspflow-init: <message>" line, exit status 2.
+#include "engine/cell_geometry.hpp"
 #include "engine/configuration.hpp"
 #include "engine/error.hpp"
 #include "engine/packing.hpp"
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace {
@@ -79,6 +81,10 @@ int main(int argc, char** argv)
                                          "box aspect Lx:Ly:Lz (unset: 5:5:1, its third entry raised when N is "
                                          "too small for that box)")
                               ->capture_default_str();
+    std::optional<double> beta3;
+    app.add_option("--beta3", beta3,
+                   "for a mixed flow (suspflow-mixed): shape the flow plane as that flow's cell starts, "
+                   "Lx/Ly = its aspect at this beta3 (0 <= beta3 < 1), keeping the aspect's area");
     app.add_option("--seed", spec.seed, "random seed")->capture_default_str();
     app.add_option("--out", out, "configuration file to write")->required();
     app.add_option("--lub-max-gap", lub_max_gap,
@@ -120,6 +126,12 @@ int main(int argc, char** argv)
 
         // Range of the widest tracked pair (two large spheres, physics.md 4.2) plus the skin.
         const double interaction_range = (2.0 + lub_max_gap) * spec.size_ratio + typical_skin;
+        if (beta3) {
+            if (!(*beta3 >= 0 && *beta3 < 1))
+                throw engine::Error("--beta3 " + fmt(*beta3) + " is out of range; expected 0 <= beta3 < 1");
+            const double area = spec.aspect[0] * spec.aspect[1], ratio = engine::mixed_aspect(*beta3);
+            spec.aspect = {std::sqrt(area * ratio), std::sqrt(area / ratio), spec.aspect[2]};
+        }
         if (aspect_option->count() == 0)
             if (const auto note = engine::thicken_thin_box(spec, interaction_range))
                 std::cerr << "suspflow-init: note: " << *note << '\n';

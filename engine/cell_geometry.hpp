@@ -14,18 +14,37 @@ namespace engine {
 inline constexpr double kr_magic_angle = 0.55357435889704525151;   // arctan((sqrt5-1)/2)
 inline constexpr double kr_period_strain = 0.96242365011920689500;  // ln((3+sqrt5)/2)
 
-// An undeformed cell with edges lx, ly, lz.  Kraynik-Reinelt requires lx == ly (square
-// flow plane) and tilts the lattice by +theta*; throws engine::Error otherwise.
-components::Cell make_cell(components::CellKind kind, double lx, double ly, double lz);
+// An undeformed cell with edges lx, ly, lz.  Kraynik-Reinelt requires lx == ly (square flow
+// plane) and tilts the lattice by +theta*; a mixed cell (0 <= beta3 < 1) requires
+// lx / ly = mixed_aspect(beta3) and turns that rectangle into the period-start lattice of
+// physics.md 3.4; throws engine::Error otherwise.
+components::Cell make_cell(components::CellKind kind, double lx, double ly, double lz, double beta3 = 0);
+
+// sqrt(1 - beta3^2): the in-plane eigenvalues of a mixed flow's gradient are +-kappa eps_dot.
+double mixed_kappa(double beta3);
+
+// Lx/Ly of the rectangle a mixed cell starts from (1 at beta3 = 0, 0.545 at 0.5, 0.207 at 0.9).
+double mixed_aspect(double beta3);
+
+// The strain eps_dot t of one lattice period: eps_p for KR, eps_p / kappa for a mixed cell.
+double period_strain(const components::Cell& cell);
+
+// Recomputes a mixed cell's period-start lattice and reduced basis from its stored fields
+// (after reading a checkpoint); other cells have none.
+void refresh_derived(components::Cell& cell);
+
+// The affine stretch that carries the lattice of `build` onto that of `now` (KR or mixed, the
+// same cell at two moments, remaps between them counted as whole periods).
+Eigen::Matrix3d stretch_between(const components::Cell& build, const components::Cell& now);
 
 // Advance the cell by a strain step: Lees-Edwards shift += shear_rate * ly * dt (mod lx);
 // Kraynik-Reinelt eps += eps_dot * dt, snapped to the period strain within 1e-12.
 void advance_cell(components::Cell& cell, const components::Flow& flow, double dt);
 
-// True when a Kraynik-Reinelt cell has reached its period strain and must be remapped.
+// True when a Kraynik-Reinelt or mixed cell has reached its period strain and must be remapped.
 bool remap_due(const components::Cell& cell);
 
-// Kraynik-Reinelt remap: eps <- 0, basis back to the initial one (same lattice).
+// Kraynik-Reinelt or mixed remap: eps <- 0, basis back to the period's start (same lattice).
 void remap_cell(components::Cell& cell);
 
 // Strain step (in units of 1/gamma_dot_ref) left before the next KR remap; +inf for LE.

@@ -1,6 +1,7 @@
 #include "engine/checkpoint.hpp"
 
 #include "engine/binary_stream.hpp"
+#include "engine/cell_geometry.hpp"
 #include "engine/file_io.hpp"
 #include "engine/run_configuration.hpp"
 #include "engine/scene_parser.hpp"
@@ -34,12 +35,13 @@ void put_cell(BinaryWriter& w, const components::Cell& c)
     w.put(c.shift);
     w.put(c.eps_since_remap);
     w.put(c.remaps);
+    if (c.kind == components::CellKind::mixed) w.put(c.beta3);   // a kind no older build writes
 }
 
 void get_cell(BinaryReader& r, components::Cell& c)
 {
     const auto kind = r.get<std::uint8_t>();
-    if (kind > 1) r.fail("cell kind " + std::to_string(kind));
+    if (kind > 2) r.fail("cell kind " + std::to_string(kind));
     c.kind = static_cast<components::CellKind>(kind);
     c.lx = r.get<double>();
     c.ly = r.get<double>();
@@ -49,6 +51,11 @@ void get_cell(BinaryReader& r, components::Cell& c)
     c.shift = r.get<double>();
     c.eps_since_remap = r.get<double>();
     c.remaps = r.get<std::int64_t>();
+    if (c.kind == components::CellKind::mixed) {
+        c.beta3 = r.get<double>();
+        if (!(c.beta3 >= 0 && c.beta3 < 1)) r.fail("mixed cell with beta3 = " + std::to_string(c.beta3));
+        refresh_derived(c);
+    }
 }
 
 void put_response(BinaryWriter& w, const components::ResponseFunctions& f)

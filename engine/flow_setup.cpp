@@ -36,6 +36,11 @@ components::Flow make_extension_flow()
     return make_planar_flow(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), 0.5, 0.0);
 }
 
+components::Flow make_mixed_flow(double beta3)
+{
+    return make_planar_flow(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), 0.5, beta3);
+}
+
 components::Flow decompose_flow(const Eigen::Matrix3d& grad_u)
 {
     const Eigen::Matrix3d d = 0.5 * (grad_u + grad_u.transpose());

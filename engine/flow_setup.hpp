@@ -16,6 +16,10 @@ components::Flow make_planar_flow(const Eigen::Vector3d& d1, const Eigen::Vector
 components::Flow make_shear_flow();
 components::Flow make_extension_flow();
 
+// A mixed planar flow, 0 <= beta3 < 1, in the extension's frame (d1 = x, d2 = y), eps_dot = 1/2:
+// L = eps_dot [[1, beta3], [-beta3, -1]] in the flow plane; beta3 = 0 is the extension.
+components::Flow make_mixed_flow(double beta3);
+
 // The eigenframe decomposition of a planar velocity gradient (physics.md 2 sign rules).
 components::Flow decompose_flow(const Eigen::Matrix3d& grad_u);
 

@@ -17,6 +17,15 @@ namespace engine {
 
 namespace fs = std::filesystem;
 
+std::string flow_label(const Scene& scene)
+{
+    if (scene.flow == FlowType::shear) return "shear";
+    if (scene.flow == FlowType::extension) return "extension";
+    std::ostringstream o;
+    o << "mixed (beta3 = " << scene.beta3 << ")";
+    return o.str();
+}
+
 Sample make_sample(const World& world, const Scene& scene, double dt_in_use)
 {
     Sample s;
@@ -129,18 +138,20 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir, const std::vect
         return;
     }
     series_.open(series, true);
-    const bool shear = scene.flow == FlowType::shear;
+    const bool shear = scene.flow == FlowType::shear, extension = scene.flow == FlowType::extension;
+    // The viscometric columns of the flow: eta, N1, N2 in shear, eta_E in extension, none between.
+    const std::string viscous = shear ? "eta\tN1\tN2\t" : extension ? "eta_E\t" : "";
     std::ostringstream header;
     // Column names are summary.json's keys for the same quantities (docs/outputs.md).
-    header << "# suspflow time series; flow " << (shear ? "shear" : "extension") << ", rate eps_dot/eps_dot0 = "
-            << scene.rate << "\n# units: strain = 2 eps_dot t; kappa, lambda0, lambda3, " << (shear ? "eta" : "eta_E")
+    header << "# suspflow time series; flow " << flow_label(scene) << ", rate eps_dot/eps_dot0 = " << scene.rate
+            << "\n# units: strain = 2 eps_dot t; kappa, lambda0, lambda3" << (shear ? ", eta" : extension ? ", eta_E" : "")
             << " in eta0; pressure" << (shear ? ", N1, N2" : "") << " in eta0 eps_dot; angle in degrees;"
             << " contacts_per_particle = 2 contacts / N; max_overlap in a; dt in strain;"
             << " residual: relative residual of the latest solve; order: largest |sum exp(i k.x)|/N over the"
             << " cell's in-plane reciprocal vectors of wavelength 1.5-2.5 a; max_stretch in a; kn, kt in F_H;"
             << " s??_FR: total stress in F_R(0)/a^2 (lab frame); docs/outputs.md defines every column\n";
-    header << "strain\tkappa\tlambda0\tlambda3\tangle\tpressure\t" << (shear ? "eta\tN1\tN2" : "eta_E")
-            << "\tkappa_hydro\tkappa_contact\tkappa_repulsive\tpressure_contact\tpressure_repulsive"
+    header << "strain\tkappa\tlambda0\tlambda3\tangle\tpressure\t" << viscous
+            << "kappa_hydro\tkappa_contact\tkappa_repulsive\tpressure_contact\tpressure_repulsive"
             << "\tcontacts_per_particle\tsliding_fraction\tmax_overlap\tdt"
             << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\tresidual\tpcg_iterations\torder\tmax_stretch\tkn\tkt\n";
     series_.append(header.str());
@@ -163,7 +174,8 @@ void RunOutput::write_sample(const Sample& s)
     std::ostringstream line;
     line << std::setprecision(10);
     line << s.strain << '\t' << s.total.kappa << '\t' << s.total.lambda0 << '\t' << s.total.lambda3 << '\t'
-         << s.total.angle * 180.0 / pi << '\t' << s.total.pressure << '\t' << s.viscosity;
+         << s.total.angle * 180.0 / pi << '\t' << s.total.pressure;
+    if (scene_.flow != FlowType::mixed) line << '\t' << s.viscosity;
     if (scene_.flow == FlowType::shear) line << '\t' << s.n1 << '\t' << s.n2;
     line << '\t' << s.hydro.kappa << '\t' << s.contact.kappa << '\t' << s.repulsive.kappa << '\t' << s.contact.pressure
          << '\t' << s.repulsive.pressure << '\t' << s.contacts_per_particle << '\t' << s.sliding_fraction << '\t'
@@ -210,8 +222,10 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
         auto num = [](double x) { return std::isfinite(x) ? (std::ostringstream() << std::setprecision(12) << x).str() : std::string("null"); };
         j << "  \"" << name << "\": {\"mean\": " << num(m.mean) << ", \"sem\": " << num(m.sem) << "},\n";
     };
-    const bool shear = scene_.flow == FlowType::shear;
-    j << "{\n  \"flow\": \"" << (shear ? "shear" : "extension") << "\",\n  \"rate\": " << scene_.rate << ",\n";
+    const bool shear = scene_.flow == FlowType::shear, extension = scene_.flow == FlowType::extension;
+    j << "{\n  \"flow\": \"" << (shear ? "shear" : extension ? "extension" : "mixed") << "\",\n";
+    if (scene_.flow == FlowType::mixed) j << "  \"beta3\": " << scene_.beta3 << ",\n";
+    j << "  \"rate\": " << scene_.rate << ",\n";
     j << "  \"n_particles\": " << world.particles.size() << ",\n";
     // The suspension as it ran, measured from the particles and the cell (so a run from a
     // configuration file is grouped with generated ones): phi, a2/a1, the large spheres' share.
@@ -227,14 +241,14 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
         j << "  \"phi\": " << solid / world.cell.volume() << ",\n  \"size_ratio\": " << a_max / a_min
           << ",\n  \"large_volume_fraction\": " << (solid > 0 ? large / solid : 0.0) << ",\n";
     }
-    j << "  \"units\": \"kappa, lambda0, lambda3, " << (shear ? "eta" : "eta_E") << " in eta0; pressure"
+    j << "  \"units\": \"kappa, lambda0, lambda3" << (shear ? ", eta" : extension ? ", eta_E" : "") << " in eta0; pressure"
       << (shear ? ", N1, N2" : "") << " in eta0 eps_dot; angle in degrees; overlap, stretch in a; kn, kt in F_H\",\n";
     entry("kappa", stat([](const Sample& s) { return s.total.kappa; }));
     entry("lambda0", stat([](const Sample& s) { return s.total.lambda0; }));
     entry("lambda3", stat([](const Sample& s) { return s.total.lambda3; }));
     entry("angle", stat([](const Sample& s) { return s.total.angle * 180.0 / pi; }));
     entry("pressure", stat([](const Sample& s) { return s.total.pressure; }));
-    entry(shear ? "eta" : "eta_E", stat([](const Sample& s) { return s.viscosity; }));
+    if (shear || extension) entry(shear ? "eta" : "eta_E", stat([](const Sample& s) { return s.viscosity; }));
     if (shear) {
         entry("N1", stat([](const Sample& s) { return s.n1; }));
         entry("N2", stat([](const Sample& s) { return s.n2; }));

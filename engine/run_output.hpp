@@ -29,6 +29,9 @@ struct Sample {
     double kn = 0, kt = 0;              // contact stiffnesses in use (F_H; physics.md 8.6)
 };
 
+// "shear", "extension" or "mixed (beta3 = 0.5)", for headers and messages.
+std::string flow_label(const Scene& scene);
+
 Sample make_sample(const World& world, const Scene& scene, double dt_in_use);
 
 struct MeanSem {

@@ -12,7 +12,7 @@
 
 namespace engine {
 
-enum class FlowType { shear, extension };
+enum class FlowType { shear, extension, mixed };   // mixed: 0 <= beta3 < 1 (physics.md 2, 3.4)
 enum class LubricationModel { none, normal, tangential };
 enum class Integrator { predictor_corrector, euler };
 // How the contact springs enter a step (physics.md 8.5): their stiffness folded into the solve,
@@ -102,6 +102,7 @@ struct Scene {
     FlowType flow = FlowType::shear;
     double rate = 0.02;                // eps_dot / eps_dot0 > 0
     double strain = 1.0;               // total strain gamma = 2 eps_dot t > 0
+    double beta3 = 0.0;                // flow = mixed only: the vorticity parameter, 0 <= beta3 < 1
     ParticlesSpec particles;
     PhysicsSpec physics;
     NumericsSpec numerics;

@@ -156,6 +156,7 @@ Range ge(double lo) { return {lo, inf, false, false}; }
 Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
 Range open_open(double lo, double hi) { return {lo, hi, true, true}; }
 Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+Range closed_open(double lo, double hi) { return {lo, hi, false, true}; }
 Range finite() { return {}; }
 
 struct IntRange {
@@ -178,7 +179,8 @@ struct IntRange {
 template <class E>
 using Choices = std::vector<std::pair<std::string_view, E>>;
 
-const Choices<FlowType> flow_names{{"shear", FlowType::shear}, {"extension", FlowType::extension}};
+const Choices<FlowType> flow_names{
+    {"shear", FlowType::shear}, {"extension", FlowType::extension}, {"mixed", FlowType::mixed}};
 const Choices<LubricationModel> lubrication_names{{"none", LubricationModel::none},
                                                   {"normal", LubricationModel::normal},
                                                   {"tangential", LubricationModel::tangential}};
@@ -517,10 +519,15 @@ void apply_override(Context& ctx, const std::string& spec)
 void read_run(const Context& ctx, Scene& s)
 {
     const Section run(ctx, ctx.root.get_as<toml::table>("run"), "run");
-    run.allow({"flow", "rate", "strain"});
+    run.allow({"flow", "rate", "strain", "beta3"});
     s.flow = *run.choice("flow", flow_names, true);
     s.rate = *run.number("rate", gt(0), true);
     set_if(run.number("strain", gt(0)), s.strain);
+    // beta3 names a mixed flow; shear (beta3 = 1) and extension (0) have their own names.
+    const auto beta3 = run.number("beta3", closed_open(0, 1), s.flow == FlowType::mixed);
+    if (beta3 && s.flow != FlowType::mixed)
+        run.fail("beta3", "run.beta3 is for run.flow = \"mixed\" (shear is beta3 = 1, extension beta3 = 0)");
+    if (beta3) s.beta3 = *beta3;
 }
 
 void read_generator(const Section& g, GeneratorSpec& gen)
@@ -846,6 +853,7 @@ std::string scene_to_toml(const Scene& s)
     o << "flow = " << str(name_of(flow_names, s.flow)) << "\n";
     o << "rate = " << number17(s.rate) << "\n";
     o << "strain = " << number17(s.strain) << "\n";
+    if (s.flow == FlowType::mixed) o << "beta3 = " << number17(s.beta3) << "\n";
 
     o << "\n[particles]\n";
     if (s.particles.config) o << "config = " << str(*s.particles.config) << "\n";

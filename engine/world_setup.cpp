@@ -5,14 +5,25 @@
 #include "engine/flow_setup.hpp"
 #include "engine/packing.hpp"
 
+#include <Eigen/LU>
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
 namespace engine {
 
 void setup_world(World& world, const Scene& scene, const Configuration& config)
 {
     const bool shear = scene.flow == FlowType::shear;
-    world.cell = make_cell(shear ? components::CellKind::lees_edwards : components::CellKind::kraynik_reinelt,
-                           config.lx, config.ly, config.lz);
-    world.flow = shear ? make_shear_flow() : make_extension_flow();
+    const auto kind = shear                                ? components::CellKind::lees_edwards
+                      : scene.flow == FlowType::extension ? components::CellKind::kraynik_reinelt
+                                                          : components::CellKind::mixed;
+    world.cell = make_cell(kind, config.lx, config.ly, config.lz, scene.beta3);
+    world.flow = shear                                ? make_shear_flow()
+                 : scene.flow == FlowType::extension ? make_extension_flow()
+                                                     : make_mixed_flow(scene.beta3);
     world.microstructure = components::Microstructure{};
     world.microstructure.bin = scene.output.gr_bin;
     world.microstructure.range = scene.output.gr_range;
@@ -41,14 +52,62 @@ double scene_interaction_range(const Scene& scene, double largest_radius)
     return (2.0 + scene.physics.lub_max_gap) * largest_radius + scene.numerics.skin;
 }
 
+double thinnest_height_over_period(double lx, double ly, double lz, double beta3)
+{
+    auto cell = make_cell(components::CellKind::mixed, lx, ly, lz, beta3);
+    const auto flow = make_mixed_flow(beta3);
+    const int samples = 400;
+    const double step = period_strain(cell) / flow.eps_dot / samples;
+    double least = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= samples; ++k) {
+        // The reduced basis's in-plane heights: the cell's thickness across each lattice row.
+        const Eigen::Vector3d u = cell.reduced.col(0), v = cell.reduced.col(1), w = cell.reduced.col(2);
+        const double volume = std::abs(cell.reduced.determinant());
+        least = std::min({least, volume / v.cross(w).norm(), volume / w.cross(u).norm(), lz});
+        if (k < samples) advance_cell(cell, flow, step);
+    }
+    return least;
+}
+
+namespace {
+
+// A mixed cell deforms through thinner shapes than the box it starts from; its thinnest
+// moment must still hold twice the interaction range, or the run would stop there.
+void check_mixed_cell(const Scene& scene, double lx, double ly, double lz, double largest_radius)
+{
+    if (scene.flow != FlowType::mixed) return;
+    const double aspect = mixed_aspect(scene.beta3);
+    if (std::abs(lx / ly - aspect) > 1e-9 * aspect) {
+        std::ostringstream o;
+        o << scene.source << ": a mixed flow at beta3 = " << scene.beta3 << " starts from a flow plane with Lx/Ly = "
+          << aspect << " (physics.md 3.4); the configuration's is " << lx << " x " << ly << " a (make it with "
+          << "suspflow-init --beta3 " << scene.beta3 << ")";
+        throw Error(o.str());
+    }
+    const double thinnest = thinnest_height_over_period(lx, ly, lz, scene.beta3);
+    const double range = scene_interaction_range(scene, largest_radius);
+    if (thinnest < 2.0 * range) {
+        std::ostringstream o;
+        o << scene.source << ": the mixed cell at beta3 = " << scene.beta3 << " (box " << lx << " x " << ly << " x " << lz
+          << " a) is " << thinnest << " a thin at its thinnest moment of the period, below twice the interaction range "
+          << 2.0 * range << " a; use more particles or a smaller beta3";
+        throw Error(o.str());
+    }
+}
+
+}  // namespace
+
 void check_scene_configuration(const Scene& scene)
 {
     if (scene.particles.config) {
-        read_configuration(*scene.particles.config);
+        const auto config = read_configuration(*scene.particles.config);
+        check_mixed_cell(scene, config.lx, config.ly, config.lz, config.radius.maxCoeff());
         return;
     }
     if (!scene.particles.generator) throw Error(scene.source + ": no particles (set particles.config or [particles.generator])");
     const auto& g = *scene.particles.generator;
+    const auto box = packing_box(g);
+    check_mixed_cell(scene, box[0], box[1], box[2], g.size_ratio);   // first: it names the cause for a mixed cell
     check_generator(g, scene_interaction_range(scene, g.size_ratio));
 }
 
@@ -56,8 +115,32 @@ std::optional<std::string> thicken_thin_generator_box(Scene& scene)
 {
     if (!scene.particles.generator) return std::nullopt;
     auto& g = *scene.particles.generator;
-    const auto note = thicken_thin_box(g, scene_interaction_range(scene, g.size_ratio));
-    return note ? std::optional<std::string>("note: " + *note) : std::nullopt;
+    std::string notes;
+    // The mixed cell starts from a rectangle of one shape (physics.md 3.4): the aspect keeps its
+    // flow-plane area and thickness and takes that shape (again after a thickening, which may
+    // have raised an in-plane edge; a cell still too thin is refused by the period check).
+    auto shape_for_mixed_flow = [&](bool say) {
+        if (scene.flow != FlowType::mixed) return;
+        const double area = g.aspect[0] * g.aspect[1], ratio = mixed_aspect(scene.beta3);
+        if (std::abs(g.aspect[0] / g.aspect[1] - ratio) <= 1e-9 * ratio) return;
+        g.aspect = {std::sqrt(area * ratio), std::sqrt(area / ratio), g.aspect[2]};
+        if (!say) return;
+        std::ostringstream o;
+        o << "note: the mixed flow at beta3 = " << scene.beta3 << " starts from a flow plane of Lx/Ly = " << ratio
+          << "; using aspect " << g.aspect[0] << ":" << g.aspect[1] << ":" << g.aspect[2];
+        notes = o.str();
+    };
+    shape_for_mixed_flow(true);
+    if (const auto note = thicken_thin_box(g, scene_interaction_range(scene, g.size_ratio))) {
+        notes += (notes.empty() ? "note: " : "; ") + *note;
+        shape_for_mixed_flow(false);
+        if (scene.flow == FlowType::mixed) {
+            std::ostringstream o;
+            o << ", shaped for the mixed flow as " << g.aspect[0] << ":" << g.aspect[1] << ":" << g.aspect[2];
+            notes += o.str();
+        }
+    }
+    return notes.empty() ? std::nullopt : std::optional<std::string>(notes);
 }
 
 Configuration scene_configuration(const Scene& scene)

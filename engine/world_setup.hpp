@@ -30,4 +30,8 @@ std::optional<std::string> thicken_thin_generator_box(Scene& scene);
 // The largest interaction range of a scene's particles plus the Verlet skin (a).
 double scene_interaction_range(const Scene& scene, double largest_radius);
 
+// The smallest in-plane height of a mixed cell (starting rectangle lx x ly, thickness lz) over
+// one period of its lattice, Lz included: what must hold twice the interaction range.
+double thinnest_height_over_period(double lx, double ly, double lz, double beta3);
+
 }  // namespace engine

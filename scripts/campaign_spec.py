@@ -14,17 +14,17 @@ import re
 import tomllib
 
 # Short axis names for the keys a campaign sweeps most; any dotted scene key works too.
-SHORT_KEYS = {"flow": "run.flow", "rate": "run.rate", "strain": "run.strain",
+SHORT_KEYS = {"flow": "run.flow", "rate": "run.rate", "strain": "run.strain", "beta3": "run.beta3",
               "phi": "particles.generator.phi", "size_ratio": "particles.generator.size_ratio",
               "ratio": "particles.generator.size_ratio", "n": "particles.generator.n",
               "seed": "particles.generator.seed"}
 # How a key appears in a run id, and the order of the id's parts (other keys follow, seed last).
 ID_NAMES = {"particles.generator.phi": "phi", "particles.generator.size_ratio": "ratio",
-            "particles.generator.n": "n", "run.flow": "", "run.rate": "rate", "run.strain": "strain",
+            "particles.generator.n": "n", "run.flow": "", "run.beta3": "beta3", "run.rate": "rate", "run.strain": "strain",
             "particles.generator.seed": "seed"}
 ID_ORDER = ["particles.generator.phi", "particles.generator.size_ratio", "particles.generator.n",
-            "run.flow", "run.rate", "run.strain"]
-FLOWS = ("shear", "extension")
+            "run.flow", "run.beta3", "run.rate", "run.strain"]
+FLOWS = ("shear", "extension", "mixed")
 SPEC_FORMS = ("values", "log", "linear", "range")
 
 
@@ -187,7 +187,7 @@ def read_axes(table, where):
     walk(table, "")
     for v in axes.get("run.flow", []):
         if v not in FLOWS:
-            raise CampaignError(f"{where}.flow: {v!r} is not a flow; expected shear or extension")
+            raise CampaignError(f"{where}.flow: {v!r} is not a flow; expected shear, extension or mixed")
     return axes
 
 
@@ -272,7 +272,7 @@ def load_campaign(path, root_override=None):
                     _set(scene, k, v)
             _set(scene, "numerics.threads", 1)  # one thread per run; runs fill the cores
             if scene.get("run", {}).get("flow") not in FLOWS:
-                raise CampaignError(f"{g_where}: run.flow must be shear or extension (give it in "
+                raise CampaignError(f"{g_where}: run.flow must be shear, extension or mixed (give it in "
                                     "[scene] or as an axis); the app that runs a scene is chosen by it")
             rid = run_id(values)
             if rid in seen:

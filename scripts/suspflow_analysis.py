@@ -45,7 +45,7 @@ def read_scene(path):
         raise AnalysisError(f"cannot read {path}: {e}") from None
     run = scene.get("run", {})
     gen = scene.get("particles", {}).get("generator", {})
-    return {"flow": run.get("flow"), "rate": run.get("rate"), "strain": run.get("strain"),
+    return {"flow": run.get("flow"), "beta3": run.get("beta3"), "rate": run.get("rate"), "strain": run.get("strain"),
             "n": gen.get("n"), "phi": gen.get("phi"), "size_ratio": gen.get("size_ratio"),
             "seed": gen.get("seed")}
 
@@ -133,7 +133,10 @@ class Run:
         self.folder, self.summary = folder, summary
         s, sc = summary or {}, scene or {}
         # summary.json is authoritative for what it has; the scene supplies the rest.
-        self.key = (s.get("flow", sc.get("flow")), _round(s.get("phi", sc.get("phi"))),
+        flow = s.get("flow", sc.get("flow"))
+        if flow == "mixed":   # one point per vorticity parameter
+            flow = f"mixed beta3={s.get('beta3', sc.get('beta3')):g}"
+        self.key = (flow, _round(s.get("phi", sc.get("phi"))),
                     _round(s.get("size_ratio", sc.get("size_ratio"))),
                     _round(s.get("rate", sc.get("rate"))), s.get("n_particles", sc.get("n")))
         self.seed = sc.get("seed")

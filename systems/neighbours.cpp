@@ -91,7 +91,8 @@ double cutoff_limit(const Cell& cell, const ReducedLattice& lattice)
 // carry the build lattice onto the current one; nullopt when the cells are not related.
 std::optional<Eigen::Matrix3d> affine_map_since(const Cell& build, const Cell& now)
 {
-    if (build.kind != now.kind || build.lx != now.lx || build.ly != now.ly || build.lz != now.lz)
+    if (build.kind != now.kind || build.lx != now.lx || build.ly != now.ly || build.lz != now.lz ||
+        build.beta3 != now.beta3)
         return std::nullopt;
     Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
     if (now.kind == CellKind::lees_edwards) {
@@ -101,10 +102,7 @@ std::optional<Eigen::Matrix3d> affine_map_since(const Cell& build, const Cell& n
         d -= now.lx * std::round(d / now.lx);
         f(0, 1) = d / now.ly;
     } else {
-        const double eps = now.eps_since_remap - build.eps_since_remap +
-                           static_cast<double>(now.remaps - build.remaps) * engine::kr_period_strain;
-        f(0, 0) = std::exp(eps);
-        f(1, 1) = std::exp(-eps);
+        f = engine::stretch_between(build, now);
     }
     return f;
 }

@@ -13,6 +13,7 @@ endfunction()
 
 suspflow_test_binary(engine_tests
     engine/cell_geometry_test.cpp
+    engine/mixed_cell_test.cpp
     engine/configuration_test.cpp
     engine/packing_test.cpp
     engine/pipeline_test.cpp
@@ -111,6 +112,17 @@ add_test(NAME app_refuses_a_scene_of_the_other_flow
 add_test(NAME app_check_reports_an_occupied_run_folder
     COMMAND ${EXPECT_EXIT} 2 "run folder .* exists and is not empty"
             $<TARGET_FILE:suspflow-shear> --check --out ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes)
+# Mixed flows: beta3 required, in [0, 1), only for them; a cell too thin at its thinnest moment.
+add_test(NAME app_mixed_requires_beta3
+    COMMAND ${EXPECT_EXIT} 2 "missing required key run.beta3 .a number with 0 <= beta3 < 1." $<TARGET_FILE:suspflow-mixed> --check)
+add_test(NAME app_mixed_refuses_beta3_of_one
+    COMMAND ${EXPECT_EXIT} 2 "^suspflow-mixed: --beta3 1: run.beta3 = 1 is out of range; expected 0 <= beta3 < 1$"
+            $<TARGET_FILE:suspflow-mixed> --beta3 1 --check)
+add_test(NAME app_shear_refuses_beta3
+    COMMAND ${EXPECT_EXIT} 2 "run.beta3 is for run.flow = .mixed." $<TARGET_FILE:suspflow-shear> --set run.beta3=0.5 --check)
+add_test(NAME app_mixed_refuses_a_cell_too_thin_at_its_thinnest_moment
+    COMMAND ${EXPECT_EXIT} 2 "the mixed cell at beta3 = 0.99 .* thin at its thinnest moment of the period, below twice the interaction range"
+            $<TARGET_FILE:suspflow-mixed> --beta3 0.99 --check)
 # Every shipped scene passes --check as it is and after a newcomer's first edits (small N).
 add_test(NAME starter_scenes_check_as_they_are_and_at_small_n
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/starter_scenes_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/scenes)

@@ -342,3 +342,33 @@ TEST(ResponseFunctions, AngleIsHalfTheAtan2OfLambda3AndKappa)
 }
 
 }  // namespace
+
+TEST(MixedFlow, HasItsVorticityParameterAndGivesBackTheResponseFunctionsOfAKnownStress)
+{
+    for (const double beta : {0.0, 0.25, 0.5, 0.75, 0.9, 0.99}) {
+        SCOPED_TRACE("beta3 " + std::to_string(beta));
+        const auto flow = engine::make_mixed_flow(beta);
+        // u = eps_dot (x + beta3 y, -beta3 x - y, 0): eigenvalues +-eps_dot sqrt(1 - beta3^2).
+        Eigen::Matrix3d expected = Eigen::Matrix3d::Zero();
+        expected << 0.5, 0.5 * beta, 0, -0.5 * beta, -0.5, 0, 0, 0, 0;
+        EXPECT_LT((flow.grad_u - expected).cwiseAbs().maxCoeff(), 1e-15);
+        const Eigen::EigenSolver<Eigen::Matrix3d> eig(flow.grad_u);
+        EXPECT_NEAR(eig.eigenvalues().real().maxCoeff(), 0.5 * std::sqrt(1 - beta * beta), 1e-14);
+        EXPECT_LT((flow.omega_inf - Eigen::Vector3d(0, 0, -0.5 * beta)).norm(), 1e-15);   // -eps_dot beta3 d3
+        const auto back = engine::decompose_flow(flow.grad_u);
+        EXPECT_NEAR(back.beta3, beta, 1e-14);
+        EXPECT_NEAR(back.eps_dot, 0.5, 1e-14);
+        // sigma = -p I + eps_dot [kappa D + lambda0 E + lambda3 G3] in the recovered frame.
+        const double kappa = 37.5, lambda0 = -4.25, lambda3 = 2.125, p = 61.0;
+        const Eigen::Vector3d d1 = back.d1, d2 = back.d2, d3 = back.d3;
+        const Eigen::Matrix3d dh = d1 * d1.transpose() - d2 * d2.transpose();
+        const Eigen::Matrix3d eh = -0.5 * (d1 * d1.transpose() + d2 * d2.transpose()) + d3 * d3.transpose();
+        const Eigen::Matrix3d g3 = d1 * d2.transpose() + d2 * d1.transpose();
+        const Eigen::Matrix3d sigma = -p * Eigen::Matrix3d::Identity() + kappa * dh + lambda0 * eh + lambda3 * g3;
+        const auto r = engine::response_functions(sigma, back);
+        EXPECT_NEAR(r.kappa, kappa, 1e-13);
+        EXPECT_NEAR(r.lambda0, lambda0, 1e-13);
+        EXPECT_NEAR(r.lambda3, lambda3, 1e-13);
+        EXPECT_NEAR(r.pressure, p, 1e-13);
+    }
+}

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""docs/outputs.md against what the apps write: a shear run from a configuration file and a
-generated extension run with snapshots; every file of their folders, every column of
+"""docs/outputs.md against what the apps write: a shear run from a configuration file, a
+generated extension run with snapshots and a mixed-flow run; every file of their folders, every column of
 timeseries.tsv and every key of summary.json is listed in the page, and everything the page
 lists is written by one of the runs (the checkpoints, removed when a run completes, excepted).
 
@@ -51,7 +51,9 @@ with tempfile.TemporaryDirectory() as tmp:
                     "--out", conf], env=ENV, capture_output=True, check=True)
     folders = [run("suspflow-shear", os.path.join(tmp, "shear"), "--config", conf),
                run("suspflow-extension", os.path.join(tmp, "extension"), "--set", "particles.generator.n=100",
-                   "--set", "particles.generator.aspect=[1,1,1]", "--set", "output.snapshot_interval=0.02")]
+                   "--set", "particles.generator.aspect=[1,1,1]", "--set", "output.snapshot_interval=0.02"),
+               run("suspflow-mixed", os.path.join(tmp, "mixed"), "--beta3", "0.5", "--set", "particles.generator.n=100",
+                   "--set", "particles.generator.aspect=[1,1,1]")]
 
     files, columns, keys = set(), set(), set()
     for folder in folders:

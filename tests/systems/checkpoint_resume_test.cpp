@@ -10,6 +10,8 @@
 #include "engine/scene_parser.hpp"
 #include "tests/support/run_folder.hpp"
 
+#include "engine/cell_geometry.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -92,10 +94,17 @@ Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stop
 
 void expect_same_run(FlowType flow, double rate, double strain, const std::string& name, double stop_before,
                      engine::Solver solver = engine::Solver::pcg, int switch_iterations = 50,
-                     double stiffness_window = 0.1)
+                     double stiffness_window = 0.1, double beta3 = 0.0)
 {
     engine::Scene whole = test_support::small_run_scene(flow, rate, strain, name + "_whole");
     engine::Scene parts = test_support::small_run_scene(flow, rate, strain, name + "_parts");
+    if (flow == FlowType::mixed)
+        for (engine::Scene* s : {&whole, &parts}) {   // the mixed cell's starting rectangle, the same volume
+            const double ratio = engine::mixed_aspect(beta3);
+            s->beta3 = beta3;
+            s->particles.generator->aspect = {std::sqrt(ratio), 1 / std::sqrt(ratio), 1};
+            s->numerics.dt_max = 1e-3;   // the displacement rule alone: a shorter test across the remap
+        }
     whole.numerics.solver = parts.numerics.solver = solver;
     whole.numerics.switch_iterations = parts.numerics.switch_iterations = switch_iterations;
     whole.physics.stiffness_window = parts.physics.stiffness_window = stiffness_window;
@@ -121,7 +130,7 @@ void expect_same_run(FlowType flow, double rate, double strain, const std::strin
     EXPECT_EQ(test_support::summary_without_wall_time(whole.output.dir),
               test_support::summary_without_wall_time(parts.output.dir));
     EXPECT_FALSE(fs::exists(parts.output.dir + "/checkpoint.bin")) << "a complete run keeps no checkpoint";
-    if (flow == FlowType::extension) {
+    if (flow != FlowType::shear) {
         EXPECT_GE(a.remaps, 1) << "the run must cross a Kraynik-Reinelt remap";
         EXPECT_EQ(remaps_at_stop, 0) << "interrupted before the remap (at strain " << stopped_at << ")";
         EXPECT_EQ(b.remaps, a.remaps) << "and resumed across it";
@@ -138,6 +147,12 @@ TEST(CheckpointResume, ShearInterruptedAtARandomStepRepeatsTheRunBitwise)
 TEST(CheckpointResume, ExtensionInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
 {
     expect_same_run(FlowType::extension, 0.02, 2.0, "resume_extension", 1.85);
+}
+
+TEST(CheckpointResume, MixedFlowInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
+{
+    // beta3 = 0.3: the period is a strain of 2 eps_p / sqrt(0.91) = 2.018.
+    expect_same_run(FlowType::mixed, 0.02, 2.1, "resume_mixed", 1.95, engine::Solver::pcg, 50, 0.1, 0.3);
 }
 
 // The stiffness feedback adjusts kn, kt every three outputs, so the stop falls inside a window

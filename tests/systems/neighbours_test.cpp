@@ -28,7 +28,7 @@ constexpr double phi = 0.55;
 // L : L : lz_ratio L holding volume fraction phi; bidisperse: every second radius is 1.4.
 // The cell is strained by `time` (within one KR period) before positions are drawn.
 World random_world(CellKind kind, std::size_t n, bool bidisperse, double time, std::uint64_t seed,
-                   double lz_ratio = 0.4)
+                   double lz_ratio = 0.4, double beta3 = 0.5)
 {
     World w;
     w.particles.resize(n);
@@ -40,8 +40,14 @@ World random_world(CellKind kind, std::size_t n, bool bidisperse, double time, s
         solid += 4.0 / 3.0 * M_PI * std::pow(large ? 1.4 : 1.0, 3);
     }
     const double l = std::cbrt(solid / phi / lz_ratio);
-    w.cell = engine::make_cell(kind, l, l, lz_ratio * l);
-    w.flow = kind == CellKind::lees_edwards ? engine::make_shear_flow() : engine::make_extension_flow();
+    if (kind == CellKind::mixed) {   // the same flow-plane area, in the mixed cell's starting rectangle
+        const double ratio = engine::mixed_aspect(beta3);
+        w.cell = engine::make_cell(kind, l * std::sqrt(ratio), l / std::sqrt(ratio), lz_ratio * l, beta3);
+        w.flow = engine::make_mixed_flow(beta3);
+    } else {
+        w.cell = engine::make_cell(kind, l, l, lz_ratio * l);
+        w.flow = kind == CellKind::lees_edwards ? engine::make_shear_flow() : engine::make_extension_flow();
+    }
     engine::advance_cell(w.cell, w.flow, time);
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -163,6 +169,23 @@ TEST(Neighbours, MatchesBruteForceOverAKraynikReineltPeriod)
             Neighbours nbrs;
             nbrs.rebuild(w);
             expect_matches_brute_force(w, nbrs, "sweep");
+        }
+}
+
+TEST(Neighbours, MatchesBruteForceOverAMixedFlowPeriodAndJustBeforeItsRemap)
+{
+    for (const double beta : {0.2, 0.5, 0.9})
+        for (const bool bidisperse : {false, true}) {
+            SCOPED_TRACE("beta3 " + std::to_string(beta) + (bidisperse ? " bidisperse" : ""));
+            const double eps_dot = engine::make_mixed_flow(beta).eps_dot;
+            const double period = engine::kr_period_strain / engine::mixed_kappa(beta) / eps_dot;
+            for (int k = 0; k <= 13; ++k) {
+                const double t = k < 13 ? period * k / 12.0 * (1 - 1e-12) : period - 1e-9;
+                World w = random_world(CellKind::mixed, 500, bidisperse, t, 300 + k, 0.4, beta);
+                Neighbours nbrs;
+                nbrs.rebuild(w);
+                expect_matches_brute_force(w, nbrs, "mixed sweep");
+            }
         }
 }
 
@@ -337,9 +360,11 @@ TEST(Neighbours, RebuildsWhenAParticleMovedMoreThanHalfTheSkin)
 // deforms, where the lattice shifts alone change the image separations.
 TEST(Neighbours, ListHoldsEveryPairWithinTrackingRangeUntilTheNextRebuild)
 {
-    for (const CellKind kind : {CellKind::lees_edwards, CellKind::kraynik_reinelt})
+    for (const CellKind kind : {CellKind::lees_edwards, CellKind::kraynik_reinelt, CellKind::mixed})
         for (const bool affine : {true, false}) {
-            SCOPED_TRACE(std::string(kind == CellKind::lees_edwards ? "shear" : "extension") +
+            SCOPED_TRACE(std::string(kind == CellKind::lees_edwards     ? "shear"
+                                     : kind == CellKind::kraynik_reinelt ? "extension"
+                                                                         : "mixed, beta3 0.5") +
                          (affine ? " affine" : " at rest"));
             World w = random_world(kind, 500, affine, 0.0, 31);
             Neighbours nbrs;
@@ -347,7 +372,7 @@ TEST(Neighbours, ListHoldsEveryPairWithinTrackingRangeUntilTheNextRebuild)
             std::mt19937_64 rng(5);
             std::normal_distribution<double> noise(0.0, 0.01);
             const double dt = 0.015;
-            const int steps = 150;   // strain 2.25: KR passes one remap
+            const int steps = 150;   // strain 2.25: KR passes one remap, the mixed cell at 0.5 (2.22) one
             for (int s = 0; s < steps; ++s) {
                 const double h = std::min(dt, engine::strain_to_remap(w.cell, w.flow));
                 engine::advance_cell(w.cell, w.flow, h);
@@ -366,7 +391,7 @@ TEST(Neighbours, ListHoldsEveryPairWithinTrackingRangeUntilTheNextRebuild)
                         << "step " << s << ": pair (" << e.i << ", " << e.j << ") at " << e.image.r.norm()
                         << " missing";
             }
-            EXPECT_EQ(w.cell.remaps, kind == CellKind::kraynik_reinelt ? 1 : 0);
+            EXPECT_EQ(w.cell.remaps, kind == CellKind::lees_edwards ? 0 : 1);
             // Following the flow, only the noise and the stretch of the skin trigger rebuilds;
             // at rest in the lab frame the whole affine field is non-affine motion.
             if (affine) {
