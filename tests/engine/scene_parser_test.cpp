@@ -113,7 +113,7 @@ void expect_round_trip(const Scene& s)
 TEST(SceneParser, UnknownKeyNamesTheLineAndTheAllowedKeys)
 {
     EXPECT_EQ(error_of("[run]\nflow = \"shear\"\nrte = 0.02\n"),
-              "scene.toml:3: unknown key run.rte (allowed in [run]: flow, rate, strain)");
+              "scene.toml:3: unknown key run.rte (allowed in [run]: flow, rate, strain, beta3)");
     EXPECT_EQ(error_of(base + "[physics]\nfriction = 1\n"),
               "scene.toml:7: unknown key physics.friction (allowed in [physics]: lubrication, "
               "lub_regularisation, lub_max_gap, drag, repulsion, repulsion_length, repulsion_prefactor, "
@@ -175,8 +175,8 @@ TEST(SceneParser, MissingRequiredKeyHasNoLine)
 {
     EXPECT_EQ(error_of("[run]\nflow = \"shear\"\n[particles.generator]\n"),
               "scene.toml: missing required key run.rate (a number > 0)");
-    EXPECT_EQ(error_of("[run]\nrate = 0.02\n"), "scene.toml: missing required key run.flow (one of shear, extension)");
-    EXPECT_EQ(error_of(""), "scene.toml: missing required key run.flow (one of shear, extension)");
+    EXPECT_EQ(error_of("[run]\nrate = 0.02\n"), "scene.toml: missing required key run.flow (one of shear, extension, mixed)");
+    EXPECT_EQ(error_of(""), "scene.toml: missing required key run.flow (one of shear, extension, mixed)");
 }
 
 TEST(SceneParser, VolumeFractionOutsideZeroToPointSevenFourIsRefused)
@@ -259,7 +259,7 @@ TEST(SceneParser, DynamicFrictionAboveStaticIsRefused)
 TEST(SceneParser, EnumValueNotAllowedListsTheChoices)
 {
     EXPECT_EQ(error_of("[run]\nflow = \"sheer\"\nrate = 0.02\n"),
-              "scene.toml:2: run.flow = \"sheer\" is not allowed; expected one of shear, extension");
+              "scene.toml:2: run.flow = \"sheer\" is not allowed; expected one of shear, extension, mixed");
     EXPECT_EQ(error_of(base + "[physics]\nlubrication = \"full\"\n"),
               "scene.toml:7: physics.lubrication = \"full\" is not allowed; expected one of none, normal, tangential");
     EXPECT_EQ(error_of(base + "[numerics]\nintegrator = \"rk4\"\n"),
@@ -345,7 +345,7 @@ TEST(SceneParser, OverrideErrorsNameTheOverride)
     EXPECT_EQ(error_of(base, {"particles.generator.n=1"}),
               "--set particles.generator.n=1: particles.generator.n = 1 is out of range; expected 2 <= n <= 10000000");
     EXPECT_EQ(error_of(base, {"run.flow=sheer"}),
-              "--set run.flow=sheer: run.flow = \"sheer\" is not allowed; expected one of shear, extension");
+              "--set run.flow=sheer: run.flow = \"sheer\" is not allowed; expected one of shear, extension, mixed");
     EXPECT_EQ(error_of(base, {"physics.mu"}), "--set physics.mu: expected dotted.key=value (e.g. physics.mu=0.5)");
     EXPECT_EQ(error_of(base, {"=1"}), "--set =1: expected dotted.key=value (e.g. physics.mu=0.5)");
     EXPECT_EQ(error_of(base, {"a..b=1"}), "--set a..b=1: \"a..b\" is not a valid key; expected dotted.key=value");
