@@ -196,7 +196,8 @@ void RunOutput::write_snapshot(const World& world)
     out << std::setprecision(12) << world.particles.size() << "\nLattice=\"";
     for (int c = 0; c < 3; ++c)
         for (int r = 0; r < 3; ++r) out << b(r, c) << (c == 2 && r == 2 ? "" : " ");
-    out << "\" Origin=\"0 0 0\" Properties=species:S:1:pos:R:3:radius:R:1 strain=" << world.clock.time << "\n";
+    // "type", not "species": readers such as ASE take species for chemical symbols.
+    out << "\" Origin=\"0 0 0\" Properties=type:S:1:pos:R:3:radius:R:1 strain=" << world.clock.time << "\n";
     for (std::size_t k = 0; k < world.particles.size(); ++k) {
         const auto c = static_cast<Eigen::Index>(k);
         const auto& x = world.particles.position;

@@ -166,6 +166,10 @@ set_tests_properties(analysis_and_figures PROPERTIES LABELS python ENVIRONMENT M
 add_test(NAME paper_table_bands_catch_their_faults
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_table_check.py)
 set_tests_properties(paper_table_bands_catch_their_faults PROPERTIES LABELS python)
+# Snapshots in ASE (snapshots.xyz) and, through suspflow-export --gsd, in gsd.hoomd and MDAnalysis.
+add_test(NAME snapshots_read_in_ase_gsd_and_mdanalysis
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_export.py ${PROJECT_BINARY_DIR})
+set_tests_properties(snapshots_read_in_ase_gsd_and_mdanalysis PROPERTIES LABELS python)
 # docs/outputs.md lists every file, column and key a run writes, and nothing it does not write.
 add_test(NAME outputs_are_documented
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_outputs_documented.py ${PROJECT_BINARY_DIR})
