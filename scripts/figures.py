@@ -28,7 +28,8 @@ DPI = 100
 # Figure sizes in inches; at DPI these are the pixel sizes the tests check.
 SIZES = {"kappa_vs_rate": (6.4, 4.8), "trouton_like_ratio": (6.4, 4.8),
          "pressure_ratios_extension": (6.4, 4.8), "angle_vs_rate": (6.4, 4.8),
-         "gr_maps": (8.0, 7.0), "contact_angles_polar": (9.0, 4.8), "contact_anisotropy": (9.0, 4.8)}
+         "gr_maps": (8.0, 7.0), "contact_angles_polar": (9.0, 4.8), "contact_anisotropy": (9.0, 4.8),
+         "response_vs_beta3": (12.0, 7.0)}
 RATE_LABEL = r"$\dot\varepsilon/\dot\varepsilon_0$"
 # Shear: open symbols, dashed; extension: filled symbols, solid.
 FLOW_STYLE = {"shear": dict(linestyle="--", mfc="none"), "extension": dict(linestyle="-")}
@@ -319,8 +320,50 @@ def contact_anisotropy(points, out):
     return save(fig, out, "contact_anisotropy")
 
 
+def beta3_of(flow):
+    """The vorticity parameter of a point's flow: extension 0, shear 1, 'mixed beta3=B' B."""
+    if flow == "extension":
+        return 0.0
+    if flow == "shear":
+        return 1.0
+    if isinstance(flow, str) and flow.startswith("mixed beta3="):
+        return float(flow.split("=", 1)[1])
+    return None
+
+
+def response_vs_beta3(points, out):
+    """kappa, lambda0, lambda3, angle and p against beta3 (0 extension ... 1 shear), one curve per
+    (phi, size_ratio, rate) with three flow types or more."""
+    groups = {}
+    for p in points:
+        b = beta3_of(p.flow)
+        if b is not None and "kappa" in p.stats:
+            groups.setdefault((p.phi, p.size_ratio, p.rate), []).append((b, p))
+    groups = {k: sorted(v, key=lambda bp: bp[0]) for k, v in groups.items() if len({b for b, _ in v}) >= 3}
+    if not groups:
+        raise Missing("no (phi, size_ratio, rate) has three flow types or more")
+    panels = [("kappa", r"$\kappa/\eta_0$"), ("lambda0", r"$\lambda_0/\eta_0$"), ("lambda3", r"$\lambda_3/\eta_0$"),
+              ("angle", "reorientation angle (deg)"), ("pressure", r"$p/(\eta_0\dot\varepsilon)$")]
+    fig, axes = new_figure("response_vs_beta3", nrows=2, ncols=3)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, (q, label) in zip(axes.flat, panels):
+        for i, (key, bps) in enumerate(sorted(groups.items(), key=lambda kv: tuple((x is None, x) for x in kv[0]))):
+            pts = [(b, p) for b, p in bps if q in p.stats]
+            phi, ratio, rate = (("?" if x is None else f"{x:g}") for x in key)
+            ax.errorbar([b for b, _ in pts], [p.mean(q) for _, p in pts], yerr=[p.error(q) for _, p in pts],
+                        marker="o", capsize=3, color=colours[i % len(colours)],
+                        label=rf"$\phi$ = {phi}, $a_2/a_1$ = {ratio}, rate {rate}")
+        if q in ("lambda3", "angle"):
+            ax.axhline(0, color="grey", linewidth=0.8)
+        ax.set(xlabel=r"$\beta_3$ (0 extension, 1 shear)", ylabel=label)
+    axes.flat[-1].axis("off")
+    axes.flat[0].legend(fontsize="small")
+    fig.suptitle("Response functions against the flow type (bars: std over seeds; one run: sem)")
+    return save(fig, out, "response_vs_beta3")
+
+
 FIGURES = [kappa_vs_rate, trouton_like_ratio, pressure_ratios_extension, angle_vs_rate,
-           gr_maps, contact_angles_polar, contact_anisotropy]
+           gr_maps, contact_angles_polar, contact_anisotropy, response_vs_beta3]
 
 
 def main(argv=None):
