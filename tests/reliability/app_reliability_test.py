@@ -4,7 +4,7 @@
   app_reliability_test.py BUILD_DIR signals      SIGINT, SIGTERM, SIGUSR1: exit 75, checkpoint, resume
   app_reliability_test.py BUILD_DIR kill9        20 kill -9 at random moments, each followed by --resume
   app_reliability_test.py BUILD_DIR refuse       a non-empty run folder needs --overwrite or --resume
-  app_reliability_test.py BUILD_DIR determinism  1 and 2 threads, repeated: the same bytes (>= 2000 steps)
+  app_reliability_test.py BUILD_DIR determinism  1 and 2 threads, repeated: the same bytes (>= 2000 steps; a mixed flow too)
   app_reliability_test.py BUILD_DIR lock         a second process on a running folder is refused; kill -9 leaves no lock
   app_reliability_test.py BUILD_DIR diskfull     a full disk at each output: no summary.json, then --resume completes
 
@@ -23,7 +23,8 @@ import time
 
 BUILD, WHAT = sys.argv[1], sys.argv[2]
 APPS = {"shear": os.path.join(BUILD, "apps", "suspflow-shear"),
-        "extension": os.path.join(BUILD, "apps", "suspflow-extension")}
+        "extension": os.path.join(BUILD, "apps", "suspflow-extension"),
+        "mixed": os.path.join(BUILD, "apps", "suspflow-mixed")}
 SCENE = ["--set", "particles.generator.n=100", "--set", "particles.generator.aspect=[1,1,1]",
          "--set", "numerics.disp_max=4e-3", "--set", "output.checkpoint_interval=0.02",
          "--set", "output.snapshot_interval=0.05", "--rate", "0.05"]
@@ -181,6 +182,14 @@ def test_determinism(root):
         check(n >= 2000, f"{flow}: {n} steps (at least 2000)")
         check(not same_outputs(outs[0], outs[1]), f"{flow}: 1 and 2 threads give the same bytes")
         check(not same_outputs(outs[1], outs[2]), f"{flow}: a repeated 2-thread run gives the same bytes")
+    # A mixed flow (beta3 = 0.5, its generalised cell): 1 and 2 threads, 2000 steps or more.
+    outs = []
+    for threads in (1, 2):
+        out = os.path.join(root, f"mixed_t{threads}")
+        r = run("mixed", out, 0.4, "--beta3", "0.5", "--threads", str(threads))
+        check(r.returncode == 0, f"mixed {threads} threads: completes (rc {r.returncode}) {r.stderr[-200:]}")
+        outs.append(out)
+    check(not same_outputs(outs[0], outs[1]), "mixed, beta3 0.5: 1 and 2 threads give the same bytes")
 
 
 def rows_written(out):
