@@ -541,9 +541,9 @@ std::string with_loadable_checkpoint(const std::string& dir, Use use)
         try {
             use(read_whole(path), path);
             return path;
+        } catch (const SceneMismatch&) {
+            throw;   // not damage: the previous checkpoint belongs to the same run
         } catch (const Error& e) {
-            // Another scene is not damage: the previous checkpoint belongs to the same run.
-            if (std::string(e.what()).find("written for another scene") != std::string::npos) throw;
             errors += (errors.empty() ? "" : "; ") + std::string(e.what());
         }
     }
@@ -562,7 +562,7 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
         with_run_folder_configuration(with_auto_stiffness(with_contact_integrator(without_comment_lines(r.get_string()))));
     const std::string wanted = without_comment_lines(scene_key);
     if (stored != wanted)
-        throw Error(source + ": written for another scene (" + first_difference(stored, wanted) +
+        throw SceneMismatch(source + ": written for another scene (" + first_difference(stored, wanted) +
                     "); resume with the scene of that run or start a new run folder");
     get_world(r, world, v.n, v.n_pairs, v.version);
     get_loop(r, loop, v.version, world.stiffness);

@@ -16,4 +16,10 @@ struct NumericalFailure : Error {
     using Error::Error;
 };
 
+// A checkpoint written for another scene: not damage (the previous checkpoint belongs to the
+// same run), so a resume stops at it instead of falling back.
+struct SceneMismatch : Error {
+    using Error::Error;
+};
+
 }  // namespace engine
