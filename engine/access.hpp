@@ -11,6 +11,8 @@ namespace engine {
 enum class Field {
     position, radius, velocity, cell, clock, pair_list, pair_geometry, pair_state,
     resistance, contact_load, repulsion_load, linear_system, stress, integrator_state,
+    flow,              // the imposed flow: read by many, written by none during a step
+    neighbour_state,   // the neighbour list's build record (when to rebuild)
 };
 
 std::string_view field_name(Field f);

@@ -27,6 +27,8 @@ std::string_view field_name(Field f)
     case Field::linear_system: return "linear_system";
     case Field::stress: return "stress";
     case Field::integrator_state: return "integrator_state";
+    case Field::flow: return "flow";
+    case Field::neighbour_state: return "neighbour_state";
     }
     return "?";
 }

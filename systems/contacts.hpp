@@ -20,7 +20,7 @@ struct Contacts {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::pair_geometry, F::pair_state, F::radius, F::integrator_state}, {F::contact_load}};
+        return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::integrator_state, F::flow}, {F::contact_load}};
     }
     ContactLaw law;
     LubricationLaw dashpot;   // zeta_contact, ell_contact

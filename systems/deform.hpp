@@ -16,7 +16,7 @@ struct Deform {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::integrator_state}, {F::cell, F::clock}};
+        return {{F::integrator_state, F::flow}, {F::cell, F::clock}};
     }
     void operator()(engine::World& world) const;
 };

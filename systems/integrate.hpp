@@ -35,7 +35,7 @@ struct StepSize {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::velocity, F::pair_state, F::cell, F::clock}, {F::integrator_state}};
+        return {{F::velocity, F::pair_state, F::cell, F::clock, F::flow}, {F::integrator_state}};
     }
     StepControl control;
     void operator()(engine::World& world) const { choose_step(world, control); }
@@ -46,7 +46,7 @@ struct StepStart {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::position, F::velocity, F::pair_geometry, F::pair_state, F::cell, F::clock}, {F::integrator_state}};
+        return {{F::position, F::velocity, F::pair_geometry, F::pair_state, F::cell, F::clock, F::flow}, {F::integrator_state}};
     }
     StepControl control;
     bool choose = true;   // false: StepSize chose dt before the solve
@@ -58,7 +58,7 @@ struct PredictorMove {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::integrator_state}, {F::position}};
+        return {{F::integrator_state, F::flow}, {F::position}};
     }
     void operator()(engine::World& world) const;
 };
@@ -68,7 +68,7 @@ struct CorrectorMove {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::integrator_state, F::velocity}, {F::position, F::cell}};
+        return {{F::integrator_state, F::velocity, F::flow}, {F::position, F::cell}};
     }
     void operator()(engine::World& world) const;
 };
@@ -78,7 +78,7 @@ struct EulerMove {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::integrator_state}, {F::position, F::cell}};
+        return {{F::integrator_state, F::flow}, {F::position, F::cell}};
     }
     void operator()(engine::World& world) const;
 };

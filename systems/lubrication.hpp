@@ -18,7 +18,7 @@ struct Lubrication {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::pair_geometry, F::pair_state, F::radius}, {F::resistance}};
+        return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::flow}, {F::resistance}};
     }
     LubricationLaw law;
     void operator()(engine::World& world) const;

@@ -38,7 +38,8 @@ engine::Access Neighbours::access()
 {
     using engine::Field;
     return {{Field::position, Field::radius, Field::cell},
-            {Field::pair_list, Field::pair_geometry, Field::pair_state, Field::linear_system}};  // pattern_version
+            {Field::pair_list, Field::pair_geometry, Field::pair_state, Field::linear_system,  // pattern_version
+             Field::neighbour_state}};
 }
 
 namespace {

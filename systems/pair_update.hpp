@@ -25,7 +25,7 @@ struct PairUpdate {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::position, F::radius, F::cell, F::velocity, F::integrator_state, F::clock, F::pair_list},
+        return {{F::position, F::radius, F::cell, F::velocity, F::integrator_state, F::clock, F::pair_list, F::flow},
                 {F::pair_geometry, F::pair_state}};
     }
     PairStage stage = PairStage::refresh;

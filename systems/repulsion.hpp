@@ -27,7 +27,7 @@ struct Repulsion {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::pair_geometry, F::pair_state, F::radius}, {F::repulsion_load}};
+        return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius}, {F::repulsion_load}};
     }
     RepulsionLaw law;
     void operator()(engine::World& world) const;

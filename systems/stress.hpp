@@ -18,8 +18,8 @@ struct Stress {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
-                 F::linear_system, F::radius},
+        return {{F::pair_list, F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
+                 F::linear_system, F::radius, F::flow},
                 {F::stress}};
     }
     double volume = 1;   // cell volume (a^3); constant for both flows

@@ -125,7 +125,8 @@ TEST(Neighbours, AccessListNamesWhatItTouches)
     using engine::Field;
     const auto access = Neighbours::access();
     EXPECT_EQ(access.reads, (std::vector<Field>{Field::position, Field::radius, Field::cell}));
-    EXPECT_EQ(access.writes, (std::vector<Field>{Field::pair_list, Field::pair_geometry, Field::pair_state, Field::linear_system}));
+    EXPECT_EQ(access.writes, (std::vector<Field>{Field::pair_list, Field::pair_geometry, Field::pair_state, Field::linear_system,
+                                                 Field::neighbour_state}));
     EXPECT_EQ(Neighbours::name, "neighbours");
 }
 
