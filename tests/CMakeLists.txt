@@ -123,6 +123,12 @@ add_test(NAME app_shear_refuses_beta3
 add_test(NAME app_mixed_refuses_a_cell_too_thin_at_its_thinnest_moment
     COMMAND ${EXPECT_EXIT} 2 "the mixed cell at beta3 = 0.99 .* thin at its thinnest moment of the period, below twice the interaction range"
             $<TARGET_FILE:suspflow-mixed> --beta3 0.99 --check)
+# A configuration for a mixed flow: suspflow-init --beta3 shapes it; a square one is refused.
+add_test(NAME init_shapes_a_configuration_for_a_mixed_flow
+    COMMAND sh -c "$<TARGET_FILE:suspflow-init> --n 300 --phi 0.5 --beta3 0.5 --overwrite --out ${CMAKE_CURRENT_BINARY_DIR}/mixed_conf.txt 2>/dev/null && $<TARGET_FILE:suspflow-mixed> --beta3 0.5 --config ${CMAKE_CURRENT_BINARY_DIR}/mixed_conf.txt --check --out ${CMAKE_CURRENT_BINARY_DIR}/mixed_never_written")
+add_test(NAME app_mixed_refuses_a_configuration_of_another_shape
+    COMMAND ${EXPECT_EXIT} 2 "a mixed flow at beta3 = 0.5 starts from a flow plane with Lx/Ly = 0.544741 .physics.md 3.4.; the configuration's is .* .make it with suspflow-init --beta3 0.5."
+            $<TARGET_FILE:suspflow-mixed> --beta3 0.5 --config ${CMAKE_CURRENT_SOURCE_DIR}/reference/conf_N500_phi054.txt --check)
 # Every shipped scene passes --check as it is and after a newcomer's first edits (small N).
 add_test(NAME starter_scenes_check_as_they_are_and_at_small_n
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/starter_scenes_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/scenes)
