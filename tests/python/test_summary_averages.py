@@ -20,13 +20,8 @@ import tempfile
 BUILD = sys.argv[1]
 ENV = dict(os.environ, OMP_THREAD_LIMIT="1", OPENBLAS_NUM_THREADS="1")
 TRANSIENT = 0.12
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failures.append(what)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checklist import check, failures  # noqa: E402
 
 
 def series(path):
