@@ -83,6 +83,19 @@ void refuse_another_flow(const std::string& scene_file, const std::vector<std::s
                         named + ", or remove run.flow from the scene");
 }
 
+// "rate 0.02", "stress 0.5" or "3 stages": what the run holds, for its first lines.
+std::string held_text(const engine::Scene& scene)
+{
+    char text[64];
+    if (scene.stages.size() > 1)
+        std::snprintf(text, sizeof text, "%zu stages", scene.stages.size());
+    else if (scene.control == engine::Control::stress)
+        std::snprintf(text, sizeof text, "stress %g", scene.stress);
+    else
+        std::snprintf(text, sizeof text, "rate %g", scene.rate);
+    return text;
+}
+
 }  // namespace
 
 int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char** argv)
@@ -92,7 +105,7 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     CLI::App cli{std::string("suspflow: dense suspension rheology in ") + flow_name +
                  " (Seto, Giusteri & Martiniello model). Without a scene file the embedded default scene runs."};
     std::string scene_file;
-    std::optional<double> rate, strain, beta3;
+    std::optional<double> rate, stress, strain, beta3;
     std::optional<std::string> config, out;
     std::optional<long long> seed;
     std::optional<int> threads;
@@ -100,6 +113,9 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     bool overwrite = false, print_schedule = false, resume = false, check = false;
     cli.add_option("scene", scene_file, "TOML scene file (default: the embedded default scene)");
     cli.add_option("--rate", rate, "imposed rate eps_dot/eps_dot0 (> 0)");
+    cli.add_option("--stress", stress,
+                   "imposed stress eps_dot kappa in F_R(0)/a^2 (> 0): stress control, the rate follows (physics.md 8.7)")
+        ->excludes("--rate");
     cli.add_option("--strain", strain, "total strain 2 eps_dot t (> 0)");
     if (flow == engine::FlowType::mixed)
         cli.add_option("--beta3", beta3, "vorticity parameter, 0 <= beta3 < 1 (0: planar extension; required)");
@@ -144,6 +160,10 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     };
     overrides.push_back(std::string("run.flow=") + toml_string(flow_name));
     if (rate) from_option("--rate", "run.rate=" + number(*rate));
+    if (stress) {
+        overrides.push_back("run.control=\"stress\"");
+        from_option("--stress", "run.stress=" + number(*stress));
+    }
     if (strain) from_option("--strain", "run.strain=" + number(*strain));
     if (beta3) from_option("--beta3", "run.beta3=" + number(*beta3));
     if (config) from_option("--config", "particles.config=" + toml_string(*config));
@@ -189,7 +209,7 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
             std::cerr << program_name << ": " << e.what() << '\n';
             return 2;
         }
-        std::printf("%s: scene ok (%s, rate %g, strain %g) -> %s\n", scene.source.c_str(), flow_name, scene.rate,
+        std::printf("%s: scene ok (%s, %s, strain %g) -> %s\n", scene.source.c_str(), flow_name, held_text(scene).c_str(),
                     scene.strain, scene.output.dir.c_str());
         return 0;
     }
@@ -255,8 +275,8 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
         }
         engine::prepare_run_folder(scene.output.dir, scene.output.overwrite || resume);
         engine::keep_configuration_in_run_folder(scene, scene.output.dir, resume);
-        std::cerr << program_name << ": " << flow_name << ", N = " << world.particles.size() << ", rate "
-                  << scene.rate << ", strain " << scene.strain << ", kn " << engine::resolved_kn(scene) << ", "
+        std::cerr << program_name << ": " << flow_name << ", N = " << world.particles.size() << ", "
+                  << held_text(scene) << ", strain " << scene.strain << ", kn " << engine::resolved_kn(scene) << ", "
                   << n_threads << " threads -> " << scene.output.dir << '\n';
         engine::watch_interrupts();
         engine::RunOptions options;

@@ -16,7 +16,12 @@ struct Stress {
     Eigen::Matrix3d contact = Eigen::Matrix3d::Zero();
     Eigen::Matrix3d repulsive = Eigen::Matrix3d::Zero();
     Eigen::Matrix3d total() const { return hydrodynamic + contact + repulsive; }
+    // Stress control only: the share of `contact` that the repulsion-driven velocities give (the
+    // dashpots' resistance to them); with `repulsive` it is the part that does not scale with the rate.
+    Eigen::Matrix3d contact_of_repulsion = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d rate_free() const { return repulsive + contact_of_repulsion; }
     bool valid = false;   // set when computed for the current state
+    double rate = 0;      // eps_dot/eps_dot0 of the solve it is of (the units of the parts)
 
     // State observables evaluated with the stress (same configuration).
     int contacts = 0;          // pairs with h <= 0

@@ -13,6 +13,7 @@ enum class Field {
     resistance, contact_load, repulsion_load, linear_system, stress, integrator_state,
     flow,              // the imposed flow: read by many, written by none during a step
     neighbour_state,   // the neighbour list's build record (when to rebuild)
+    rate,              // the rate of the state and what holds it (World::control)
 };
 
 std::string_view field_name(Field f);

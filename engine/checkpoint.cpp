@@ -5,6 +5,7 @@
 #include "engine/file_io.hpp"
 #include "engine/run_configuration.hpp"
 #include "engine/scene_parser.hpp"
+#include "engine/units.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -78,11 +79,13 @@ void put_sample(BinaryWriter& w, const Sample& s)
         w.put(x);
     w.put_matrix(s.sigma_repulsive_units);
     w.put<std::int32_t>(s.solver_iterations);
-    for (double x : {s.max_stretch, s.kn, s.kt}) w.put(x);
+    for (double x : {s.max_stretch, s.kn, s.kt, s.rate, s.stress}) w.put(x);
 }
 
-// Version 5 added the stretch and the stiffnesses in use (before: the scene's fixed kn, kt).
-void get_sample(BinaryReader& r, Sample& s, std::uint32_t version, const components::ContactStiffness& fixed)
+// Version 5 added the stretch and the stiffnesses in use (before: the scene's fixed kn, kt),
+// version 6 the rate and eps_dot kappa (before: the scene's one rate).
+void get_sample(BinaryReader& r, Sample& s, std::uint32_t version, const components::ContactStiffness& fixed,
+                double rate)
 {
     s.strain = r.get<double>();
     for (auto* f : {&s.total, &s.hydro, &s.contact, &s.repulsive}) get_response(r, *f);
@@ -96,6 +99,13 @@ void get_sample(BinaryReader& r, Sample& s, std::uint32_t version, const compone
     } else {
         s.kn = fixed.kn;
         s.kt = fixed.kt;
+    }
+    if (version >= 6) {
+        s.rate = r.get<double>();
+        s.stress = r.get<double>();
+    } else {
+        s.rate = rate;
+        s.stress = dissipative_stress(s.total.kappa, rate);
     }
 }
 
@@ -116,7 +126,7 @@ void put_world(BinaryWriter& w, const World& world)
     w.put(p.species);
     w.put_matrix(p.velocity_na);
     w.put_matrix(p.omega_na);
-    w.put(world.repulsion_scale);
+    w.put(1.0 / world.control.rate);   // the repulsion amplitude F_R(0)/F_H
 
     const auto& q = world.pairs;
     w.tag("PAIR");
@@ -188,6 +198,14 @@ void put_world(BinaryWriter& w, const World& world)
     for (double x : {k.kn, k.kt, k.window_start, k.largest_overlap, k.largest_stretch}) w.put(x);
     w.put(k.adjustments);
 
+    const auto& c = world.control;
+    w.tag("CTRL");
+    w.put(c.rate);
+    w.put(c.stress_target);
+    w.put(c.floored);
+    w.put(world.stress.rate);
+    for (const auto& warm : world.linear.warm_stage_rate_free) w.put_matrix(warm);
+
     const auto& m = world.microstructure;
     w.tag("MICR");
     w.put(m.lab);
@@ -217,7 +235,7 @@ void get_world(BinaryReader& r, World& world, std::uint64_t n, std::uint64_t n_p
     r.get(p.species, n);
     r.get_matrix(p.velocity_na, 3, ni);
     r.get_matrix(p.omega_na, 3, ni);
-    world.repulsion_scale = r.get<double>();
+    r.get<double>();   // 1 / rate; the rate itself is in CTRL (before version 6: the scene's, as set up)
     if (p.species.size() != n) r.fail("species of " + std::to_string(p.species.size()) + " particles");
 
     auto& q = world.pairs;
@@ -314,6 +332,19 @@ void get_world(BinaryReader& r, World& world, std::uint64_t n, std::uint64_t n_p
         for (double* x : {&k.kn, &k.kt, &k.window_start, &k.largest_overlap, &k.largest_stretch}) *x = r.get<double>();
         k.adjustments = r.get<std::uint64_t>();
     }
+    // Version 6: the rate as a number of its own and what holds it (before: 1 / the repulsion amplitude).
+    if (version >= 6) {
+        auto& c = world.control;
+        r.expect_tag("CTRL");
+        c.rate = r.get<double>();
+        c.stress_target = r.get<double>();
+        c.floored = r.get<std::int64_t>();
+        world.stress.rate = r.get<double>();
+        for (auto& warm : world.linear.warm_stage_rate_free) r.get_matrix(warm, -1, -1);
+        if (!(c.rate > 0) || !(c.stress_target >= 0)) r.fail("rate " + std::to_string(c.rate));
+    } else {
+        world.stress.rate = world.control.rate;
+    }
 
     auto& m = world.microstructure;
     r.expect_tag("MICR");
@@ -346,7 +377,8 @@ void put_loop(BinaryWriter& w, const LoopState& s)
     for (const auto& sample : s.samples) put_sample(w, sample);
 }
 
-void get_loop(BinaryReader& r, LoopState& s, std::uint32_t version, const components::ContactStiffness& fixed)
+void get_loop(BinaryReader& r, LoopState& s, std::uint32_t version, const components::ContactStiffness& fixed,
+              double rate)
 {
     r.expect_tag("LOOP");
     s.output_index = r.get<std::int64_t>();
@@ -361,7 +393,7 @@ void get_loop(BinaryReader& r, LoopState& s, std::uint32_t version, const compon
     const auto n = r.get<std::uint64_t>();
     if (n > max_entries) r.fail(std::to_string(n) + " samples");
     s.samples.assign(n, Sample{});
-    for (auto& sample : s.samples) get_sample(r, sample, version, fixed);
+    for (auto& sample : s.samples) get_sample(r, sample, version, fixed, rate);
 }
 
 // The scene text without its comment lines: the header names the file the scene came from,
@@ -565,7 +597,7 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
         throw SceneMismatch(source + ": written for another scene (" + first_difference(stored, wanted) +
                     "); resume with the scene of that run or start a new run folder");
     get_world(r, world, v.n, v.n_pairs, v.version);
-    get_loop(r, loop, v.version, world.stiffness);
+    get_loop(r, loop, v.version, world.stiffness, world.control.rate);
     r.expect_tag("END.");
     if (!r.done()) r.fail("bytes after the end marker");
 }

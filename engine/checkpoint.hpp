@@ -28,8 +28,10 @@ namespace engine {
 // still load (their stage warm starts are empty, so the first solves start from the last total
 // velocity; without the inputs the next pattern is analysed; the limit is 0 until the next solve);
 // version 5 the contact stiffnesses in use and their feedback's window (older files hold the
-// scene's fixed kn, kt: their scene key says auto_stiffness = "rate" when kn is "auto").
-inline constexpr std::uint32_t checkpoint_format_version = 5;
+// scene's fixed kn, kt: their scene key says auto_stiffness = "rate" when kn is "auto"); version 6
+// the rate and what holds it (physics.md 8.7), and each sample's rate and eps_dot kappa (older
+// files ran at the scene's one rate).
+inline constexpr std::uint32_t checkpoint_format_version = 6;
 inline constexpr std::uint32_t oldest_checkpoint_format_version = 1;
 
 // The run loop's state between two steps.

@@ -29,6 +29,7 @@ std::string_view field_name(Field f)
     case Field::integrator_state: return "integrator_state";
     case Field::flow: return "flow";
     case Field::neighbour_state: return "neighbour_state";
+    case Field::rate: return "rate";
     }
     return "?";
 }

@@ -31,6 +31,9 @@ public:
     // World::stiffness changed between two steps (physics.md 8.6): the laws take the new kn, kt
     // and the pair forces of the current state are recomputed with them.
     virtual void stiffness_changed(World& world) = 0;
+    // World::control changed between two steps (a stage of a sequence began): the pair forces of
+    // the current state are recomputed at its rate.
+    virtual void control_changed(World& world) = 0;
     // Lines the run prints once before it starts (settings that give an unresolved answer).
     virtual std::vector<std::string> warnings() const { return {}; }
     virtual std::string schedule_dot() const = 0;

@@ -74,6 +74,45 @@ void remove_checkpoints(const std::string& dir)
 
 }  // namespace
 
+namespace {
+
+// The output index at which each stage ends (stage strains are whole output intervals).
+std::vector<long> stage_end_outputs(const std::vector<Stage>& stages, double interval)
+{
+    std::vector<long> ends;
+    double strain = 0;
+    for (const Stage& st : stages) {
+        strain += st.strain;
+        ends.push_back(std::lround(strain / interval));
+    }
+    return ends;
+}
+
+// Each stage's span and averaging window, for summary.json.
+std::vector<StageWindow> stage_windows(const std::vector<Stage>& stages)
+{
+    std::vector<StageWindow> out;
+    double start = 0;
+    for (const Stage& st : stages) {
+        const double end = start + st.strain;
+        out.push_back({st, start, end, start + (st.transient ? *st.transient : 0.5 * st.strain)});
+        start = end;
+    }
+    return out;
+}
+
+void hold(World& world, const Stage& stage)
+{
+    if (stage.control == Control::stress) {
+        world.control.stress_target = stage.value;
+    } else {
+        world.control.stress_target = 0;
+        world.control.rate = stage.value;
+    }
+}
+
+}  // namespace
+
 RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostream& log, const RunOptions& options)
 {
     const auto t0 = Clock::now();
@@ -86,6 +125,8 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
     const std::string scene_key = checkpoint_scene_key(scene);
     const StiffnessFeedback feedback = StiffnessFeedback::of(scene);
     const auto stop_requested = options.stop_requested ? options.stop_requested : [] { return interrupt_requested(); };
+    const std::vector<Stage> stages = run_stages(scene);
+    const std::vector<long> stage_ends = stage_end_outputs(stages, interval);
 
     for (const std::string& line : program.warnings()) log << line << '\n';
     RunResult result;
@@ -125,6 +166,17 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
     std::string last_good;   // the state at the latest output time, written when a fault stops the run
     snapshot_of_state(last_good);
 
+    // The row of the output state whose stress the latest solve computed; the stiffness feedback
+    // takes its overlap and stretch.
+    auto write_output_row = [&] {
+        Sample s = make_sample(world, scene, loop.dt_since_output / std::max<long>(loop.steps_since_output, 1));
+        s.strain = loop.output_index * interval;
+        out.write_sample(s);
+        if (feedback.take(world.stiffness, s.strain, s.max_overlap, s.max_stretch)) program.stiffness_changed(world);
+        loop.pending_sample = false;
+        loop.dt_since_output = 0;
+        loop.steps_since_output = 0;
+    };
     Progress progress(log, total, world.clock.time);
     try {
         while (world.clock.time < total - 1e-12) {
@@ -144,23 +196,24 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
             program.step(world);
             if (options.after_step) options.after_step(world);
             check_state(world, scene);
-            if (loop.pending_sample) {
-                // The stress of the output state was computed by this step's predictor solve.
-                Sample s = make_sample(world, scene, loop.dt_since_output / std::max<long>(loop.steps_since_output, 1));
-                s.strain = loop.output_index * interval;
-                out.write_sample(s);
-                if (feedback.take(world.stiffness, s.strain, s.max_overlap, s.max_stretch))
-                    program.stiffness_changed(world);
-                loop.pending_sample = false;
-                loop.dt_since_output = 0;
-                loop.steps_since_output = 0;
-            }
+            // The stress of the output state was computed by this step's predictor solve.
+            if (loop.pending_sample) write_output_row();
             loop.dt_since_output += world.clock.dt;
             ++loop.steps_since_output;
             if (world.integrator.landed_on_stop && world.clock.time < total - 1e-12) {
                 ++loop.output_index;
                 loop.pending_sample = true;
                 program.observe(world, observe && in_window());
+                const auto ended = std::find(stage_ends.begin(), stage_ends.end() - 1, loop.output_index);
+                if (ended != stage_ends.end() - 1) {
+                    // A stage ends here: its last row is this state under its own control, as at
+                    // the end of a run; then the next stage takes over.
+                    program.evaluate(world);
+                    check_state(world, scene);
+                    write_output_row();
+                    hold(world, stages[static_cast<std::size_t>(ended - stage_ends.begin()) + 1]);
+                    program.control_changed(world);
+                }
                 if (snap_interval > 0 && world.clock.time >= loop.next_snapshot - 1e-12) {
                     out.write_snapshot(world);
                     loop.next_snapshot += snap_interval;
@@ -193,7 +246,8 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
     // are the checkpoints removed.  A failure before it leaves the latest checkpoint and no
     // summary, so --resume finishes the run.
     if (observe) out.write_microstructure(world);
-    out.write_summary(transient, result.steps, result.wall_seconds, world);
+    out.write_summary(transient, result.steps, result.wall_seconds, world,
+                      scene.stages.empty() ? std::vector<StageWindow>{} : stage_windows(stages));
     remove_checkpoints(dir);
     std::vector<double> kappas;
     for (const auto& s : out.samples()) {

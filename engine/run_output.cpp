@@ -55,7 +55,9 @@ Sample make_sample(const World& world, const Scene& scene, double dt_in_use)
     s.residual = world.linear.last_residual;
     s.solver_iterations = world.linear.last_iterations;
     s.order = world.microstructure.order;
-    s.sigma_repulsive_units = stress_in_repulsive_units(total, scene.rate);
+    s.rate = st.rate;
+    s.stress = dissipative_stress(s.total.kappa, s.rate);
+    s.sigma_repulsive_units = stress_in_repulsive_units(total, s.rate);
     return s;
 }
 
@@ -143,17 +145,26 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir, const std::vect
     const std::string viscous = shear ? "eta\tN1\tN2\t" : extension ? "eta_E\t" : "";
     std::ostringstream header;
     // Column names are summary.json's keys for the same quantities (docs/outputs.md).
-    header << "# suspflow time series; flow " << flow_label(scene) << ", rate eps_dot/eps_dot0 = " << scene.rate
+    header << "# suspflow time series; flow " << flow_label(scene) << ", ";
+    if (!scene.stages.empty())
+        header << scene.stages.size() << " stages (summary.json lists them)";
+    else if (scene.control == Control::stress)
+        header << "stress eps_dot kappa = " << scene.stress << " F_R(0)/a^2 (the rate follows)";
+    else
+        header << "rate eps_dot/eps_dot0 = " << scene.rate;
+    header
             << "\n# units: strain = 2 eps_dot t; kappa, lambda0, lambda3" << (shear ? ", eta" : extension ? ", eta_E" : "")
             << " in eta0; pressure" << (shear ? ", N1, N2" : "") << " in eta0 eps_dot; angle in degrees;"
             << " contacts_per_particle = 2 contacts / N; max_overlap in a; dt in strain;"
             << " residual: relative residual of the latest solve; order: largest |sum exp(i k.x)|/N over the"
             << " cell's in-plane reciprocal vectors of wavelength 1.5-2.5 a; max_stretch in a; kn, kt in F_H;"
-            << " s??_FR: total stress in F_R(0)/a^2 (lab frame); docs/outputs.md defines every column\n";
+            << " s??_FR: total stress in F_R(0)/a^2 (lab frame); rate: eps_dot/eps_dot0; stress: eps_dot kappa in"
+            << " F_R(0)/a^2; docs/outputs.md defines every column\n";
     header << "strain\tkappa\tlambda0\tlambda3\tangle\tpressure\t" << viscous
             << "kappa_hydro\tkappa_contact\tkappa_repulsive\tpressure_contact\tpressure_repulsive"
             << "\tcontacts_per_particle\tsliding_fraction\tmax_overlap\tdt"
-            << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\tresidual\tpcg_iterations\torder\tmax_stretch\tkn\tkt\n";
+            << "\tsxx_FR\tsyy_FR\tszz_FR\tsxy_FR\tsxz_FR\tsyz_FR\tresidual\tpcg_iterations\torder\tmax_stretch\tkn\tkt"
+            << "\trate\tstress\n";
     series_.append(header.str());
     if (scene.output.snapshot_interval > 0) snapshots_.open(snapshots, true);
 }
@@ -183,7 +194,7 @@ void RunOutput::write_sample(const Sample& s)
     const auto& f = s.sigma_repulsive_units;
     line << '\t' << f(0, 0) << '\t' << f(1, 1) << '\t' << f(2, 2) << '\t' << f(0, 1) << '\t' << f(0, 2) << '\t'
          << f(1, 2) << '\t' << s.residual << '\t' << s.solver_iterations << '\t' << s.order << '\t'
-         << s.max_stretch << '\t' << s.kn << '\t' << s.kt << '\n';
+         << s.max_stretch << '\t' << s.kn << '\t' << s.kt << '\t' << s.rate << '\t' << s.stress << '\n';
     // One write per row, so readers never see a partial line except a torn last one.
     series_.append(line.str());
 }
@@ -207,43 +218,30 @@ void RunOutput::write_snapshot(const World& world)
     snapshots_.append(out.str());
 }
 
-void RunOutput::write_summary(double transient, long steps, double wall_seconds, const World& world)
+namespace {
+
+std::string json_number(double x)
 {
-    std::vector<const Sample*> window;
-    for (const auto& s : samples_)
-        if (s.strain >= transient - 1e-12) window.push_back(&s);
+    return std::isfinite(x) ? (std::ostringstream() << std::setprecision(12) << x).str() : std::string("null");
+}
+
+void write_entry(std::ostringstream& j, const std::string& indent, const char* name, MeanSem m)
+{
+    j << indent << "\"" << name << "\": {\"mean\": " << json_number(m.mean) << ", \"sem\": " << json_number(m.sem)
+      << "},\n";
+}
+
+// The averaged entries of summary.json over `window`, each line led by `indent`.
+void write_averages(std::ostringstream& j, const std::vector<const Sample*>& window, const std::vector<Sample>& all,
+                    FlowType flow, const std::string& indent)
+{
     auto stat = [&](auto get) {
         std::vector<double> v;
         for (const Sample* s : window) v.push_back(get(*s));
         return block_average(v);
     };
-    std::ostringstream j;
-    j << std::setprecision(12);
-    auto entry = [&](const char* name, MeanSem m) {
-        auto num = [](double x) { return std::isfinite(x) ? (std::ostringstream() << std::setprecision(12) << x).str() : std::string("null"); };
-        j << "  \"" << name << "\": {\"mean\": " << num(m.mean) << ", \"sem\": " << num(m.sem) << "},\n";
-    };
-    const bool shear = scene_.flow == FlowType::shear, extension = scene_.flow == FlowType::extension;
-    j << "{\n  \"flow\": \"" << (shear ? "shear" : extension ? "extension" : "mixed") << "\",\n";
-    if (scene_.flow == FlowType::mixed) j << "  \"beta3\": " << scene_.beta3 << ",\n";
-    j << "  \"rate\": " << scene_.rate << ",\n";
-    j << "  \"n_particles\": " << world.particles.size() << ",\n";
-    // The suspension as it ran, measured from the particles and the cell (so a run from a
-    // configuration file is grouped with generated ones): phi, a2/a1, the large spheres' share.
-    {
-        const auto& a = world.particles.radius;
-        double solid = 0, large = 0;
-        const double a_min = a.size() ? a.minCoeff() : 1.0, a_max = a.size() ? a.maxCoeff() : 1.0;
-        for (Eigen::Index k = 0; k < a.size(); ++k) {
-            const double v = 4.0 / 3.0 * pi * a[k] * a[k] * a[k];
-            solid += v;
-            if (a_max > a_min && a[k] == a_max) large += v;
-        }
-        j << "  \"phi\": " << solid / world.cell.volume() << ",\n  \"size_ratio\": " << a_max / a_min
-          << ",\n  \"large_volume_fraction\": " << (solid > 0 ? large / solid : 0.0) << ",\n";
-    }
-    j << "  \"units\": \"kappa, lambda0, lambda3" << (shear ? ", eta" : extension ? ", eta_E" : "") << " in eta0; pressure"
-      << (shear ? ", N1, N2" : "") << " in eta0 eps_dot; angle in degrees; overlap, stretch in a; kn, kt in F_H\",\n";
+    auto entry = [&](const char* name, MeanSem m) { write_entry(j, indent, name, m); };
+    const bool shear = flow == FlowType::shear, extension = flow == FlowType::extension;
     entry("kappa", stat([](const Sample& s) { return s.total.kappa; }));
     entry("lambda0", stat([](const Sample& s) { return s.total.lambda0; }));
     entry("lambda3", stat([](const Sample& s) { return s.total.lambda3; }));
@@ -264,11 +262,71 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     entry("max_overlap", stat([](const Sample& s) { return s.max_overlap; }));
     entry("order", stat([](const Sample& s) { return s.order; }));
     double worst = 0;
-    for (const auto& s : samples_) worst = std::max(worst, s.max_overlap);
-    j << "  \"max_overlap_whole_run\": " << worst << ",\n";
+    for (const auto& s : all) worst = std::max(worst, s.max_overlap);
+    j << indent << "\"max_overlap_whole_run\": " << worst << ",\n";
     entry("max_stretch", stat([](const Sample& s) { return s.max_stretch; }));
     entry("kn", stat([](const Sample& s) { return s.kn; }));
     entry("kt", stat([](const Sample& s) { return s.kt; }));
+}
+
+MeanSem average_rate(const std::vector<const Sample*>& window)
+{
+    std::vector<double> v;
+    for (const Sample* s : window) v.push_back(s->rate);
+    return block_average(v);
+}
+
+MeanSem average_stress(const std::vector<const Sample*>& window)
+{
+    std::vector<double> v;
+    for (const Sample* s : window) v.push_back(s->stress);
+    return block_average(v);
+}
+
+std::vector<const Sample*> samples_between(const std::vector<Sample>& samples, double from, double to)
+{
+    std::vector<const Sample*> window;
+    for (const auto& s : samples)
+        if (s.strain >= from - 1e-12 && s.strain <= to + 1e-12) window.push_back(&s);
+    return window;
+}
+
+}  // namespace
+
+void RunOutput::write_summary(double transient, long steps, double wall_seconds, const World& world,
+                              const std::vector<StageWindow>& stages)
+{
+    const std::vector<const Sample*> window = samples_between(samples_, transient, world.clock.time);
+    std::ostringstream j;
+    j << std::setprecision(12);
+    const bool shear = scene_.flow == FlowType::shear, extension = scene_.flow == FlowType::extension;
+    j << "{\n  \"flow\": \"" << (shear ? "shear" : extension ? "extension" : "mixed") << "\",\n";
+    if (scene_.flow == FlowType::mixed) j << "  \"beta3\": " << scene_.beta3 << ",\n";
+    // The rate: the one imposed, or under stress control the window's mean (rate_sem below).
+    const bool stressed = scene_.stages.empty() && scene_.control == Control::stress;
+    const MeanSem rate = stressed ? average_rate(window) : MeanSem{scene_.rate, 0.0};
+    j << "  \"rate\": " << json_number(rate.mean) << ",\n";
+    j << "  \"control\": \"" << (!scene_.stages.empty() ? "sequence" : stressed ? "stress" : "rate") << "\",\n";
+    if (stressed) j << "  \"stress\": " << scene_.stress << ",\n  \"rate_sem\": " << json_number(rate.sem) << ",\n";
+    j << "  \"n_particles\": " << world.particles.size() << ",\n";
+    // The suspension as it ran, measured from the particles and the cell (so a run from a
+    // configuration file is grouped with generated ones): phi, a2/a1, the large spheres' share.
+    {
+        const auto& a = world.particles.radius;
+        double solid = 0, large = 0;
+        const double a_min = a.size() ? a.minCoeff() : 1.0, a_max = a.size() ? a.maxCoeff() : 1.0;
+        for (Eigen::Index k = 0; k < a.size(); ++k) {
+            const double v = 4.0 / 3.0 * pi * a[k] * a[k] * a[k];
+            solid += v;
+            if (a_max > a_min && a[k] == a_max) large += v;
+        }
+        j << "  \"phi\": " << solid / world.cell.volume() << ",\n  \"size_ratio\": " << a_max / a_min
+          << ",\n  \"large_volume_fraction\": " << (solid > 0 ? large / solid : 0.0) << ",\n";
+    }
+    j << "  \"units\": \"kappa, lambda0, lambda3" << (shear ? ", eta" : extension ? ", eta_E" : "") << " in eta0; pressure"
+      << (shear ? ", N1, N2" : "") << " in eta0 eps_dot; angle in degrees; overlap, stretch in a; kn, kt in F_H"
+      << "; rate in eps_dot0; stress (eps_dot kappa) in F_R(0)/a^2\",\n";
+    write_averages(j, window, samples_, scene_.flow, "  ");
     j << "  \"kn_final\": " << world.stiffness.kn << ",\n  \"kt_final\": " << world.stiffness.kt
       << ",\n  \"stiffness_adjustments\": " << world.stiffness.adjustments << ",\n";
     double residual = 0;
@@ -287,6 +345,27 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     // does not switch by cost), so a run says which path its solves took.
     j << "  \"direct_solves\": " << world.linear.solves << ",\n  \"switch_limit\": " << world.linear.switch_limit
       << ",\n";
+    if (!stages.empty()) {
+        j << "  \"stages\": [\n";
+        for (std::size_t k = 0; k < stages.size(); ++k) {
+            const StageWindow& st = stages[k];
+            const auto in_stage = samples_between(samples_, st.window_start, st.end);
+            const bool held_stress = st.stage.control == Control::stress;
+            j << "    {\n      \"control\": \"" << (held_stress ? "stress" : "rate") << "\",\n      \"target\": "
+              << st.stage.value << ",\n      \"strain\": [" << st.start << ", " << st.end
+              << "],\n      \"averaging_window\": [" << st.window_start << ", " << st.end
+              << "],\n      \"samples_averaged\": " << in_stage.size() << ",\n";
+            write_entry(j, "      ", "rate", average_rate(in_stage));
+            write_entry(j, "      ", "stress", average_stress(in_stage));
+            std::ostringstream entries;
+            entries << std::setprecision(12);
+            write_averages(entries, in_stage, samples_, scene_.flow, "      ");
+            std::string text = entries.str();
+            text.resize(text.size() - 2);   // the last entry's ",\n"
+            j << text << "\n    }" << (k + 1 < stages.size() ? "," : "") << "\n";
+        }
+        j << "  ],\n";
+    }
     j << "  \"version\": \"suspflow " SUSPFLOW_VERSION "\"\n}\n";
     write_file_atomically(dir_ + "/summary.json", j.str());
 }

@@ -27,6 +27,14 @@ struct Sample {
     double order = 0;                   // layer order of the output state (systems/microstructure)
     double max_stretch = 0;             // largest tangential spring stretch |xi| (a)
     double kn = 0, kt = 0;              // contact stiffnesses in use (F_H; physics.md 8.6)
+    double rate = 0;                    // eps_dot / eps_dot0 of the state
+    double stress = 0;                  // eps_dot kappa in F_R(0)/a^2 (what stress control holds)
+};
+
+// One stage of a sequence as summary.json reports it: its strain span and averaging window.
+struct StageWindow {
+    Stage stage;
+    double start = 0, end = 0, window_start = 0;
 };
 
 // "shear", "extension" or "mixed (beta3 = 0.5)", for headers and messages.
@@ -56,7 +64,9 @@ public:
     void write_sample(const Sample& s);
     void write_snapshot(const World& world);
     // summary.json: averages of the samples with strain >= transient.
-    void write_summary(double transient, long steps, double wall_seconds, const World& world);
+    // A sequence adds `stages`: each stage's averages over its own window.
+    void write_summary(double transient, long steps, double wall_seconds, const World& world,
+                       const std::vector<StageWindow>& stages = {});
     // pair_distribution_{lab,principal}.tsv and contact_angles.tsv from world.microstructure.
     void write_microstructure(const World& world);
     const std::vector<Sample>& samples() const { return samples_; }

@@ -11,6 +11,24 @@ double auto_kn(double rate)
     return 1e4 * std::min(grow, 100.0);
 }
 
+double stress_start_rate(double stress)
+{
+    // eps_dot kappa = stress with eps_dot in eps_dot0 = F_R(0)/(12 pi eta0 a^2): rate = 12 pi stress / kappa.
+    constexpr double pi = 3.14159265358979323846, kappa = 50.0;
+    return 12.0 * pi * stress / kappa;
+}
+
+std::vector<Stage> run_stages(const Scene& scene)
+{
+    if (!scene.stages.empty()) return scene.stages;
+    Stage one;
+    one.control = scene.control;
+    one.value = scene.control == Control::stress ? scene.stress : scene.rate;
+    one.strain = scene.strain;
+    one.transient = scene.output.transient;
+    return {one};
+}
+
 bool kn_feedback(const Scene& scene)
 {
     return !scene.physics.kn && scene.physics.auto_stiffness == AutoStiffness::feedback;

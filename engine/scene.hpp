@@ -13,6 +13,8 @@
 namespace engine {
 
 enum class FlowType { shear, extension, mixed };   // mixed: 0 <= beta3 < 1 (physics.md 2, 3.4)
+// What a run holds fixed (physics.md 8.7): the rate, or the dissipative stress eps_dot kappa.
+enum class Control { rate, stress };
 enum class LubricationModel { none, normal, tangential };
 enum class Integrator { predictor_corrector, euler };
 // How the contact springs enter a step (physics.md 8.5): their stiffness folded into the solve,
@@ -97,17 +99,37 @@ struct OutputSpec {
     double checkpoint_interval = 1.0;  // strain between checkpoints (checkpoint.bin); 0 = none
 };
 
+// One stage of a sequence ([[run.stage]]): a rate or a stress held for a strain.
+struct Stage {
+    Control control = Control::rate;
+    double value = 0;                  // rate eps_dot/eps_dot0, or stress eps_dot kappa in F_R(0)/a^2; > 0
+    double strain = 0;                 // > 0, a whole number of output intervals
+    std::optional<double> transient;   // strain discarded at the stage's start; unset = half the stage
+};
+
 struct Scene {
     std::string source = "<default>";  // file the scene came from (for messages)
     FlowType flow = FlowType::shear;
-    double rate = 0.02;                // eps_dot / eps_dot0 > 0
-    double strain = 1.0;               // total strain gamma = 2 eps_dot t > 0
+    Control control = Control::rate;
+    double rate = 0.02;                // eps_dot / eps_dot0 > 0; under stress control the rate the run
+                                       // starts from (stress_start_rate), which the first solve replaces
+    double stress = 0;                 // control = stress: the target eps_dot kappa in F_R(0)/a^2 > 0
+    double strain = 1.0;               // total strain gamma = 2 eps_dot t > 0 (a sequence: its stages' sum)
+    std::vector<Stage> stages;         // a sequence; empty: one stage of (control, rate or stress, strain)
     double beta3 = 0.0;                // flow = mixed only: the vorticity parameter, 0 <= beta3 < 1
     ParticlesSpec particles;
     PhysicsSpec physics;
     NumericsSpec numerics;
     OutputSpec output;
 };
+
+// The rate a stress-controlled run starts from: where a suspension of kappa = 50 eta0 (typical
+// below thickening at phi 0.50-0.56) carries the target, eps_dot kappa = stress.  It sets only the
+// stiffness rule's starting value; the first solve sets the rate that meets the target.
+double stress_start_rate(double stress);
+
+// The stages a run steps through: the scene's sequence, or one stage of its control.
+std::vector<Stage> run_stages(const Scene& scene);
 
 // The rate rule for kn: 1e4 F_H up to rate 0.02, rising as rate^2.5 to 1e5 at 0.05 and capped
 // at 1e6.  With auto_stiffness = "rate" it is kn; with "feedback" the value the feedback starts from.

@@ -498,6 +498,12 @@ void apply_override(Context& ctx, const std::string& spec)
         erase_key(ctx, particles, "particles.generator", "generator");
     if (dotted == "particles.generator" || dotted.starts_with("particles.generator."))
         erase_key(ctx, particles, "particles.config", "config");
+    auto* run = ctx.root.get_as<toml::table>("run");
+    if (run && dotted == "run.stress") erase_key(ctx, run, "run.rate", "rate");
+    if (run && dotted == "run.rate") {
+        erase_key(ctx, run, "run.stress", "stress");
+        erase_key(ctx, run, "run.control", "control");
+    }
     auto* physics = ctx.root.get_as<toml::table>("physics");
     if (physics && dotted == "physics.mu") {
         erase_key(ctx, physics, "physics.mu_static", "mu_static");
@@ -516,18 +522,82 @@ void apply_override(Context& ctx, const std::string& spec)
 
 // ---------------------------------------------------------------- validation
 
+const Choices<Control> control_names{{"rate", Control::rate}, {"stress", Control::stress}};
+
+// One [[run.stage]] table: a strain and exactly one of rate, stress.
+Stage read_stage(const Context& ctx, const toml::node& node, std::size_t index)
+{
+    const std::string path = "run.stage[" + std::to_string(index) + "]";
+    const auto* table = node.as_table();
+    if (!table)
+        ctx.fail(path, &node.source(), path + " has type " + type_and_value(node) + "; expected a table ([[run.stage]])");
+    const Section st(ctx, table, path);
+    st.allow({"rate", "stress", "strain", "transient"});
+    const auto at = [&] { return ctx.where(path, &table->source()) + ": "; };
+    Stage stage;
+    const auto strain = st.number("strain", gt(0));
+    if (!strain) throw Error(at() + path + " has no strain; expected strain > 0 (the strain the stage lasts)");
+    stage.strain = *strain;
+    const auto rate = st.number("rate", gt(0)), stress = st.number("stress", gt(0));
+    if (rate && stress)
+        st.fail("stress", path + " sets rate = " + render(*st.node("rate")) + " and stress = " + render(*st.node("stress")) +
+                              "; expected one of them (rate > 0 or stress > 0)");
+    if (!rate && !stress)
+        throw Error(at() + path + " sets neither rate nor stress; expected one of them (rate > 0 or stress > 0)");
+    stage.control = stress ? Control::stress : Control::rate;
+    stage.value = stress ? *stress : *rate;
+    stage.transient = st.number("transient", ge(0));
+    if (stage.transient && *stage.transient >= stage.strain)
+        st.out_of_range("transient", "0 <= transient < strain (" + short_number(stage.strain) + ")");
+    return stage;
+}
+
 void read_run(const Context& ctx, Scene& s)
 {
     const Section run(ctx, ctx.root.get_as<toml::table>("run"), "run");
-    run.allow({"flow", "rate", "strain", "beta3"});
+    run.allow({"flow", "rate", "strain", "beta3", "control", "stress", "stage"});
     s.flow = *run.choice("flow", flow_names, true);
-    s.rate = *run.number("rate", gt(0), true);
-    set_if(run.number("strain", gt(0)), s.strain);
     // beta3 names a mixed flow; shear (beta3 = 1) and extension (0) have their own names.
     const auto beta3 = run.number("beta3", closed_open(0, 1), s.flow == FlowType::mixed);
     if (beta3 && s.flow != FlowType::mixed)
         run.fail("beta3", "run.beta3 is for run.flow = \"mixed\" (shear is beta3 = 1, extension beta3 = 0)");
     if (beta3) s.beta3 = *beta3;
+
+    if (const auto* stages = run.node("stage")) {
+        // A sequence: each stage names its own rate or stress and strain.
+        for (const char* key : {"rate", "stress", "strain", "control"})
+            if (run.has(key))
+                run.fail(key, std::string("run.") + key + " is set beside [[run.stage]]; a sequence gives " +
+                                  (std::string(key) == "strain" ? "each stage its strain" : "each stage its rate or stress"));
+        const auto* list = stages->as_array();
+        if (!list || list->empty() || !list->is_array_of_tables())
+            run.wrong_type("stage", "one or more [[run.stage]] tables");
+        s.strain = 0;
+        for (std::size_t k = 0; k < list->size(); ++k) {
+            s.stages.push_back(read_stage(ctx, *list->get(k), k + 1));
+            s.strain += s.stages.back().strain;
+        }
+        const Stage& first = s.stages.front();
+        s.control = first.control;
+        s.rate = first.control == Control::rate ? first.value : stress_start_rate(first.value);
+        if (first.control == Control::stress) s.stress = first.value;
+        return;
+    }
+    set_if(run.choice("control", control_names), s.control);
+    set_if(run.number("strain", gt(0)), s.strain);
+    if (s.control == Control::rate) {
+        if (run.has("stress"))
+            run.fail("stress", "run.stress = " + render(*run.node("stress")) +
+                                   " is for run.control = \"stress\"; with run.control = \"rate\" set run.rate");
+        s.rate = *run.number("rate", gt(0), true);
+        return;
+    }
+    if (run.has("rate"))
+        run.fail("rate", "run.rate = " + render(*run.node("rate")) + " and run.stress" +
+                             (run.has("stress") ? " = " + render(*run.node("stress")) : std::string()) +
+                             " are both set; under run.control = \"stress\" the rate follows from run.stress (remove run.rate)");
+    s.stress = *run.number("stress", gt(0), true);
+    s.rate = stress_start_rate(s.stress);
 }
 
 void read_generator(const Section& g, GeneratorSpec& gen)
@@ -630,6 +700,9 @@ void read_physics(const Context& ctx, Scene& s)
             p.fail("stiffness_table", "physics.stiffness_table may not be combined with physics.kn or physics.kt; "
                                       "expected either the table or the stiffnesses");
         const std::filesystem::path path(*table);
+        if (s.control == Control::stress || !s.stages.empty())
+            p.fail("stiffness_table", "physics.stiffness_table fixes kn, kt by the run's one rate; it needs "
+                                      "run.control = \"rate\" and no [[run.stage]] (use kn = \"auto\" there)");
         if (ctx.base && path.is_relative() && !ctx.override_of("physics.stiffness_table"))
             table = (*ctx.base / path).lexically_normal().string();
         const StiffnessRow row = stiffness_for_rate(read_stiffness_table(*table), s.rate, *table);
@@ -657,6 +730,24 @@ void check_stiffness_window(const Context& ctx, Scene& s)
     if (kn_feedback(s))
         p.out_of_range("stiffness_window",
                        "stiffness_window >= output.interval (" + short_number(s.output.interval) + ")");
+}
+
+// Stage ends are output times, so each stage's last row is its end state.
+void check_stage_strains(const Context& ctx, const Scene& s)
+{
+    const toml::array* list = nullptr;
+    if (const auto* run = ctx.root.get_as<toml::table>("run")) list = run->get_as<toml::array>("stage");
+    for (std::size_t k = 0; k < s.stages.size(); ++k) {
+        const double outputs = s.stages[k].strain / s.output.interval;
+        if (std::fabs(outputs - std::round(outputs)) <= 1e-9 * std::max(1.0, outputs)) continue;
+        const std::string path = "run.stage[" + std::to_string(k + 1) + "]";
+        const auto* table = list ? list->get(k)->as_table() : nullptr;
+        const auto* node = table ? table->get("strain") : nullptr;
+        ctx.fail(path, node ? &node->source() : nullptr,
+                 path + ".strain = " + short_number(s.stages[k].strain) +
+                     " is not allowed; expected a whole number of output.interval (" +
+                     short_number(s.output.interval) + ")");
+    }
 }
 
 void read_numerics(const Context& ctx, Scene& s)
@@ -753,6 +844,7 @@ Scene validate(const Context& ctx)
     read_numerics(ctx, s);
     read_output(ctx, s);
     check_stiffness_window(ctx, s);
+    check_stage_strains(ctx, s);
     return s;
 }
 
@@ -851,9 +943,20 @@ std::string scene_to_toml(const Scene& s)
 
     o << "\n[run]\n";
     o << "flow = " << str(name_of(flow_names, s.flow)) << "\n";
-    o << "rate = " << number17(s.rate) << "\n";
-    o << "strain = " << number17(s.strain) << "\n";
+    if (s.stages.empty()) {
+        if (s.control == Control::stress)
+            o << "control = \"stress\"\nstress = " << number17(s.stress) << "\n";
+        else
+            o << "rate = " << number17(s.rate) << "\n";
+        o << "strain = " << number17(s.strain) << "\n";
+    }
     if (s.flow == FlowType::mixed) o << "beta3 = " << number17(s.beta3) << "\n";
+    for (const Stage& st : s.stages) {
+        o << "\n[[run.stage]]\n";
+        o << (st.control == Control::stress ? "stress = " : "rate = ") << number17(st.value) << "\n";
+        o << "strain = " << number17(st.strain) << "\n";
+        if (st.transient) o << "transient = " << number17(*st.transient) << "\n";
+    }
 
     o << "\n[particles]\n";
     if (s.particles.config) o << "config = " << str(*s.particles.config) << "\n";

@@ -24,6 +24,13 @@ inline Eigen::Matrix3d stress_in_repulsive_units(const Eigen::Matrix3d& sigma_ti
     return rate * sigma_tilde;
 }
 
+// eps_dot kappa in F_R(0)/a^2 for kappa in eta0 at `rate` = eps_dot/eps_dot0: the quantity stress
+// control holds (physics.md 8.7); eps_dot0 = F_R(0)/(12 pi eta0 a^2).
+inline double dissipative_stress(double kappa, double rate)
+{
+    return rate * kappa / (12.0 * pi);
+}
+
 // Projections of physics.md 10 for a stress given in units of eta0 eps_dot (so kappa,
 // lambda0, lambda3 come out in eta0 and p in eta0 eps_dot); angle in radians.
 components::ResponseFunctions response_functions(const Eigen::Matrix3d& sigma_over_eta0_epsdot,

@@ -3,6 +3,7 @@
 
 #include "components/cell.hpp"
 #include "components/clock.hpp"
+#include "components/control.hpp"
 #include "components/flow.hpp"
 #include "components/integrator_state.hpp"
 #include "components/interactions.hpp"
@@ -34,12 +35,13 @@ struct World {
     components::Flow flow;
     components::Linear linear;
     components::Stress stress;
+    components::Stress corrector_stress;   // stress control: the corrector's state, for its rate only
     components::ContactStiffness stiffness;
     components::Microstructure microstructure;
     components::Clock clock;
     components::IntegratorState integrator;
     NeighbourBookkeeping neighbours;
-    double repulsion_scale = 0;   // F_R(0) / F_H = 1 / rate (physics.md 1)
+    components::RateControl control;   // the rate; F_R(0) / F_H = 1 / rate (physics.md 1)
 };
 
 }  // namespace engine

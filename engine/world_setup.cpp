@@ -44,7 +44,9 @@ void setup_world(World& world, const Scene& scene, const Configuration& config)
     world.clock = {};
     world.integrator = {};
     world.neighbours = {};
-    world.repulsion_scale = 1.0 / scene.rate;
+    world.control = {};
+    world.control.rate = scene.rate;
+    world.control.stress_target = scene.control == Control::stress ? scene.stress : 0.0;
 }
 
 double scene_interaction_range(const Scene& scene, double largest_radius)

@@ -14,16 +14,16 @@ import re
 import tomllib
 
 # Short axis names for the keys a campaign sweeps most; any dotted scene key works too.
-SHORT_KEYS = {"flow": "run.flow", "rate": "run.rate", "strain": "run.strain", "beta3": "run.beta3",
+SHORT_KEYS = {"flow": "run.flow", "rate": "run.rate", "stress": "run.stress", "strain": "run.strain", "beta3": "run.beta3",
               "phi": "particles.generator.phi", "size_ratio": "particles.generator.size_ratio",
               "ratio": "particles.generator.size_ratio", "n": "particles.generator.n",
               "seed": "particles.generator.seed"}
 # How a key appears in a run id, and the order of the id's parts (other keys follow, seed last).
 ID_NAMES = {"particles.generator.phi": "phi", "particles.generator.size_ratio": "ratio",
-            "particles.generator.n": "n", "run.flow": "", "run.beta3": "beta3", "run.rate": "rate", "run.strain": "strain",
+            "particles.generator.n": "n", "run.flow": "", "run.beta3": "beta3", "run.rate": "rate", "run.stress": "stress", "run.strain": "strain",
             "particles.generator.seed": "seed"}
 ID_ORDER = ["particles.generator.phi", "particles.generator.size_ratio", "particles.generator.n",
-            "run.flow", "run.beta3", "run.rate", "run.strain"]
+            "run.flow", "run.beta3", "run.rate", "run.stress", "run.strain"]
 FLOWS = ("shear", "extension", "mixed")
 SPEC_FORMS = ("values", "log", "linear", "range")
 
@@ -72,7 +72,8 @@ def _flatten(table, prefix=""):
 
 def _set(scene, dotted, value):
     """Set a dotted key the way the engine's --set does: the later wins between
-    particles.config and particles.generator, and between mu and mu_static/mu_dynamic."""
+    particles.config and particles.generator, between mu and mu_static/mu_dynamic, and between
+    run.rate and run.stress (a rate also drops run.control)."""
     parts = dotted.split(".")
     node = scene
     for p in parts[:-1]:
@@ -85,6 +86,12 @@ def _set(scene, dotted, value):
         particles.pop("generator", None)
     if dotted.startswith("particles.generator"):
         particles.pop("config", None)
+    run = scene.get("run", {})
+    if dotted == "run.stress":
+        run.pop("rate", None)
+    if dotted == "run.rate":
+        run.pop("stress", None)
+        run.pop("control", None)
     physics = scene.get("physics", {})
     if dotted == "physics.mu":
         physics.pop("mu_static", None)

@@ -9,7 +9,9 @@ add_library(suspflow_systems
     repulsion.cpp
     schedule.cpp
     shared/block_jacobi.cpp
+    shared/solution_velocities.cpp
     solve.cpp
+    rate_control.cpp
     stress.cpp
 )
 target_include_directories(suspflow_systems PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,6 @@
 // repulsion.hpp: short-range exponential repulsion (physics.md 6) on every tracked pair:
 // f_R = F_R(0) a_i a_j/(a_i + a_j) exp(-g/lambda) for g > 0, held at its contact value for g <= 0.
-// Reads pair geometry/state and radii; writes the repulsive force magnitudes.
+// Reads pair geometry/state, radii and the rate; writes the repulsive force magnitudes.
 #pragma once
 
 #include "engine/access.hpp"
@@ -27,9 +27,9 @@ struct Repulsion {
     static engine::Access access()
     {
         using F = engine::Field;
-        return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius}, {F::repulsion_load}};
+        return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::rate}, {F::repulsion_load}};
     }
-    RepulsionLaw law;
+    RepulsionLaw law;   // its scale is replaced by 1 / World::control.rate
     void operator()(engine::World& world) const;
 };
 

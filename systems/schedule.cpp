@@ -9,6 +9,7 @@
 #include "systems/microstructure.hpp"
 #include "systems/neighbours.hpp"
 #include "systems/pair_update.hpp"
+#include "systems/rate_control.hpp"
 #include "systems/repulsion.hpp"
 #include "systems/solve.hpp"
 #include "systems/stress.hpp"
@@ -45,10 +46,8 @@ public:
         corrector_contacts_.implicit_springs = implicit_;
         corrector_contacts_.corrector = true;
         take_stiffness(world.stiffness);
-        repulsion_.law.scale = 1.0 / scene.rate;
         repulsion_.law.length = ph.repulsion_length;
         repulsion_.law.prefactor = ph.repulsion_prefactor;
-        world.repulsion_scale = repulsion_.law.scale;
         with_repulsion_ = ph.repulsion;
         with_contacts_ = ph.contacts;
 
@@ -65,7 +64,10 @@ public:
         solve_ = Solve(so);
 
         stress_.volume = world.cell.volume();
-        stress_.enabled = &stress_requested_;
+        stress_.enabled = &head_stress_;
+        for (const engine::Stage& st : engine::run_stages(scene))
+            stress_control_ = stress_control_ || st.control == engine::Control::stress;
+        stress_.rate_split = stress_control_;
         control_.disp_max = scene.numerics.disp_max;
         control_.dt_min = scene.numerics.dt_min;
         control_.dt_max = scene.numerics.dt_max;
@@ -84,12 +86,18 @@ public:
     }
 
     void initialise(engine::World&) override { init_.run(); }
-    void evaluate(engine::World&) override { eval_.run(); }
+    void evaluate(engine::World&) override
+    {
+        eval_.run();
+        if (controlling()) restore_.run();   // the pair forces at the rate the solve chose
+    }
     void step(engine::World&) override
     {
+        head_stress_ = stress_requested_ || controlling();
         step_.run();
         stress_requested_ = false;
     }
+    void control_changed(engine::World&) override { restore_.run(); }
     void request_stress(bool on) override { stress_requested_ = on; }
     void observe(engine::World& world, bool accumulate) override { Observe{}(world, accumulate); }
     void restore(engine::World& world) override
@@ -123,7 +131,23 @@ private:
     double drag_ = 1, spring_dt_bound_ = 0;
     std::vector<std::string> warnings_;
     bool stress_requested_ = false;
+    bool stress_control_ = false;   // some stage holds the stress: the rate-control nodes are wired
+    bool head_stress_ = false;      // the step's first solve is split and its stress computed
+    bool corrector_stress_ = false; // the corrector's stress is computed (for its rate)
     Pipeline init_, eval_, step_, restore_;
+
+    bool controlling() const { return stress_control_ && world_.control.stress_target > 0; }
+
+    // Stress control: after a split solve and its stress, the rate that meets the target (stage 0:
+    // the state's own solve, 1: the corrector's).
+    NodeId add_rate_control(Pipeline& p, NodeId stress, int stage)
+    {
+        RateControl control{stage, stage == 0 ? &engine::World::stress : &engine::World::corrector_stress};
+        const NodeId id = p.add("rate_control" + std::string(stage ? "_corrector" : ""), RateControl::access(),
+                                [control, this] { control(world_); });
+        p.after(stress, id);
+        return id;
+    }
 
     PairUpdate pair_update(PairStage stage) const { return PairUpdate{stage, neighbours_.lub_max_gap, law_}; }
 
@@ -240,6 +264,7 @@ private:
         always.enabled = nullptr;
         const NodeId stress = eval_.add("stress", Stress::access(), [always, this] { always(world_); });
         eval_.after(solve, stress);
+        if (stress_control_) add_rate_control(eval_, stress, 0);
     }
 
     // The head of every step: the solve at the state at t, then the (optional) stress of that
@@ -247,7 +272,9 @@ private:
     std::pair<NodeId, NodeId> add_step_head(Pipeline& p, const char* solve_name)
     {
         // The split by origin only where the stress of this state is wanted.
-        const NodeId solve = p.add(solve_name, Solve::access(), [this] { solve_.solve(world_, stress_requested_); });
+        const NodeId solve = p.add(solve_name, Solve::access(), [this] {
+            solve_.solve(world_, stress_requested_ ? Columns::origin : controlling() ? Columns::rate_free : Columns::total, 0);
+        });
         if (implicit_) {
             const NodeId size = p.add("step_size", StepSize::access(), [this] { StepSize{control_}(world_); });
             p.after(size, solve);
@@ -255,8 +282,15 @@ private:
         const NodeId stress = p.add_system(stress_, world_);
         const NodeId start =
             p.add("step_start", StepStart::access(), [this] { StepStart{control_, !implicit_}(world_); });
-        p.after(solve, {stress, start});
-        return {stress, start};
+        p.after(solve, stress);
+        if (!stress_control_) {
+            p.after(solve, start);
+            return {stress, start};
+        }
+        // The step moves with the velocities of the controlled rate.
+        const NodeId control = add_rate_control(p, stress, 0);
+        p.after(control, start);
+        return {control, start};
     }
 
     // Predictor-corrector (physics.md 8.3).
@@ -270,10 +304,26 @@ private:
         const NodeId update_pred = add_stage(p, PairStage::predictor);
         p.after({deform, move_pred, stress}, update_pred);
         const auto forces_pred = add_forces(p, update_pred, true);
-        const NodeId solve_corr = p.add("solve_corrector", Solve::access(), [this] { solve_.solve(world_, false, 1); });
+        const NodeId solve_corr =
+            p.add("solve_corrector", Solve::access(), [this] {
+                solve_.solve(world_, controlling() ? Columns::rate_free : Columns::total, 1);
+            });
         for (NodeId f : forces_pred) p.after(f, solve_corr);
         const NodeId move_corr = p.add("corrector_move", CorrectorMove::access(), [this] { CorrectorMove{}(world_); });
-        p.after(solve_corr, move_corr);
+        if (!stress_control_) {
+            p.after(solve_corr, move_corr);
+        } else {
+            // The corrector's velocity at the rate of the predicted state (second order in the rate too).
+            Stress corrector = stress_;
+            corrector.enabled = &corrector_stress_;
+            corrector.into = &engine::World::corrector_stress;
+            const NodeId stress_corr = p.add("stress_corrector", Stress::access(), [corrector, this] {
+                corrector_stress_ = controlling();
+                corrector(world_);
+            });
+            p.after(solve_corr, stress_corr);
+            p.after(add_rate_control(p, stress_corr, 1), move_corr);
+        }
         const NodeId update_corr = add_stage(p, PairStage::corrector);
         p.after(move_corr, update_corr);
         const NodeId refresh = add_neighbours(p, update_corr, false);

@@ -2,6 +2,7 @@
 
 #include "engine/error.hpp"
 #include "systems/shared/contact_stiffness.hpp"
+#include "systems/shared/solution_velocities.hpp"
 
 #include <cholmod.h>
 #include <dlfcn.h>
@@ -414,7 +415,7 @@ int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::Matr
     auto converged = [&](Eigen::Index c) { return r.col(c).norm() <= target[c]; };
     bool any = false;
     for (Eigen::Index c = 0; c < m; ++c) {
-        target[c] = options_.tolerance * b.col(c).norm();
+        target[c] = options_.tolerance * (common_norm_ > 0 ? common_norm_ : b.col(c).norm());
         if (target[c] == 0) x.col(c).setZero();
         active[static_cast<std::size_t>(c)] = target[c] > 0 && !converged(c);
         any = any || active[static_cast<std::size_t>(c)];
@@ -464,14 +465,21 @@ int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::Matr
 // The pcg or block-Jacobi solve, warm-started from the last split solution, or from the last
 // total solution of the same stage (the last total velocity until the stage has one); a solve
 // that does not converge falls back to a factorisation.
-void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split, int stage, bool jacobi)
+void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, Columns columns,
+                              int stage, bool jacobi)
 {
     auto& lin = world.linear;
     const Eigen::Index dofs = b.rows();
     const Eigen::VectorXd& stage_warm = lin.warm_stage[static_cast<std::size_t>(stage)];
-    if (split)
+    const Eigen::MatrixXd& rate_free_warm = lin.warm_stage_rate_free[static_cast<std::size_t>(stage)];
+    if (columns == Columns::origin)
         x = lin.warm_split.rows() == dofs ? lin.warm_split : Eigen::MatrixXd::Zero(dofs, 3);
-    else if (stage_warm.size() == dofs)
+    else if (columns == Columns::rate_free && rate_free_warm.rows() == dofs)
+        x = rate_free_warm;
+    else if (columns == Columns::rate_free) {
+        x = Eigen::MatrixXd::Zero(dofs, 2);
+        if (stage_warm.size() == dofs) x.col(0) = stage_warm;
+    } else if (stage_warm.size() == dofs)
         x = stage_warm;
     else
         x = lin.warm_total.size() == dofs ? Eigen::MatrixXd(lin.warm_total) : Eigen::MatrixXd::Zero(dofs, 1);
@@ -504,7 +512,7 @@ void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Ei
     lin.refactor_next = !jacobi && iterations > options_.refactor_iterations;
 }
 
-void Solve::solve(engine::World& world, bool split, int stage)
+void Solve::solve(engine::World& world, Columns columns, int stage)
 {
     auto t0 = std::chrono::steady_clock::now();
     auto& lin = world.linear;
@@ -515,7 +523,19 @@ void Solve::solve(engine::World& world, bool split, int stage)
 
     const Eigen::Index dofs = lin.rhs.rows();
     check_finite(world, lin.rhs, true);
-    Eigen::MatrixXd b = split ? lin.rhs : Eigen::MatrixXd(lin.rhs.rowwise().sum());
+    Eigen::MatrixXd b;
+    if (columns == Columns::origin) {
+        b = lin.rhs;
+    } else if (columns == Columns::rate_free) {
+        b.resize(dofs, 2);
+        b.col(0) = lin.rhs.col(0) + lin.rhs.col(1);
+        b.col(1) = lin.rhs.col(2);
+    } else {
+        b = lin.rhs.rowwise().sum();
+    }
+    // The two parts of a rate-free solve add up to the velocity: each is solved to the tolerance
+    // of the sum (the repulsion's part alone is often small beside it).
+    common_norm_ = columns == Columns::rate_free ? b.rowwise().sum().norm() : 0.0;
     Eigen::MatrixXd x;
     // block_jacobi always; automatic while no factor of this pattern is kept (none yet, or a
     // neighbour rebuild since); then, and for pcg, the kept factor unless it is due for renewal.
@@ -524,33 +544,30 @@ void Solve::solve(engine::World& world, bool split, int stage)
     const bool jacobi = options_.solver == engine::Solver::block_jacobi ||
                         (options_.solver == engine::Solver::automatic && !has_factor);
     if (jacobi)
-        solve_iteratively(world, b, x, split, stage, true);
+        solve_iteratively(world, b, x, columns, stage, true);
     else if (keeps_factor() && factor_current_ && !lin.refactor_next)
-        solve_iteratively(world, b, x, split, stage, false);
+        solve_iteratively(world, b, x, columns, stage, false);
     else
         solve_direct(world, b, x);
-    lin.last_residual = relative_residual(lin, b, x);
+    lin.last_residual = columns == Columns::rate_free
+                            ? relative_residual(lin, b.rowwise().sum(), x.rowwise().sum())
+                            : relative_residual(lin, b, x);
 
-    if (split) {
+    if (columns == Columns::origin) {
         lin.solution = x;
         lin.warm_split = x;
+    } else if (columns == Columns::rate_free) {
+        lin.solution.setZero(dofs, 3);
+        lin.solution.col(0) = x.col(0);
+        lin.solution.col(2) = x.col(1);
     } else {
         lin.solution.setZero(dofs, 3);
         lin.solution.col(0) = x.col(0);
     }
-    lin.warm_total = lin.solution.rowwise().sum();
-    check_finite(world, lin.warm_total, false);
-    lin.warm_stage[static_cast<std::size_t>(stage)] = lin.warm_total;
-
-    // Total non-affine velocities.
-    const int d = lin.dofs_per_particle;
-    auto& particles = world.particles;
-    const auto n = static_cast<Eigen::Index>(particles.size());
-    for (Eigen::Index k = 0; k < n; ++k) {
-        particles.velocity_na.col(k) = lin.warm_total.segment(k * d, 3);
-        particles.omega_na.col(k) = d == 6 ? Eigen::Vector3d(lin.warm_total.segment(k * d + 3, 3)) : Eigen::Vector3d::Zero();
-    }
+    take_solution(world, stage);
+    check_finite(world, lin.warm_total, false);   // throws before any particle moves
 }
+
 
 Eigen::VectorXd symmetric_multiply(const components::Linear& lin, const Eigen::VectorXd& x)
 {

@@ -46,6 +46,10 @@ struct SolveOptions {
                                        // velocity leads) and dt / 2 for the corrector's (physics.md 8.5)
 };
 
+// The right-hand sides a solve takes apart: none (the total velocity), the repulsion's from the
+// rest (what stress control needs, physics.md 8.7), or all three origins (what the stress parts need).
+enum class Columns { total, rate_free, origin };
+
 class Solve {
 public:
     static constexpr std::string_view name = "solve";
@@ -66,7 +70,12 @@ public:
     void operator()(engine::World& world) { solve(world, true); }
     // split = false solves for the total velocity only (column 0 of the solution).  `stage`
     // (0: a step's first solve, 1: the corrector's) picks the warm start of an iterative solve.
-    void solve(engine::World& world, bool split, int stage = 0);
+    void solve(engine::World& world, bool split, int stage = 0)
+    {
+        solve(world, split ? Columns::origin : Columns::total, stage);
+    }
+    // rate_free leaves the solution's columns as (strain + contact, 0, repulsion).
+    void solve(engine::World& world, Columns columns, int stage);
 
     // After a checkpoint was loaded into `world`: rebuild the pattern and, when the pcg path
     // kept a factor of the current pattern, refactorise the matrix it was computed from, so
@@ -99,6 +108,7 @@ private:
     void build_pattern(engine::World& world);
     void analyse(engine::World& world);
     bool jacobi_now_ = false;         // the solve under way is a block-Jacobi one
+    double common_norm_ = 0;          // > 0: every column's residual target is relative to this norm
     bool blocks_current_ = false;     // blocks_ holds the values of the latest assembly
     bool keeps_factor() const { return options_.solver == engine::Solver::pcg || options_.solver == engine::Solver::automatic; }
     bool uses_jacobi() const { return options_.solver == engine::Solver::block_jacobi || options_.solver == engine::Solver::automatic; }
@@ -106,7 +116,8 @@ private:
     void factorise(engine::World& world);
     void solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     int solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);   // -1: not converged
-    void solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool split, int stage, bool jacobi);
+    void solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, Columns columns, int stage,
+                           bool jacobi);
     void precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z);
     int iteration_limit(const components::Linear& lin) const;
     void apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x);

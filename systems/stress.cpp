@@ -13,12 +13,13 @@ namespace {
 
 struct Parts {
     Eigen::Matrix3d hydro = Eigen::Matrix3d::Zero(), contact = Eigen::Matrix3d::Zero(),
-                    repulsive = Eigen::Matrix3d::Zero();
+                    repulsive = Eigen::Matrix3d::Zero(), contact_of_repulsion = Eigen::Matrix3d::Zero();
     Parts& operator+=(const Parts& o)
     {
         hydro += o.hydro;
         contact += o.contact;
         repulsive += o.repulsive;
+        contact_of_repulsion += o.contact_of_repulsion;
         return *this;
     }
 };
@@ -77,6 +78,23 @@ void Stress::operator()(engine::World& world) const
                                                   radius[j], n, v).head<3>());
             }
             acc.contact += sym(r, f);
+            if (rate_split) {
+                // The same resistance against the repulsion-driven velocities alone.
+                Eigen::Matrix<double, 6, 1> ri, rj;
+                Vec3 u, w;
+                velocity(i, 2, u, w);
+                ri << u, w;
+                velocity(j, 2, u, w);
+                rj << u, w;
+                Vec3 g = (inter.block_ii[p] * ri + inter.block_ij[p] * rj).head<3>();
+                if (spring_c > 0) {
+                    stiffness::Vec12 v;
+                    v << ri, rj;
+                    g += spring_c * stiffness::apply(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[i],
+                                                     radius[j], n, v).head<3>();
+                }
+                acc.contact_of_repulsion -= sym(r, g);
+            }
             return;
         }
         const double zeta = inter.zeta[p], ell = inter.ell[p];
@@ -92,10 +110,12 @@ void Stress::operator()(engine::World& world) const
         }
     });
 
-    auto& out = world.stress;
+    auto& out = world.*into;
     out.hydrodynamic = 2.0 * e / (6.0 * engine::pi) + sums.hydro / volume;
     out.contact = sums.contact / volume;
     out.repulsive = sums.repulsive / volume;
+    out.contact_of_repulsion = sums.contact_of_repulsion / volume;
+    out.rate = world.control.rate;
     out.valid = true;
 
     int contacts = 0, sliding = 0;

@@ -3,6 +3,8 @@
 // repulsive = sum sym(r F^R_i) + stresslets of repulsion-driven velocities;
 // contact = sum sym(r F^C_i) (springs + dashpot with total velocities; with implicit springs the
 //   spring force the solve used, physics.md 8.5) + stresslets of contact-driven velocities.
+// With `rate_split` also the contact part's response to the repulsion-driven velocities, which with
+// the repulsive part is all that does not scale with the rate (stress control, physics.md 8.7).
 // Reads pair geometry/state, resistance, loads, the split solution; writes the stress.
 #pragma once
 
@@ -19,11 +21,13 @@ struct Stress {
     {
         using F = engine::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
-                 F::linear_system, F::radius, F::flow},
+                 F::linear_system, F::radius, F::flow, F::rate},
                 {F::stress}};
     }
     double volume = 1;   // cell volume (a^3); constant for both flows
     bool* enabled = nullptr;   // evaluate only when *enabled (output steps); null = always
+    bool rate_split = false;   // also Stress::contact_of_repulsion
+    components::Stress engine::World::*into = &engine::World::stress;   // the corrector's rate: a scratch copy
     void operator()(engine::World& world) const;
 };
 

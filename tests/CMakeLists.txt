@@ -42,6 +42,7 @@ suspflow_test_binary(systems_tests
     systems/cluster_known_answer_test.cpp
     systems/smoke_run_test.cpp
     systems/stiffness_feedback_run_test.cpp
+    systems/stress_control_test.cpp
     systems/repulsion_law_test.cpp
     systems/resistance_functions_test.cpp
 )
@@ -180,6 +181,11 @@ set_tests_properties(snapshots_read_in_ase_gsd_and_mdanalysis PROPERTIES LABELS 
 add_test(NAME outputs_are_documented
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_outputs_documented.py ${PROJECT_BINARY_DIR})
 set_tests_properties(outputs_are_documented PROPERTIES LABELS python)
+# A stress-controlled run at the steady stress of a rate-controlled one: the same kappa, Z and
+# rate within twice the combined errors (about 6 minutes on one core; label `long`).
+add_test(NAME stress_control_matches_rate_control
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_stress_control_matches_rate.py ${PROJECT_BINARY_DIR})
+set_tests_properties(stress_control_matches_rate_control PROPERTIES LABELS long TIMEOUT 0)
 # summary.json's averages against a hand computation from each flow's timeseries.tsv.
 add_test(NAME summary_averages_by_hand
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_summary_averages.py ${PROJECT_BINARY_DIR})

@@ -53,6 +53,15 @@ void expect_same_scene(const Scene& a, const Scene& b)
     EXPECT_EQ(a.flow, b.flow);
     EXPECT_EQ(a.rate, b.rate);
     EXPECT_EQ(a.strain, b.strain);
+    EXPECT_EQ(a.control, b.control);
+    EXPECT_EQ(a.stress, b.stress);
+    ASSERT_EQ(a.stages.size(), b.stages.size());
+    for (std::size_t k = 0; k < a.stages.size(); ++k) {
+        EXPECT_EQ(a.stages[k].control, b.stages[k].control);
+        EXPECT_EQ(a.stages[k].value, b.stages[k].value);
+        EXPECT_EQ(a.stages[k].strain, b.stages[k].strain);
+        EXPECT_EQ(a.stages[k].transient, b.stages[k].transient);
+    }
     EXPECT_EQ(a.particles.config, b.particles.config);
     ASSERT_EQ(a.particles.generator.has_value(), b.particles.generator.has_value());
     if (a.particles.generator) {
@@ -113,7 +122,7 @@ void expect_round_trip(const Scene& s)
 TEST(SceneParser, UnknownKeyNamesTheLineAndTheAllowedKeys)
 {
     EXPECT_EQ(error_of("[run]\nflow = \"shear\"\nrte = 0.02\n"),
-              "scene.toml:3: unknown key run.rte (allowed in [run]: flow, rate, strain, beta3)");
+              "scene.toml:3: unknown key run.rte (allowed in [run]: flow, rate, strain, beta3, control, stress, stage)");
     EXPECT_EQ(error_of(base + "[physics]\nfriction = 1\n"),
               "scene.toml:7: unknown key physics.friction (allowed in [physics]: lubrication, "
               "lub_regularisation, lub_max_gap, drag, repulsion, repulsion_length, repulsion_prefactor, "
@@ -551,6 +560,42 @@ TEST(SceneParser, RoundTripThroughSceneToToml)
     EXPECT_EQ(text.find("kt ="), std::string::npos);
     EXPECT_EQ(text.find("transient"), std::string::npos);
     EXPECT_EQ(text.find("fixed_dt"), std::string::npos);
+}
+
+TEST(SceneParser, StressControlAndSequencesRoundTripAndOverridesSwitchTheControl)
+{
+    Scene s;
+    s.particles.generator = engine::GeneratorSpec{};
+    s.control = engine::Control::stress;
+    s.stress = 0.25;
+    s.rate = engine::stress_start_rate(0.25);
+    expect_round_trip(s);
+    EXPECT_EQ(engine::scene_to_toml(s).find("\nrate ="), std::string::npos) << "a stress-controlled scene names no rate";
+
+    Scene q;
+    q.particles.generator = engine::GeneratorSpec{};
+    q.stages = {{engine::Control::rate, 0.05, 0.5, {}}, {engine::Control::stress, 0.1, 0.3, 0.1}};
+    q.strain = 0.8;
+    q.rate = 0.05;
+    expect_round_trip(q);
+    const Scene parsed = engine::parse_scene_text(engine::scene_to_toml(q), "q");
+    EXPECT_EQ(parsed.strain, 0.8) << "a sequence lasts its stages' strains";
+
+    // --stress on a rate-controlled scene, and --rate back on a stress-controlled one.
+    const Scene o = engine::parse_scene_text("[run]\nflow = \"shear\"\nrate = 0.02\n[particles.generator]\n", "o",
+                                             {"run.control=\"stress\"", "run.stress=0.3"});
+    EXPECT_EQ(o.control, engine::Control::stress);
+    EXPECT_EQ(o.stress, 0.3);
+    EXPECT_EQ(o.rate, engine::stress_start_rate(0.3));
+    const Scene b = engine::parse_scene_text("[run]\nflow = \"shear\"\ncontrol = \"stress\"\nstress = 0.3\n"
+                                             "[particles.generator]\n", "b",
+                                             {"run.rate=0.05"});
+    EXPECT_EQ(b.control, engine::Control::rate);
+    EXPECT_EQ(b.rate, 0.05);
+    EXPECT_EQ(error_of("[run]\nflow = \"shear\"\ncontrol = \"stress\"\nstress = 0.3\n[physics]\n"
+                       "stiffness_table = \"t.txt\"\n[particles.generator]\n"),
+              "scene.toml:6: physics.stiffness_table fixes kn, kt by the run's one rate; it needs run.control = "
+              "\"rate\" and no [[run.stage]] (use kn = \"auto\" there)");
 }
 
 // ---------------------------------------------------------------- files

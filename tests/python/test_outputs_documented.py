@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """docs/outputs.md against what the apps write: a shear run from a configuration file, a
-generated extension run with snapshots and a mixed-flow run; every file of their folders, every column of
+generated stress-controlled extension run with snapshots, a mixed-flow run and a shear sequence of
+a rate and a stress stage; every file of their folders, every column of
 timeseries.tsv and every key of summary.json is listed in the page, and everything the page
 lists is written by one of the runs (the checkpoints, removed when a run completes, excepted).
 
@@ -33,9 +34,10 @@ def documented(section):
     return names
 
 
-def run(app, out, *args):
-    r = subprocess.run([os.path.join(BUILD, "apps", app), *args, "--strain", "0.04", "--threads", "1",
-                        "--set", "output.transient=0.02", "--out", out], env=ENV, capture_output=True, text=True)
+def run(app, out, *args, strain=True):
+    length = ["--strain", "0.04", "--set", "output.transient=0.02"] if strain else []
+    r = subprocess.run([os.path.join(BUILD, "apps", app), *args, *length, "--threads", "1", "--out", out],
+                       env=ENV, capture_output=True, text=True)
     check(r.returncode == 0, f"{app} {' '.join(args)}: exit {r.returncode} {r.stderr[-300:]}")
     return out
 
@@ -45,10 +47,16 @@ with tempfile.TemporaryDirectory() as tmp:
     subprocess.run([os.path.join(BUILD, "apps", "suspflow-init"), "--n", "100", "--phi", "0.5", "--size-ratio", "1.4",
                     "--out", conf], env=ENV, capture_output=True, check=True)
     folders = [run("suspflow-shear", os.path.join(tmp, "shear"), "--config", conf),
-               run("suspflow-extension", os.path.join(tmp, "extension"), "--set", "particles.generator.n=100",
+               run("suspflow-extension", os.path.join(tmp, "extension"), "--stress", "0.05",
+                   "--set", "particles.generator.n=100",
                    "--set", "particles.generator.aspect=[1,1,1]", "--set", "output.snapshot_interval=0.02"),
                run("suspflow-mixed", os.path.join(tmp, "mixed"), "--beta3", "0.5", "--set", "particles.generator.n=100",
                    "--set", "particles.generator.aspect=[1,1,1]")]
+    sequence = os.path.join(tmp, "sequence.toml")
+    with open(sequence, "w") as f:
+        f.write('[run]\nflow = "shear"\n\n[[run.stage]]\nrate = 0.05\nstrain = 0.02\n\n[[run.stage]]\n'
+                'stress = 0.1\nstrain = 0.02\n\n[particles.generator]\nn = 100\naspect = [1, 1, 1]\n')
+    folders.append(run("suspflow-shear", os.path.join(tmp, "sequence"), sequence, strain=False))
 
     files, columns, keys = set(), set(), set()
     for folder in folders:
@@ -65,6 +73,11 @@ with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(folder, "summary.json")) as f:
             summary = json.load(f)
         keys |= set(summary)
+        for stage in summary.get("stages", []):   # each stage's keys are the page's too
+            keys |= set(stage)
+            check(set(stage) <= documented("summary.json"),
+                  f"{os.path.basename(folder)}: every stage key is documented: "
+                  f"{sorted(set(stage) - documented('summary.json')) or 'yes'}")
         check(set(summary) <= documented("summary.json"),
               f"{os.path.basename(folder)}: every summary key is documented: "
               f"{sorted(set(summary) - documented('summary.json')) or 'yes'}")

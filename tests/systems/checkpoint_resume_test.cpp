@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cstring>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <random>
 #include <tuple>
@@ -94,10 +95,13 @@ Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stop
 
 void expect_same_run(FlowType flow, double rate, double strain, const std::string& name, double stop_before,
                      engine::Solver solver = engine::Solver::pcg, int switch_iterations = 50,
-                     double stiffness_window = 0.1, double beta3 = 0.0)
+                     double stiffness_window = 0.1, double beta3 = 0.0,
+                     const std::function<void(engine::Scene&)>& adjust = {})
 {
     engine::Scene whole = test_support::small_run_scene(flow, rate, strain, name + "_whole");
     engine::Scene parts = test_support::small_run_scene(flow, rate, strain, name + "_parts");
+    if (adjust)
+        for (engine::Scene* s : {&whole, &parts}) adjust(*s);
     if (flow == FlowType::mixed)
         for (engine::Scene* s : {&whole, &parts}) {   // the mixed cell's starting rectangle, the same volume
             const double ratio = engine::mixed_aspect(beta3);
@@ -153,6 +157,28 @@ TEST(CheckpointResume, MixedFlowInterruptedMidPeriodRepeatsTheRunAcrossTheRemapB
 {
     // beta3 = 0.3: the period is a strain of 2 eps_p / sqrt(0.91) = 2.018.
     expect_same_run(FlowType::mixed, 0.02, 2.1, "resume_mixed", 1.95, engine::Solver::pcg, 50, 0.1, 0.3);
+}
+
+// Stress control: the rate of the state and the solves' rate-free warm starts come back.
+TEST(CheckpointResume, StressControlledShearInterruptedAtARandomStepRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 0.05, 0.2, "resume_shear_stress", 0.2, engine::Solver::pcg, 50, 0.1, 0.0,
+                    [](engine::Scene& s) {
+                        s.control = engine::Control::stress;
+                        s.stress = 0.1;
+                        s.rate = engine::stress_start_rate(s.stress);
+                    });
+}
+
+// A sequence of a rate, a stress and a rate: the stop may fall in any stage.
+TEST(CheckpointResume, SequenceOfRateAndStressStagesInterruptedRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_sequence", 0.3, engine::Solver::pcg, 50, 0.1, 0.0,
+                    [](engine::Scene& s) {
+                        s.stages = {{engine::Control::rate, 0.05, 0.1, {}},
+                                    {engine::Control::stress, 0.1, 0.1, {}},
+                                    {engine::Control::rate, 0.02, 0.1, 0.05}};
+                    });
 }
 
 // The stiffness feedback adjusts kn, kt every three outputs, so the stop falls inside a window
