@@ -4,7 +4,7 @@
     /usr/bin/python3 scripts/figures.py --out DIR RUN_DIR_OR_ROOT...
 
 Writes kappa_vs_rate, trouton_like_ratio, pressure_ratios_extension, angle_vs_rate, gr_maps,
-contact_angles_polar and contact_anisotropy (.png, fixed pixel sizes, see SIZES). Error bars: std over the runs
+contact_angles_polar, contact_anisotropy, response_vs_beta3 and flow_curve (.png, fixed pixel sizes, see SIZES). Error bars: std over the runs
 of a point (the run's own block sem when there is a single run). A figure whose data are
 missing is skipped with a note; an unreadable file is reported and makes the exit status 2.
 """
@@ -29,7 +29,7 @@ DPI = 100
 SIZES = {"kappa_vs_rate": (6.4, 4.8), "trouton_like_ratio": (6.4, 4.8),
          "pressure_ratios_extension": (6.4, 4.8), "angle_vs_rate": (6.4, 4.8),
          "gr_maps": (8.0, 7.0), "contact_angles_polar": (9.0, 4.8), "contact_anisotropy": (9.0, 4.8),
-         "response_vs_beta3": (12.0, 7.0)}
+         "response_vs_beta3": (12.0, 7.0), "flow_curve": (11.0, 4.8)}
 RATE_LABEL = r"$\dot\varepsilon/\dot\varepsilon_0$"
 # Shear: open symbols, dashed; extension: filled symbols, solid.
 FLOW_STYLE = {"shear": dict(linestyle="--", mfc="none"), "extension": dict(linestyle="-")}
@@ -362,8 +362,52 @@ def response_vs_beta3(points, out):
     return save(fig, out, "response_vs_beta3")
 
 
+def spread(values, sems):
+    """Mean and error bar of one point: std over its runs, or the lone run's own sem."""
+    if len(values) > 1:
+        return float(np.mean(values)), float(np.std(values, ddof=1))
+    return values[0], sems[0]
+
+
+def flow_curve(points, out):
+    """Stress-controlled runs (physics.md 8.7): kappa against the held stress, and the held stress
+    against the rate the runs took, one curve per (flow, phi, size_ratio).  Where the flow curve is
+    S-shaped the rate falls while the stress rises: a branch no rate-controlled run can hold."""
+    groups = {}
+    for p in points:
+        for r in p.runs:
+            s = r.summary or {}
+            kappa = r.value("kappa")
+            if s.get("control") != "stress" or not isinstance(s.get("stress"), (int, float)) or kappa is None:
+                continue
+            rate_sem = s.get("rate_sem") if isinstance(s.get("rate_sem"), (int, float)) else math.nan
+            groups.setdefault((p.flow, p.phi, p.size_ratio), {}).setdefault(s["stress"], []).append(
+                (kappa[0], kappa[1], float(s["rate"]), rate_sem))
+    if not groups:
+        raise Missing("no stress-controlled runs")
+    fig, (left, right) = new_figure("flow_curve", ncols=2)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, (key, by_stress) in enumerate(sorted(groups.items(), key=lambda kv: tuple((x is None, x) for x in kv[0]))):
+        stresses = sorted(by_stress)
+        kappa = [spread([v[0] for v in by_stress[t]], [v[1] for v in by_stress[t]]) for t in stresses]
+        rate = [spread([v[2] for v in by_stress[t]], [v[3] for v in by_stress[t]]) for t in stresses]
+        flow, phi, ratio = (("?" if x is None else f"{x:g}" if isinstance(x, float) else x) for x in key)
+        style = dict(marker="o", capsize=3, color=colours[i % len(colours)],
+                     label=rf"{flow}, $\phi$ = {phi}, $a_2/a_1$ = {ratio}")
+        left.errorbar(stresses, [k[0] for k in kappa], yerr=[k[1] for k in kappa], **style)
+        right.errorbar([r[0] for r in rate], stresses, xerr=[r[1] for r in rate], **style)
+    for ax in (left, right):
+        log_axis(ax, "x")
+        log_axis(ax, "y")
+    left.set(xlabel=r"held stress $\dot\varepsilon\kappa\,a^2/F_R(0)$", ylabel=r"$\kappa/\eta_0$")
+    right.set(xlabel=RATE_LABEL + " (the run's mean)", ylabel=r"held stress $\dot\varepsilon\kappa\,a^2/F_R(0)$")
+    left.legend(fontsize="small")
+    fig.suptitle("Stress-controlled flow curve (bars: std over seeds; one run: block sem)")
+    return save(fig, out, "flow_curve")
+
+
 FIGURES = [kappa_vs_rate, trouton_like_ratio, pressure_ratios_extension, angle_vs_rate,
-           gr_maps, contact_angles_polar, contact_anisotropy, response_vs_beta3]
+           gr_maps, contact_angles_polar, contact_anisotropy, response_vs_beta3, flow_curve]
 
 
 def main(argv=None):

@@ -266,6 +266,26 @@ class Figures(unittest.TestCase):
             self.assertTrue(os.path.exists(path), name)
             self.assertEqual(png_size(path), size, name)
 
+    def test_flow_curve_from_stress_controlled_runs(self):
+        # Three held stresses, two seeds at the middle one; the rate falls from the first to the
+        # second while the stress doubles (an S-shaped curve).
+        runs = os.path.join(self.tmp, "runs")
+        for k, (stress, seed, rate, kappa) in enumerate([(0.05, 1, 0.02, 94.0), (0.1, 1, 0.012, 314.0),
+                                                         (0.1, 2, 0.013, 290.0), (0.4, 1, 0.03, 503.0)]):
+            folder = os.path.join(runs, f"stress{stress}_seed{seed}")
+            os.makedirs(folder)
+            with open(os.path.join(folder, "summary.json"), "w") as f:
+                json.dump({"flow": "shear", "rate": rate, "control": "stress", "stress": stress, "rate_sem": 0.001,
+                           "n_particles": 250, "phi": 0.56, "size_ratio": 1.0, "strain": 3,
+                           "kappa": {"mean": kappa, "sem": 5.0}}, f)
+            with open(os.path.join(folder, "scene.toml"), "w") as f:
+                f.write(f'[run]\nflow = "shear"\ncontrol = "stress"\nstress = {stress}\n'
+                        f'[particles.generator]\nn = 250\nphi = 0.56\nseed = {seed}\n')
+        result = run(FIGURES, "--out", self.tmp, runs)
+        self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+        self.assertIn("flow_curve.png", result.stdout)
+        self.assertEqual(png_size(os.path.join(self.tmp, "flow_curve.png")), (1100, 480))
+
     def test_missing_data_are_skipped(self):
         # One shear run without microstructure files: no ratio, no extension, no maps.
         result = run(FIGURES, "--out", self.tmp, os.path.join(FIXTURE, "ratio1.0"))
