@@ -186,6 +186,13 @@ set_tests_properties(outputs_are_documented PROPERTIES LABELS python)
 add_test(NAME stress_control_matches_rate_control
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_stress_control_matches_rate.py ${PROJECT_BINARY_DIR})
 set_tests_properties(stress_control_matches_rate_control PROPERTIES LABELS long TIMEOUT 0)
+# suspflow._core from Python: bitwise the app's outputs, SceneError with the line, live read-only
+# views, the GIL released, Ctrl-C with a checkpoint and a bitwise resume (docs/python.md).
+if(SUSPFLOW_PYTHON)
+    add_test(NAME python_binding_runs_like_the_apps
+        COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python_binding.py ${PROJECT_BINARY_DIR})
+    set_tests_properties(python_binding_runs_like_the_apps PROPERTIES LABELS python)
+endif()
 # summary.json's averages against a hand computation from each flow's timeseries.tsv.
 add_test(NAME summary_averages_by_hand
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_summary_averages.py ${PROJECT_BINARY_DIR})
