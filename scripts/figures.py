@@ -371,38 +371,53 @@ def spread(values, sems):
 
 def flow_curve(points, out):
     """Stress-controlled runs (physics.md 8.7): kappa against the held stress, and the held stress
-    against the rate the runs took, one curve per (flow, phi, size_ratio).  Where the flow curve is
-    S-shaped the rate falls while the stress rises: a branch no rate-controlled run can hold."""
-    groups = {}
+    against the rate the runs took, one curve per (flow, phi, size_ratio); the rate-controlled runs
+    of the same suspension beside them (open squares, stress = rate kappa / 12 pi).  Where the flow
+    curve is S-shaped the rate falls while the stress rises: a branch no rate-controlled run holds."""
+    held, imposed = {}, {}
     for p in points:
         for r in p.runs:
             s = r.summary or {}
             kappa = r.value("kappa")
-            if s.get("control") != "stress" or not isinstance(s.get("stress"), (int, float)) or kappa is None:
+            if kappa is None or not isinstance(s.get("rate"), (int, float)):
                 continue
-            rate_sem = s.get("rate_sem") if isinstance(s.get("rate_sem"), (int, float)) else math.nan
-            groups.setdefault((p.flow, p.phi, p.size_ratio), {}).setdefault(s["stress"], []).append(
-                (kappa[0], kappa[1], float(s["rate"]), rate_sem))
-    if not groups:
+            key = (p.flow, p.phi, p.size_ratio)
+            if s.get("control") == "stress" and isinstance(s.get("stress"), (int, float)):
+                rate_sem = s.get("rate_sem") if isinstance(s.get("rate_sem"), (int, float)) else math.nan
+                held.setdefault(key, {}).setdefault(s["stress"], []).append((kappa[0], kappa[1], float(s["rate"]), rate_sem))
+            elif s.get("control", "rate") == "rate":
+                imposed.setdefault(key, {}).setdefault(float(s["rate"]), []).append(kappa)
+    if not held:
         raise Missing("no stress-controlled runs")
     fig, (left, right) = new_figure("flow_curve", ncols=2)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for i, (key, by_stress) in enumerate(sorted(groups.items(), key=lambda kv: tuple((x is None, x) for x in kv[0]))):
+    to_stress = 1.0 / (12.0 * math.pi)   # eps_dot kappa in F_R(0)/a^2 = rate kappa / (12 pi)
+    for i, (key, by_stress) in enumerate(sorted(held.items(), key=lambda kv: tuple((x is None, x) for x in kv[0]))):
         stresses = sorted(by_stress)
         kappa = [spread([v[0] for v in by_stress[t]], [v[1] for v in by_stress[t]]) for t in stresses]
         rate = [spread([v[2] for v in by_stress[t]], [v[3] for v in by_stress[t]]) for t in stresses]
         flow, phi, ratio = (("?" if x is None else f"{x:g}" if isinstance(x, float) else x) for x in key)
-        style = dict(marker="o", capsize=3, color=colours[i % len(colours)],
-                     label=rf"{flow}, $\phi$ = {phi}, $a_2/a_1$ = {ratio}")
-        left.errorbar(stresses, [k[0] for k in kappa], yerr=[k[1] for k in kappa], **style)
-        right.errorbar([r[0] for r in rate], stresses, xerr=[r[1] for r in rate], **style)
+        colour = colours[i % len(colours)]
+        label = rf"{flow}, $\phi$ = {phi}, $a_2/a_1$ = {ratio}"
+        left.errorbar(stresses, [k[0] for k in kappa], yerr=[k[1] for k in kappa], marker="o", capsize=3,
+                      color=colour, label=label + ": stress held")
+        right.errorbar([r[0] for r in rate], stresses, xerr=[r[1] for r in rate], marker="o", capsize=3, color=colour,
+                       label=label + ": stress held")
+        if key in imposed:
+            rates = sorted(imposed[key])
+            k = [spread([v[0] for v in imposed[key][q]], [v[1] for v in imposed[key][q]]) for q in rates]
+            stress = [q * m * to_stress for q, (m, _) in zip(rates, k)]
+            stress_err = [q * e * to_stress for q, (_, e) in zip(rates, k)]
+            style = dict(marker="s", mfc="none", linestyle=":", capsize=3, color=colour, label=label + ": rate held")
+            left.errorbar(stress, [m for m, _ in k], yerr=[e for _, e in k], xerr=stress_err, **style)
+            right.errorbar(rates, stress, yerr=stress_err, **style)
     for ax in (left, right):
         log_axis(ax, "x")
         log_axis(ax, "y")
-    left.set(xlabel=r"held stress $\dot\varepsilon\kappa\,a^2/F_R(0)$", ylabel=r"$\kappa/\eta_0$")
-    right.set(xlabel=RATE_LABEL + " (the run's mean)", ylabel=r"held stress $\dot\varepsilon\kappa\,a^2/F_R(0)$")
+    left.set(xlabel=r"stress $\dot\varepsilon\kappa\,a^2/F_R(0)$", ylabel=r"$\kappa/\eta_0$")
+    right.set(xlabel=RATE_LABEL + " (a stress-held run: its mean)", ylabel=r"stress $\dot\varepsilon\kappa\,a^2/F_R(0)$")
     left.legend(fontsize="small")
-    fig.suptitle("Stress-controlled flow curve (bars: std over seeds; one run: block sem)")
+    fig.suptitle("Flow curve under stress and rate control (bars: std over seeds; one run: block sem)")
     return save(fig, out, "flow_curve")
 
 
