@@ -30,8 +30,8 @@ double seconds_since(Clock::time_point t0)
 
 class Progress {
 public:
-    Progress(std::ostream& log, double total, double start)
-        : log_(log), total_(total), start_(start), tty_(isatty(STDERR_FILENO)), t0_(Clock::now())
+    Progress(std::ostream& log, double total, double start, bool terminal)
+        : log_(log), total_(total), start_(start), tty_(terminal && isatty(STDERR_FILENO)), t0_(Clock::now())
     {
     }
 
@@ -177,7 +177,7 @@ RunResult run(const Scene& scene, World& world, StepProgram& program, std::ostre
         loop.dt_since_output = 0;
         loop.steps_since_output = 0;
     };
-    Progress progress(log, total, world.clock.time);
+    Progress progress(log, total, world.clock.time, options.terminal_progress);
     try {
         while (world.clock.time < total - 1e-12) {
             if (stop_requested()) {

@@ -16,7 +16,8 @@ namespace engine {
 struct RunOptions {
     bool resume = false;                        // continue from the run folder's checkpoint if it has one
     std::function<bool()> stop_requested;       // checked between steps (default: a signal arrived)
-    std::function<void(World&)> after_step;     // tests: inject faults after each step
+    std::function<void(World&)> after_step;     // tests: inject faults after each step; Python: progress, Ctrl-C
+    bool terminal_progress = true;              // a terminal on stderr shows a progress line (else: the log)
 };
 
 enum class RunStatus { complete, interrupted };

@@ -24,6 +24,7 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -76,9 +77,18 @@ public:
 
     // The apps' run: the scene's folder, its outputs, a checkpoint at Ctrl-C.  Returns the
     // run's status ("complete", "interrupted") and its kappa.
-    py::dict run(bool resume, const std::function<void(double)>& progress, bool verbose)
+    py::dict run(double strain, bool resume, const std::function<void(double)>& progress, bool verbose)
     {
         if (stepped_) throw engine::Error("run(): step() has moved this simulation; make a new Simulation to run the scene");
+        if (strain > 0 && strain != scene_.strain) {   // as --strain would set it
+            if (!scene_.stages.empty()) throw engine::Error("run(strain=...): a sequence lasts its stages' strains");
+            if (scene_.output.transient && *scene_.output.transient >= strain)
+                throw engine::Error("run(strain=" + std::to_string(strain) + "): output.transient = " +
+                                    std::to_string(*scene_.output.transient) + " is out of range; expected 0 <= transient < strain");
+            scene_.strain = strain;
+        } else if (!(strain >= 0) || std::isinf(strain)) {
+            throw engine::Error("run(strain=" + std::to_string(strain) + "): expected strain > 0");
+        }
         const std::string summary = scene_.output.dir + "/summary.json";
         py::dict out;
         if (resume && std::filesystem::exists(summary)) {
@@ -95,6 +105,7 @@ public:
         bool interrupted = false;
         engine::RunOptions options;
         options.resume = resume;
+        options.terminal_progress = verbose;
         options.stop_requested = [&] { return interrupted; };
         options.after_step = [&](const engine::World& world) {
             py::gil_scoped_acquire gil;
@@ -188,8 +199,8 @@ PYBIND11_MODULE(_core, m)
     py::class_<Simulation>(m, "Simulation")
         .def(py::init<const std::string&, const std::string&, const std::string&, const std::vector<std::string>&>(),
              py::arg("text"), py::arg("source"), py::arg("path"), py::arg("overrides"))
-        .def("run", &Simulation::run, py::arg("resume") = false, py::arg("progress") = nullptr,
-             py::arg("verbose") = false)
+        .def("run", &Simulation::run, py::arg("strain") = 0.0, py::arg("resume") = false,
+             py::arg("progress") = nullptr, py::arg("verbose") = false)
         .def("step", &Simulation::step, py::arg("n") = 1)
         .def_property_readonly("notes", &Simulation::notes)
         .def_property_readonly("run_folder", [](const Simulation& s) { return s.scene().output.dir; })

@@ -7,7 +7,7 @@
 
 A scene is a TOML file path, a TOML text, or a dict of its tables; `overrides` are the apps'
 --set pairs.  A bad scene raises SceneError with the apps' one-line message, and its `file`,
-`line` and `key` where the message names them.
+`line`, `key` and `expected` (the allowed range) where the message names them.
 """
 import os
 import re
@@ -30,6 +30,7 @@ class SceneError(ValueError):
         self.line = int(where.group(2)) if where else None
         key = re.search(r"\b((?:run|particles|physics|numerics|output)(?:\.[A-Za-z_0-9\[\]]+)+)", message)
         self.key = key.group(1) if key else None
+        self.expected = message.split("; expected ", 1)[1] if "; expected " in message else None
 
 
 def _toml_value(v):
@@ -80,8 +81,8 @@ class Simulation(_core.Simulation):
     """One scene's simulation.  `scene`: a path to a TOML file, a TOML text, or a dict of tables.
     `overrides`: {"dotted.key": value} or ["dotted.key=value", ...], applied as the apps' --set.
 
-    run(resume=False, progress=None, verbose=False): the run of the scene into its run folder
-    (output.dir), the GIL released; progress(strain) is called at every output time; Ctrl-C
+    run(strain=None, resume=False, progress=None, verbose=False): the run of the scene (to `strain`
+    when given, as the apps' --strain) into its run folder (output.dir), the GIL released; progress(strain) is called at every output time; Ctrl-C
     stops at the end of the step with a checkpoint and raises KeyboardInterrupt.
     step(n): n steps without outputs.  Views (read-only, no copies): positions, velocities,
     angular_velocities (n, 3), radii (n,), cell (3, 3; columns are the edge vectors); the pair
@@ -111,9 +112,9 @@ class Simulation(_core.Simulation):
             return [f"{k}={_toml_value(v)}" for k, v in overrides.items()]
         return [str(o) for o in overrides]
 
-    def run(self, resume=False, progress=None, verbose=False):
+    def run(self, strain=None, resume=False, progress=None, verbose=False):
         try:
-            return super().run(resume, progress, verbose)
+            return super().run(0.0 if strain is None else float(strain), resume, progress, verbose)
         except _core.EngineError as e:
             raise SceneError(str(e)) from None
 

@@ -63,7 +63,8 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write(SCENE)
     app = subprocess.run([os.path.join(BUILD, "apps", "suspflow-shear"), path, "--out", os.path.join(tmp, "app")],
                          env=ENV, capture_output=True, text=True)
-    check(app.returncode == 0, f"the app runs the scene: exit {app.returncode} {app.stderr[-200:]}")
+    check(app.returncode == 0, f"the app runs the scene: exit {app.returncode}"
+          + ("" if app.returncode == 0 else " " + app.stderr[-200:]))
 
     sim = suspflow.Simulation(path, overrides={"output.dir": os.path.join(tmp, "python")})
     rows = []
@@ -97,8 +98,8 @@ with tempfile.TemporaryDirectory() as tmp:
         suspflow.Simulation(path, overrides={"run.rate": -1})
         check(False, "a bad override raises")
     except suspflow.SceneError as e:
-        check(str(e) == "--set run.rate=-1: run.rate = -1 is out of range; expected rate > 0",
-              f"a bad override raises the apps' message: {e}")
+        check(str(e) == "--set run.rate=-1: run.rate = -1 is out of range; expected rate > 0" and e.expected == "rate > 0",
+              f"a bad override raises the apps' message, with the range: {e} ({e.expected})")
 
     # Views across steps.
     stepper = suspflow.Simulation(path, overrides={"output.dir": os.path.join(tmp, "steps")})
@@ -120,15 +121,16 @@ with tempfile.TemporaryDirectory() as tmp:
         check(True, "views are read-only")
 
     # The GIL is released while the engine steps.
-    long_run = suspflow.Simulation(path, overrides={"output.dir": os.path.join(tmp, "gil"), "run.strain": 0.1})
+    long_run = suspflow.Simulation(path, overrides={"output.dir": os.path.join(tmp, "gil")})
     ticks = []
-    worker = threading.Thread(target=long_run.run)
+    worker = threading.Thread(target=long_run.run, kwargs={"strain": 0.1})
     worker.start()
     while worker.is_alive():
         ticks.append(time.monotonic())
         time.sleep(0.005)
     worker.join()
     check(len(ticks) > 20, f"another thread ran while the engine stepped ({len(ticks)} ticks)")
+    check(suspflow.read_summary(os.path.join(tmp, "gil"))["strain"] == 0.1, "run(strain=0.1) runs to that strain")
 
     # Ctrl-C in a run: a checkpoint, KeyboardInterrupt, and a bitwise resume.
     whole = subprocess.run([os.path.join(BUILD, "apps", "suspflow-shear"), path, "--strain", "0.3",
