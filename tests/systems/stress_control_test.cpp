@@ -1,13 +1,14 @@
 // stress_control_test.cpp: stress control (physics.md 8.7).  The rate the split predicts for a
 // state, imposed on that state by a plain rate-controlled solve with freshly computed forces,
 // gives the stress asked for; a stress-controlled run holds the target at every output row in
-// each flow; a run that holds no stress is unchanged by the control's presence.
+// each flow; one and two threads give the same bytes.
 #include "engine/cell_geometry.hpp"
 #include "engine/units.hpp"
 #include "systems/rate_control.hpp"
 #include "tests/support/run_folder.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <fstream>
@@ -116,6 +117,24 @@ TEST(StressControl, EveryOutputRowHoldsTheTargetInEachFlow)
         EXPECT_GT(hi, lo * 1.01) << c.name << ": the rate should follow the state";
         std::filesystem::remove_all(scene.output.dir);
     }
+}
+
+// The rate of every solve comes from reductions over pairs: they must not depend on the threads.
+TEST(StressControl, OneAndTwoThreadsGiveTheSameTimeSeries)
+{
+    std::string series[2];
+    for (int threads : {1, 2}) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+        engine::Scene scene = stress_scene(FlowType::extension, 0.05, 0.05, "stress_threads" + std::to_string(threads));
+        scene.numerics.solver = engine::Solver::automatic;
+        auto r = test_support::setup_run(scene);
+        std::ostringstream log;
+        engine::run(scene, r->world, *r->program, log);
+        series[threads - 1] = test_support::read_file(scene.output.dir + "/timeseries.tsv");
+        std::filesystem::remove_all(scene.output.dir);
+    }
+    EXPECT_FALSE(series[0].empty());
+    EXPECT_TRUE(series[0] == series[1]) << "1 and 2 threads differ";
 }
 
 }  // namespace
