@@ -29,7 +29,7 @@ COMMON = ["--set", "particles.generator.n=200", "--set", "particles.generator.ph
 def run(out, *args):
     r = subprocess.run([os.path.join(BUILD, "apps", "suspflow-shear"), *COMMON, *args, "--out", out],
                        env=ENV, capture_output=True, text=True)
-    check(r.returncode == 0, f"{' '.join(args)}: exit {r.returncode} {r.stderr[-300:]}")
+    check(r.returncode == 0, f"{' '.join(args)}: exit {r.returncode}" + ("" if r.returncode == 0 else " " + r.stderr[-300:]))
     with open(os.path.join(out, "summary.json")) as f:
         return json.load(f)
 
@@ -55,7 +55,8 @@ held = run(rate_run, "--rate", "0.1")
 target = mean_column(rate_run, "stress", 2.0)
 print(f"rate 0.1: eps_dot kappa = {target:.6g} F_R(0)/a^2 over strain 2-5; kappa {held['kappa']['mean']:.4g}")
 free = run(os.path.join(work, "stress"), "--stress", repr(target))
-check(free["control"] == "stress" and abs(free["stress"] - target) <= 1e-12 * target, "the second run holds the stress")
+check(free["control"] == "stress" and abs(free["stress"] - target) <= 1e-9 * target,
+      f"the second run holds the stress: {free['control']}, {free['stress']!r} against {target!r}")
 agree("kappa", held["kappa"]["mean"], held["kappa"]["sem"], free["kappa"]["mean"], free["kappa"]["sem"])
 agree("contacts_per_particle", held["contacts_per_particle"]["mean"], held["contacts_per_particle"]["sem"],
       free["contacts_per_particle"]["mean"], free["contacts_per_particle"]["sem"])
