@@ -381,7 +381,7 @@ def flow_curve(points, out):
             kappa = r.value("kappa")
             if kappa is None or not isinstance(s.get("rate"), (int, float)):
                 continue
-            key = (p.flow, p.phi, p.size_ratio)
+            key = (str(p.flow).split(" stress=")[0], p.phi, p.size_ratio)
             if s.get("control") == "stress" and isinstance(s.get("stress"), (int, float)):
                 rate_sem = s.get("rate_sem") if isinstance(s.get("rate_sem"), (int, float)) else math.nan
                 held.setdefault(key, {}).setdefault(s["stress"], []).append((kappa[0], kappa[1], float(s["rate"]), rate_sem))

@@ -46,6 +46,7 @@ def read_scene(path):
     run = scene.get("run", {})
     gen = scene.get("particles", {}).get("generator", {})
     return {"flow": run.get("flow"), "beta3": run.get("beta3"), "rate": run.get("rate"), "strain": run.get("strain"),
+            "control": run.get("control"), "stress": run.get("stress"),
             "n": gen.get("n"), "phi": gen.get("phi"), "size_ratio": gen.get("size_ratio"),
             "seed": gen.get("seed")}
 
@@ -136,9 +137,13 @@ class Run:
         flow = s.get("flow", sc.get("flow"))
         if flow == "mixed":   # one point per vorticity parameter
             flow = f"mixed beta3={s.get('beta3', sc.get('beta3')):g}"
+        rate = _round(s.get("rate", sc.get("rate")))
+        stress = s.get("stress", sc.get("stress"))
+        if s.get("control", sc.get("control")) == "stress" and _number(stress):
+            # A held stress is the point (its seeds take different rates): no rate of its own.
+            flow, rate = f"{flow} stress={stress:g}", None
         self.key = (flow, _round(s.get("phi", sc.get("phi"))),
-                    _round(s.get("size_ratio", sc.get("size_ratio"))),
-                    _round(s.get("rate", sc.get("rate"))), s.get("n_particles", sc.get("n")))
+                    _round(s.get("size_ratio", sc.get("size_ratio"))), rate, s.get("n_particles", sc.get("n")))
         self.seed = sc.get("seed")
         self.strain = s.get("strain", sc.get("strain"))
 
