@@ -167,11 +167,11 @@ add_test(NAME app_shear_prints_its_schedule
             $<TARGET_FILE:suspflow-shear> --print-schedule --set particles.generator.n=100 --set particles.generator.aspect=[1,1,1])
 
 # Workflow tools (scripts/suspflow-analyze, scripts/figures.py) on synthetic run folders.
-add_test(NAME analysis_and_figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
+add_test(NAME analysis_and_figures COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
 set_tests_properties(analysis_and_figures PROPERTIES LABELS python ENVIRONMENT MPLBACKEND=Agg)
 # The paper-table bands pass the recorded single-seed table and fail each injected fault.
 add_test(NAME paper_table_bands_catch_their_faults
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_table_check.py)
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_table_check.py)
 set_tests_properties(paper_table_bands_catch_their_faults PROPERTIES LABELS python)
 # Snapshots in ASE (snapshots.xyz) and, through suspflow-export --gsd, in gsd.hoomd and MDAnalysis.
 add_test(NAME snapshots_read_in_ase_gsd_and_mdanalysis
@@ -192,13 +192,17 @@ if(SUSPFLOW_PYTHON)
     add_test(NAME python_binding_runs_like_the_apps
         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python_binding.py ${PROJECT_BINARY_DIR})
     set_tests_properties(python_binding_runs_like_the_apps PROPERTIES LABELS python)
+    # The package installs offline into a venv; its commands and engine work from there.
+    add_test(NAME python_package_installs_offline
+        COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_package_install.py ${PROJECT_BINARY_DIR})
+    set_tests_properties(python_package_installs_offline PROPERTIES LABELS python)
 endif()
 # summary.json's averages against a hand computation from each flow's timeseries.tsv.
 add_test(NAME summary_averages_by_hand
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_summary_averages.py ${PROJECT_BINARY_DIR})
 set_tests_properties(summary_averages_by_hand PROPERTIES LABELS python)
 # The figures behind the paper's claims (suspflow-analyze --claims) on constructed runs.
-add_test(NAME analysis_claims COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
+add_test(NAME analysis_claims COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
 set_tests_properties(analysis_claims PROPERTIES LABELS python)
 # docs/results.md shows the tables the study's archive gives (scripts/refresh_results.py).
 add_test(NAME results_page_matches_the_archive
@@ -208,7 +212,7 @@ set_tests_properties(results_page_matches_the_archive PROPERTIES LABELS python)
 
 # Campaigns (scripts/suspflow-campaign): expand, GNU parallel runs, resume, aggregate, the
 # Slurm script; real N = 50 runs of the built apps, about 20 s.
-add_test(NAME campaign_tools COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_campaign.py)
+add_test(NAME campaign_tools COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_campaign.py)
 set_tests_properties(campaign_tools PROPERTIES LABELS python TIMEOUT 300
     ENVIRONMENT "MPLBACKEND=Agg;SUSPFLOW_BIN=${PROJECT_BINARY_DIR}/apps")
 # The same on a real single-node Slurm cluster it installs and starts (root, about 1 minute).

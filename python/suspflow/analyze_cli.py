@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""suspflow-analyze: ensemble table over seeds of suspflow run folders.
+
+    suspflow-analyze [--out table.tsv] [--json table.json] [--flows | --claims] RUN_DIR_OR_ROOT...
+
+Groups runs by (flow, phi, size_ratio, rate, n); per response function: mean of the per-run
+means, std over runs (ddof 1), sem = std/sqrt(M). Failed = folders with scene.toml and no
+summary.json. Prints a markdown table of kappa (with --flows: shear beside extension at each
+phi, a2/a1 and rate, with their ratio, Z, angles and extension's pressure ratios; with
+--claims: the figures behind each claim of the paper's section 3, scripts/suspflow_claims.py);
+bad input: one line naming the file, exit 2.
+"""
+import argparse
+import json
+import os
+import sys
+
+from . import analysis as sa  # noqa: E402
+from . import claims as suspflow_claims  # noqa: E402
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="suspflow-analyze", description=__doc__.splitlines()[0])
+    ap.add_argument("--out", help="write the table as TSV")
+    ap.add_argument("--json", help="write the table as JSON")
+    shown = ap.add_mutually_exclusive_group()
+    shown.add_argument("--flows", action="store_true", help="print shear beside extension per point")
+    shown.add_argument("--claims", action="store_true", help="print the figures behind each claim of the paper")
+    ap.add_argument("paths", nargs="+", metavar="RUN_DIR_OR_ROOT")
+    args = ap.parse_args(argv)
+    try:
+        points = sa.load_points(args.paths)
+        if args.out:
+            sa.write_tsv(points, args.out)
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(sa.to_json(points), f, indent=1)
+    except sa.AnalysisError as e:
+        print(f"suspflow-analyze: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"suspflow-analyze: cannot write {e.filename}: {e.strerror}", file=sys.stderr)
+        return 2
+    for note in sa.ensemble_warnings(points):
+        print(f"suspflow-analyze: warning: {note}", file=sys.stderr)
+    try:
+        text = (suspflow_claims.report(points) if args.claims
+                else sa.flow_comparison_table(points) if args.flows else sa.markdown_table(points))
+    except sa.AnalysisError as e:   # --claims reads the contact-angle tables
+        print(f"suspflow-analyze: {e}", file=sys.stderr)
+        return 2
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
