@@ -39,7 +39,7 @@ struct Linear {
     // With stiff contacts the corrector's velocity differs from the predictor's by much more
     // than either changes from one step to the next, so each stage starts from its own.
     std::array<Eigen::VectorXd, 2> warm_stage;
-    // Stress control: each stage's last (strain + contact, repulsion) pair of solutions (n x 2).
+    // Stress control: each stage's last (total, repulsion's part) pair of solutions (n x 2).
     std::array<Eigen::MatrixXd, 2> warm_stage_rate_free;
     bool refactor_next = true;
     // Implicit springs: the c of the latest assembly, R + c K and b - c K (V_aff - V_ref)

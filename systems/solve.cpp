@@ -527,15 +527,17 @@ void Solve::solve(engine::World& world, Columns columns, int stage)
     if (columns == Columns::origin) {
         b = lin.rhs;
     } else if (columns == Columns::rate_free) {
+        // The total and the repulsion's part: the rest is their difference.  Solving for the rest
+        // directly would need it to the tolerance of the total, which it can exceed by far (the
+        // repulsion and the contacts' loads cancel in part): more iterations for the same velocity.
         b.resize(dofs, 2);
-        b.col(0) = lin.rhs.col(0) + lin.rhs.col(1);
+        b.col(0) = lin.rhs.rowwise().sum();
         b.col(1) = lin.rhs.col(2);
     } else {
         b = lin.rhs.rowwise().sum();
     }
-    // The two parts of a rate-free solve add up to the velocity: each is solved to the tolerance
-    // of the sum (the repulsion's part alone is often small beside it).
-    common_norm_ = columns == Columns::rate_free ? b.rowwise().sum().norm() : 0.0;
+    // Both columns of a rate-free solve to the tolerance of the total.
+    common_norm_ = columns == Columns::rate_free ? b.col(0).norm() : 0.0;
     Eigen::MatrixXd x;
     // block_jacobi always; automatic while no factor of this pattern is kept (none yet, or a
     // neighbour rebuild since); then, and for pcg, the kept factor unless it is due for renewal.
@@ -549,16 +551,15 @@ void Solve::solve(engine::World& world, Columns columns, int stage)
         solve_iteratively(world, b, x, columns, stage, false);
     else
         solve_direct(world, b, x);
-    lin.last_residual = columns == Columns::rate_free
-                            ? relative_residual(lin, b.rowwise().sum(), x.rowwise().sum())
-                            : relative_residual(lin, b, x);
+    lin.last_residual = columns == Columns::rate_free ? relative_residual(lin, b.col(0), x.col(0))
+                                                      : relative_residual(lin, b, x);
 
     if (columns == Columns::origin) {
         lin.solution = x;
         lin.warm_split = x;
     } else if (columns == Columns::rate_free) {
         lin.solution.setZero(dofs, 3);
-        lin.solution.col(0) = x.col(0);
+        lin.solution.col(0) = x.col(0) - x.col(1);
         lin.solution.col(2) = x.col(1);
     } else {
         lin.solution.setZero(dofs, 3);

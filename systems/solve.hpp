@@ -74,7 +74,8 @@ public:
     {
         solve(world, split ? Columns::origin : Columns::total, stage);
     }
-    // rate_free leaves the solution's columns as (strain + contact, 0, repulsion).
+    // rate_free solves for the total and the repulsion's part and leaves the solution's columns as
+    // (strain + contact, 0, repulsion).
     void solve(engine::World& world, Columns columns, int stage);
 
     // After a checkpoint was loaded into `world`: rebuild the pattern and, when the pcg path

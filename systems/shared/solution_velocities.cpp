@@ -7,10 +7,10 @@ void take_solution(engine::World& world, int stage)
     auto& lin = world.linear;
     lin.warm_total = lin.solution.rowwise().sum();
     lin.warm_stage[static_cast<std::size_t>(stage)] = lin.warm_total;
-    if (world.control.stress_target > 0) {   // (strain + contact, repulsion): stress control's columns
+    if (world.control.stress_target > 0) {   // (total, repulsion's part): stress control's columns
         auto& warm = lin.warm_stage_rate_free[static_cast<std::size_t>(stage)];
         warm.resize(lin.solution.rows(), 2);
-        warm.col(0) = lin.solution.col(0) + lin.solution.col(1);
+        warm.col(0) = lin.warm_total;
         warm.col(1) = lin.solution.col(2);
     }
     const int d = lin.dofs_per_particle;
