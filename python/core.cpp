@@ -232,6 +232,16 @@ PYBIND11_MODULE(_core, m)
                 for (int c = 0; c < 3; ++c) a.mutable_at(r, c) = sigma(r, c);
             return a;
         })
+        .def_property_readonly("stress_parts", [](py::object self) {
+            // The engine's own stress of the latest solve, by origin, in F_H/a^2 (read-only views).
+            auto& st = self.cast<Simulation&>().world().stress;
+            const py::ssize_t d = sizeof(double);
+            py::dict parts;
+            parts["hydrodynamic"] = view(st.hydrodynamic.data(), {3, 3}, {d, 3 * d}, self);
+            parts["contact"] = view(st.contact.data(), {3, 3}, {d, 3 * d}, self);
+            parts["repulsive"] = view(st.repulsive.data(), {3, 3}, {d, 3 * d}, self);
+            return parts;
+        })
         .def_property_readonly("response", [](Simulation& s) {
             const auto& w = s.world();
             const auto f = engine::response_functions(engine::stress_in_eta0_epsdot(w.stress.total()), w.flow);

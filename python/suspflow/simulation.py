@@ -71,7 +71,8 @@ class Simulation(_core.Simulation):
     step(n): n steps without outputs.  Views (read-only, no copies): positions, velocities,
     angular_velocities (n, 3), radii (n,), cell (3, 3; columns are the edge vectors); the pair
     arrays pair_i, pair_j, pair_gap, pair_contact, pair_sliding are those of the current pair
-    list (read them again after a step).  stress (3, 3) and response (kappa, lambda0, lambda3,
+    list (read them again after a step); stress_parts, views of the stress by origin in F_H/a^2.
+    stress (3, 3) and response (kappa, lambda0, lambda3,
     pressure, angle in degrees) are those of the latest solve, in eta0 eps_dot and eta0."""
 
     def __init__(self, scene, overrides=None):

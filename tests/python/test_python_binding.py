@@ -13,6 +13,7 @@
   in a new process finishes with the uninterrupted run's time series, bitwise.
 """
 import json
+import math
 import os
 import signal
 import subprocess
@@ -114,6 +115,10 @@ with tempfile.TemporaryDirectory() as tmp:
     check(stepper.velocities.shape == (100, 3) and stepper.cell.shape == (3, 3) and stepper.radii.shape == (100,),
           "velocities, cell and radii have their shapes")
     check(stepper.response["kappa"] > 2, f"the response of the latest solve: kappa {stepper.response['kappa']:.4g}")
+    parts = stepper.stress_parts
+    total = sum(parts.values()) * 12 * math.pi   # F_H/a^2 to eta0 eps_dot (physics.md 1)
+    check(all(not v.flags.writeable for v in parts.values()) and abs(total - stepper.stress).max() < 1e-9 * abs(total).max(),
+          "stress_parts are read-only views that add up to stress")
     try:
         x[0, 0] = 1.0
         check(False, "views are read-only")
