@@ -231,15 +231,20 @@ void write_entry(std::ostringstream& j, const std::string& indent, const char* n
       << "},\n";
 }
 
+// Mean and block sem of get(sample) over the window's samples.
+template <class Get>
+MeanSem average_over(const std::vector<const Sample*>& window, Get get)
+{
+    std::vector<double> v;
+    for (const Sample* s : window) v.push_back(get(*s));
+    return block_average(v);
+}
+
 // The averaged entries of summary.json over `window`, each line led by `indent`.
 void write_averages(std::ostringstream& j, const std::vector<const Sample*>& window, const std::vector<Sample>& all,
                     FlowType flow, const std::string& indent)
 {
-    auto stat = [&](auto get) {
-        std::vector<double> v;
-        for (const Sample* s : window) v.push_back(get(*s));
-        return block_average(v);
-    };
+    auto stat = [&](auto get) { return average_over(window, get); };
     auto entry = [&](const char* name, MeanSem m) { write_entry(j, indent, name, m); };
     const bool shear = flow == FlowType::shear, extension = flow == FlowType::extension;
     entry("kappa", stat([](const Sample& s) { return s.total.kappa; }));
@@ -271,16 +276,7 @@ void write_averages(std::ostringstream& j, const std::vector<const Sample*>& win
 
 MeanSem average_rate(const std::vector<const Sample*>& window)
 {
-    std::vector<double> v;
-    for (const Sample* s : window) v.push_back(s->rate);
-    return block_average(v);
-}
-
-MeanSem average_stress(const std::vector<const Sample*>& window)
-{
-    std::vector<double> v;
-    for (const Sample* s : window) v.push_back(s->stress);
-    return block_average(v);
+    return average_over(window, [](const Sample& s) { return s.rate; });
 }
 
 std::vector<const Sample*> samples_between(const std::vector<Sample>& samples, double from, double to)
@@ -356,7 +352,7 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
               << "],\n      \"averaging_window\": [" << st.window_start << ", " << st.end
               << "],\n      \"samples_averaged\": " << in_stage.size() << ",\n";
             write_entry(j, "      ", "rate", average_rate(in_stage));
-            write_entry(j, "      ", "stress", average_stress(in_stage));
+            write_entry(j, "      ", "stress", average_over(in_stage, [](const Sample& s) { return s.stress; }));
             std::ostringstream entries;
             entries << std::setprecision(12);
             write_averages(entries, in_stage, samples_, scene_.flow, "      ");
