@@ -10,9 +10,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace test_support {
 
@@ -62,6 +64,30 @@ inline std::string read_file(const std::string& path)
 }
 
 // summary.json without the lines that measure wall time.
+using Row = std::map<std::string, double>;
+
+// timeseries.tsv as one row per output, {column: value}.
+inline std::vector<Row> read_series(const std::string& path)
+{
+    std::istringstream in(test_support::read_file(path));
+    std::string line;
+    std::vector<std::string> names;
+    std::vector<Row> rows;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream fields(line);
+        std::string f;
+        if (names.empty()) {
+            while (std::getline(fields, f, '\t')) names.push_back(f);
+            continue;
+        }
+        Row r;
+        for (std::size_t k = 0; std::getline(fields, f, '\t'); ++k) r[names.at(k)] = std::stod(f);
+        rows.push_back(r);
+    }
+    return rows;
+}
+
 inline std::string summary_without_wall_time(const std::string& dir)
 {
     std::istringstream in(read_file(dir + "/summary.json"));

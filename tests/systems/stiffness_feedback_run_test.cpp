@@ -19,28 +19,8 @@
 
 namespace {
 
-using Row = std::map<std::string, double>;
-
-std::vector<Row> read_series(const std::string& path)
-{
-    std::istringstream in(test_support::read_file(path));
-    std::string line;
-    std::vector<std::string> names;
-    std::vector<Row> rows;
-    while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#') continue;
-        std::istringstream fields(line);
-        std::string f;
-        if (names.empty()) {
-            while (std::getline(fields, f, '\t')) names.push_back(f);
-            continue;
-        }
-        Row r;
-        for (std::size_t k = 0; std::getline(fields, f, '\t'); ++k) r[names.at(k)] = std::stod(f);
-        rows.push_back(r);
-    }
-    return rows;
-}
+using test_support::Row;
+using test_support::read_series;
 
 double moved(double k, double measured, double target, double lo, double hi)
 {

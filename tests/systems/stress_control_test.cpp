@@ -11,8 +11,6 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
-#include <fstream>
-#include <map>
 #include <sstream>
 
 namespace {
@@ -39,27 +37,6 @@ double dissipative_stress_now(const engine::World& world)
 {
     const auto r = engine::response_functions(engine::stress_in_eta0_epsdot(world.stress.total()), world.flow);
     return engine::dissipative_stress(r.kappa, world.stress.rate);
-}
-
-// Columns of timeseries.tsv by name.
-std::map<std::string, std::vector<double>> read_series(const std::string& path)
-{
-    std::ifstream in(path);
-    std::string line;
-    std::vector<std::string> names;
-    std::map<std::string, std::vector<double>> columns;
-    while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#') continue;
-        std::istringstream fields(line);
-        std::string field;
-        if (names.empty()) {
-            while (std::getline(fields, field, '\t')) names.push_back(field);
-            continue;
-        }
-        for (std::size_t k = 0; std::getline(fields, field, '\t') && k < names.size(); ++k)
-            columns[names[k]].push_back(std::stod(field));
-    }
-    return columns;
 }
 
 TEST(StressControl, TheRateThatTheSplitPredictsGivesTheTargetWhenImposedOnTheState)
@@ -104,12 +81,12 @@ TEST(StressControl, EveryOutputRowHoldsTheTargetInEachFlow)
         auto r = test_support::setup_run(scene);
         std::ostringstream log;
         engine::run(scene, r->world, *r->program, log);
-        const auto series = read_series(scene.output.dir + "/timeseries.tsv");
-        ASSERT_EQ(series.at("strain").size(), 11u) << c.name;
+        const auto rows = test_support::read_series(scene.output.dir + "/timeseries.tsv");
+        ASSERT_EQ(rows.size(), 11u) << c.name;
         double lo = 1e300, hi = 0;
-        for (std::size_t k = 0; k < series.at("strain").size(); ++k) {
-            const double rate = series.at("rate")[k], kappa = series.at("kappa")[k];
-            EXPECT_NEAR(series.at("stress")[k] / target, 1.0, 1e-9) << c.name << " row " << k;
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            const double rate = rows[k].at("rate"), kappa = rows[k].at("kappa");
+            EXPECT_NEAR(rows[k].at("stress") / target, 1.0, 1e-9) << c.name << " row " << k;
             EXPECT_NEAR(engine::dissipative_stress(kappa, rate) / target, 1.0, 1e-8) << c.name << " row " << k;
             lo = std::min(lo, rate);
             hi = std::max(hi, rate);
