@@ -15,7 +15,7 @@ option(SUSPFLOW_BUILD_TESTS "Build the gtest suites" ON)
 option(SUSPFLOW_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SUSPFLOW_FUZZ "Build the libFuzzer targets (clang only; scripts/fuzz.sh)" OFF)
 option(SUSPFLOW_PYTHON "Build the Python module suspflow._core (pybind11; docs/python.md)" ON)
-# The engine's libraries also go into the Python module, a shared object.
+# The libraries also go into the Python module, a shared object.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -28,7 +28,10 @@ find_package(nlohmann_json REQUIRED)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 add_subdirectory(components)
-add_subdirectory(engine)
+add_subdirectory(model)
+add_subdirectory(io)
+add_subdirectory(packing)
+add_subdirectory(runtime)
 add_subdirectory(systems)
 add_subdirectory(apps)
 if(SUSPFLOW_PYTHON)

@@ -1,5 +1,5 @@
 add_executable(suspflow-init suspflow_init.cpp)
-target_link_libraries(suspflow-init PRIVATE suspflow_engine CLI11::CLI11)
+target_link_libraries(suspflow-init PRIVATE suspflow_runtime CLI11::CLI11)
 
 add_library(suspflow_run_app STATIC run_app.cpp)
 target_link_libraries(suspflow_run_app PUBLIC suspflow_systems CLI11::CLI11)

@@ -1,15 +1,15 @@
 #include "apps/run_app.hpp"
 
-#include "engine/checkpoint.hpp"
-#include "engine/configuration.hpp"
-#include "engine/error.hpp"
-#include "engine/interrupt.hpp"
-#include "engine/run.hpp"
-#include "engine/run_configuration.hpp"
-#include "engine/run_lock.hpp"
-#include "engine/run_output.hpp"
-#include "engine/scene_parser.hpp"
-#include "engine/world_setup.hpp"
+#include "io/checkpoint.hpp"
+#include "io/configuration.hpp"
+#include "model/error.hpp"
+#include "runtime/interrupt.hpp"
+#include "runtime/run.hpp"
+#include "io/run_configuration.hpp"
+#include "io/run_lock.hpp"
+#include "io/run_output.hpp"
+#include "io/scene_parser.hpp"
+#include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
 #include "systems/solve.hpp"
 
@@ -63,33 +63,33 @@ void restart_with_one_thread_libraries(char** argv)
     execv("/proc/self/exe", argv);   // returns only on failure: then run as we are
 }
 
-const char* flow_word(engine::FlowType flow)
+const char* flow_word(model::FlowType flow)
 {
-    return flow == engine::FlowType::shear ? "shear" : flow == engine::FlowType::extension ? "extension" : "mixed";
+    return flow == model::FlowType::shear ? "shear" : flow == model::FlowType::extension ? "extension" : "mixed";
 }
 
 // A scene file that names another flow is refused rather than silently run as this one.
-void refuse_another_flow(const std::string& scene_file, const std::vector<std::string>& sets, engine::FlowType flow)
+void refuse_another_flow(const std::string& scene_file, const std::vector<std::string>& sets, model::FlowType flow)
 {
-    engine::Scene own;
+    io::Scene own;
     try {
-        own = engine::parse_scene_file(scene_file, sets);   // without the app's flow
-    } catch (const engine::Error&) {
+        own = io::parse_scene_file(scene_file, sets);   // without the app's flow
+    } catch (const model::Error&) {
         return;   // no flow of its own, or bad input the full parse reports
     }
     if (own.flow == flow) return;
     const char* named = flow_word(own.flow);
-    throw engine::Error(scene_file + ": run.flow = \"" + named + "\" is another flow than this app's; run it with suspflow-" +
+    throw model::Error(scene_file + ": run.flow = \"" + named + "\" is another flow than this app's; run it with suspflow-" +
                         named + ", or remove run.flow from the scene");
 }
 
 // "rate 0.02", "stress 0.5" or "3 stages": what the run holds, for its first lines.
-std::string held_text(const engine::Scene& scene)
+std::string held_text(const io::Scene& scene)
 {
     char text[64];
     if (scene.stages.size() > 1)
         std::snprintf(text, sizeof text, "%zu stages", scene.stages.size());
-    else if (scene.control == engine::Control::stress)
+    else if (scene.control == model::Control::stress)
         std::snprintf(text, sizeof text, "stress %g", scene.stress);
     else
         std::snprintf(text, sizeof text, "rate %g", scene.rate);
@@ -98,7 +98,7 @@ std::string held_text(const engine::Scene& scene)
 
 }  // namespace
 
-int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char** argv)
+int run_flow_app(model::FlowType flow, const char* program_name, int argc, char** argv)
 {
     restart_with_one_thread_libraries(argv);
     const char* flow_name = flow_word(flow);
@@ -117,7 +117,7 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
                    "imposed stress eps_dot kappa in F_R(0)/a^2 (> 0): stress control, the rate follows (physics.md 8.7)")
         ->excludes("--rate");
     cli.add_option("--strain", strain, "total strain 2 eps_dot t (> 0)");
-    if (flow == engine::FlowType::mixed)
+    if (flow == model::FlowType::mixed)
         cli.add_option("--beta3", beta3, "vorticity parameter, 0 <= beta3 < 1 (0: planar extension; required)");
     cli.add_option("--config", config, "initial configuration file (replaces the generator)");
     cli.add_option("--seed", seed, "generator seed");
@@ -179,19 +179,19 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
         return message;
     };
 
-    engine::Scene scene;
+    io::Scene scene;
     try {
         if (!scene_file.empty()) refuse_another_flow(scene_file, sets, flow);
-        scene = scene_file.empty() ? engine::parse_scene_text(engine::default_scene_text(), "<default scene>", overrides)
-                                   : engine::parse_scene_file(scene_file, overrides);
-    } catch (const engine::Error& e) {
+        scene = scene_file.empty() ? io::parse_scene_text(io::default_scene_text(), "<default scene>", overrides)
+                                   : io::parse_scene_file(scene_file, overrides);
+    } catch (const model::Error& e) {
         std::cerr << program_name << ": " << as_typed(e.what()) << '\n';
         return 2;
     }
 
     try {
-        if (const auto note = engine::thicken_thin_generator_box(scene)) std::cerr << program_name << ": " << *note << '\n';
-    } catch (const engine::Error& e) {
+        if (const auto note = runtime::thicken_thin_generator_box(scene)) std::cerr << program_name << ": " << *note << '\n';
+    } catch (const model::Error& e) {
         std::cerr << program_name << ": " << e.what() << '\n';
         return 2;
     }
@@ -202,10 +202,10 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     const std::string summary = scene.output.dir + "/summary.json";
     if (check) {
         try {
-            engine::check_scene_configuration(scene);
+            runtime::check_scene_configuration(scene);
             // The folder as a run would find it: occupied needs --resume or --overwrite.
-            if (!resume) engine::refuse_occupied_run_folder(scene.output.dir, scene.output.overwrite);
-        } catch (const engine::Error& e) {
+            if (!resume) io::refuse_occupied_run_folder(scene.output.dir, scene.output.overwrite);
+        } catch (const model::Error& e) {
             std::cerr << program_name << ": " << e.what() << '\n';
             return 2;
         }
@@ -219,30 +219,30 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
     }
 
     try {
-        if (!resume) engine::refuse_occupied_run_folder(scene.output.dir, scene.output.overwrite);
-    } catch (const engine::Error& e) {
+        if (!resume) io::refuse_occupied_run_folder(scene.output.dir, scene.output.overwrite);
+    } catch (const model::Error& e) {
         std::cerr << program_name << ": " << e.what() << '\n';
         return 2;
     }
     // A bad configuration file (or generator box) is bad input, found before the folder is touched;
     // a run resumed from a checkpoint takes its particles from there instead.
-    if (!(resume && engine::has_checkpoint(scene.output.dir))) {
+    if (!(resume && io::has_checkpoint(scene.output.dir))) {
         try {
-            engine::check_scene_configuration(scene);
-        } catch (const engine::Error& e) {
+            runtime::check_scene_configuration(scene);
+        } catch (const model::Error& e) {
             std::cerr << program_name << ": " << e.what() << '\n';
             return 2;
         }
     }
     // The folder's one owner from here to the process's end, before anything in it is read for a
     // resume or written; --print-schedule touches no folder.
-    std::optional<engine::RunFolderLock> lock;
+    std::optional<io::RunFolderLock> lock;
     try {
         if (!print_schedule) lock.emplace(scene.output.dir);
-    } catch (const engine::RunFolderBusy& e) {
+    } catch (const io::RunFolderBusy& e) {
         std::cerr << program_name << ": " << e.what() << '\n';
-        return engine::run_folder_busy_status;
-    } catch (const engine::Error& e) {
+        return io::run_folder_busy_status;
+    } catch (const model::Error& e) {
         std::cerr << program_name << ": " << e.what() << '\n';
         return 3;
     }
@@ -256,41 +256,41 @@ int run_flow_app(engine::FlowType flow, const char* program_name, int argc, char
         tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n_threads));
         systems::set_blas_threads(1);   // TBB owns the cores
 
-        engine::Configuration config_data;
+        io::Configuration config_data;
         try {
             // A resumed run takes its particles from the checkpoint: no packing to regenerate.
-            config_data = resume && engine::has_checkpoint(scene.output.dir)
-                               ? engine::checkpoint_configuration(scene.output.dir)
-                               : engine::scene_configuration(scene);   // a bad configuration is bad input
-        } catch (const engine::Error& e) {
+            config_data = resume && io::has_checkpoint(scene.output.dir)
+                               ? io::checkpoint_configuration(scene.output.dir)
+                               : runtime::scene_configuration(scene);   // a bad configuration is bad input
+        } catch (const model::Error& e) {
             std::cerr << program_name << ": " << e.what() << '\n';
             return 2;
         }
-        engine::World world;
-        engine::setup_world(world, scene, config_data);
+        components::World world;
+        runtime::setup_world(world, scene, config_data);
         auto program = systems::make_program(scene, world);
         if (print_schedule) {
             std::cout << program->schedule_dot();
             return 0;
         }
-        engine::prepare_run_folder(scene.output.dir, scene.output.overwrite || resume);
-        engine::keep_configuration_in_run_folder(scene, scene.output.dir, resume);
+        io::prepare_run_folder(scene.output.dir, scene.output.overwrite || resume);
+        io::keep_configuration_in_run_folder(scene, scene.output.dir, resume);
         std::cerr << program_name << ": " << flow_name << ", N = " << world.particles.size() << ", "
-                  << held_text(scene) << ", strain " << scene.strain << ", kn " << engine::resolved_kn(scene) << ", "
+                  << held_text(scene) << ", strain " << scene.strain << ", kn " << io::resolved_kn(scene) << ", "
                   << n_threads << " threads -> " << scene.output.dir << '\n';
-        engine::watch_interrupts();
-        engine::RunOptions options;
+        runtime::watch_interrupts();
+        runtime::RunOptions options;
         options.resume = resume;
-        const auto result = engine::run(scene, world, *program, std::cerr, options);
-        if (result.status == engine::RunStatus::interrupted) return engine::run_interrupted_status;
+        const auto result = runtime::run(scene, world, *program, std::cerr, options);
+        if (result.status == runtime::RunStatus::interrupted) return runtime::run_interrupted_status;
         std::printf("%s: kappa/eta0 = %.4g +- %.2g (strain %.3g, %ld steps, %.1f s) -> %s/summary.json\n", flow_name,
                     result.kappa_mean, result.kappa_sem, world.clock.time, result.steps, result.wall_seconds,
                     scene.output.dir.c_str());
         return 0;
-    } catch (const engine::NumericalFailure& e) {
+    } catch (const model::NumericalFailure& e) {
         std::cerr << program_name << ": " << e.what() << '\n';
         return 4;
-    } catch (const engine::Error& e) {
+    } catch (const model::Error& e) {
         std::cerr << program_name << ": " << e.what() << '\n';
         return 3;
     }

@@ -1,11 +1,11 @@
 // suspflow_init.cpp: the suspflow-init command: writes a random overlap-free configuration
-// (engine/packing.hpp, physics.md 12) to a file in the format of engine/configuration.hpp.
+// (packing/packing.hpp, physics.md 12) to a file in the format of io/configuration.hpp.
 // Errors go to stderr as one "suspflow-init: <message>" line, exit status 2.
-#include "engine/cell_geometry.hpp"
-#include "engine/configuration.hpp"
-#include "engine/error.hpp"
-#include "engine/packing.hpp"
-#include "engine/scene.hpp"
+#include "model/cell_geometry.hpp"
+#include "io/configuration.hpp"
+#include "model/error.hpp"
+#include "packing/packing.hpp"
+#include "io/scene.hpp"
 
 #include <CLI/CLI.hpp>
 #include <oneapi/tbb/global_control.h>
@@ -23,7 +23,7 @@
 namespace {
 
 // Verlet skin assumed for the thin-box check: the default numerics.skin.
-const double typical_skin = engine::NumericsSpec{}.skin;
+const double typical_skin = io::NumericsSpec{}.skin;
 
 // "5:5:1" -> {5, 5, 1}; every entry a positive finite number.
 std::array<double, 3> parse_aspect(const std::string& text)
@@ -41,12 +41,12 @@ std::array<double, 3> parse_aspect(const std::string& text)
             used = 0;
         }
         if (used == 0 || used != part.size() || !(aspect[d] > 0) || !std::isfinite(aspect[d]))
-            throw engine::Error("--aspect " + text +
+            throw model::Error("--aspect " + text +
                                 " is not valid; expected three positive numbers Lx:Ly:Lz such as 5:5:1");
         begin = end + 1;
         if (d == 2) return aspect;
     }
-    throw engine::Error("--aspect " + text +
+    throw model::Error("--aspect " + text +
                         " is not valid; expected three positive numbers Lx:Ly:Lz such as 5:5:1");
 }
 
@@ -63,7 +63,7 @@ int main(int argc, char** argv)
 {
     CLI::App app{"suspflow-init: write a random overlap-free packing of mono- or bidisperse "
                  "spheres (physics.md 12) as a configuration file"};
-    engine::GeneratorSpec spec;
+    io::GeneratorSpec spec;
     std::string aspect_text = "5:5:1";
     std::string out;
     double lub_max_gap = 0.5;
@@ -108,16 +108,16 @@ int main(int argc, char** argv)
         const auto start = std::chrono::steady_clock::now();
         spec.aspect = parse_aspect(aspect_text);
         if (!(lub_max_gap > 0) || !std::isfinite(lub_max_gap))
-            throw engine::Error("--lub-max-gap " + fmt(lub_max_gap) +
+            throw model::Error("--lub-max-gap " + fmt(lub_max_gap) +
                                 " is out of range; expected h_max > 0");
         if (threads < 0)
-            throw engine::Error("--threads " + std::to_string(threads) +
+            throw model::Error("--threads " + std::to_string(threads) +
                                 " is out of range; expected 0 (all cores) or more");
         if (std::filesystem::exists(out) && !overwrite)
-            throw engine::Error(out + " exists; pass --overwrite to replace it");
+            throw model::Error(out + " exists; pass --overwrite to replace it");
         const auto dir = std::filesystem::path(out).parent_path();
         if (!dir.empty() && !std::filesystem::is_directory(dir))
-            throw engine::Error(out + ": folder " + dir.string() + " does not exist");
+            throw model::Error(out + ": folder " + dir.string() + " does not exist");
 
         std::unique_ptr<tbb::global_control> limit;
         if (threads > 0)
@@ -128,25 +128,25 @@ int main(int argc, char** argv)
         const double interaction_range = (2.0 + lub_max_gap) * spec.size_ratio + typical_skin;
         if (beta3) {
             if (!(*beta3 >= 0 && *beta3 < 1))
-                throw engine::Error("--beta3 " + fmt(*beta3) + " is out of range; expected 0 <= beta3 < 1");
-            const double area = spec.aspect[0] * spec.aspect[1], ratio = engine::mixed_aspect(*beta3);
+                throw model::Error("--beta3 " + fmt(*beta3) + " is out of range; expected 0 <= beta3 < 1");
+            const double area = spec.aspect[0] * spec.aspect[1], ratio = model::mixed_aspect(*beta3);
             spec.aspect = {std::sqrt(area * ratio), std::sqrt(area / ratio), spec.aspect[2]};
         }
         if (aspect_option->count() == 0)
-            if (const auto note = engine::thicken_thin_box(spec, interaction_range))
+            if (const auto note = packing::thicken_thin_box(spec, interaction_range))
                 std::cerr << "suspflow-init: note: " << *note << '\n';
-        const auto config = engine::generate_packing(spec, interaction_range);
-        engine::write_configuration(out, config);
+        const auto config = packing::generate_packing(spec, interaction_range);
+        io::write_configuration(out, config);
 
-        const auto counts = engine::species_counts(spec);
+        const auto counts = packing::species_counts(spec);
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::cout << out << ": N = " << spec.n << " (N1 = " << counts.small
                   << ", N2 = " << counts.large << "), box " << fmt(config.lx) << " x "
                   << fmt(config.ly) << " x " << fmt(config.lz) << " a, max overlap "
-                  << fmt(engine::max_surface_overlap(config), 3) << " a, " << fmt(seconds, 3)
+                  << fmt(io::max_surface_overlap(config), 3) << " a, " << fmt(seconds, 3)
                   << " s\n";
-    } catch (const engine::Error& e) {
+    } catch (const model::Error& e) {
         std::cerr << "suspflow-init: " << e.what() << "\n";
         return 2;
     } catch (const std::exception& e) {

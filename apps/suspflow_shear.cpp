@@ -3,5 +3,5 @@
 
 int main(int argc, char** argv)
 {
-    return apps::run_flow_app(engine::FlowType::shear, "suspflow-shear", argc, argv);
+    return apps::run_flow_app(model::FlowType::shear, "suspflow-shear", argc, argv);
 }

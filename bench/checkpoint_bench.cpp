@@ -5,8 +5,8 @@
 // (tmp + fsync + rename), parse, and restore; counters: checkpoint_MB, bytes/particle,
 // step_s (one full step for scale).
 #include "bench/bench_support.hpp"
-#include "engine/checkpoint.hpp"
-#include "engine/world_setup.hpp"
+#include "io/checkpoint.hpp"
+#include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
 #include "systems/solve.hpp"
 
@@ -21,9 +21,9 @@
 namespace {
 
 struct Prepared {
-    engine::Scene scene;
-    engine::World world;
-    std::unique_ptr<engine::StepProgram> program;
+    io::Scene scene;
+    components::World world;
+    std::unique_ptr<runtime::StepProgram> program;
     double step_seconds = 0;
 };
 
@@ -34,7 +34,7 @@ Prepared& prepared(int n)
     if (p) return *p;
     p = std::make_unique<Prepared>();
     p->scene.rate = 0.02;
-    engine::setup_world(p->world, p->scene, bench_support::packing(n));
+    runtime::setup_world(p->world, p->scene, bench_support::packing(n));
     p->program = systems::make_program(p->scene, p->world);
     p->program->initialise(p->world);
     p->world.integrator.next_stop = 1e300;
@@ -56,9 +56,9 @@ void serialise(benchmark::State& state)
 {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     auto& p = prepared(static_cast<int>(state.range(0)));
-    engine::LoopState loop;
+    io::LoopState loop;
     std::string bytes;   // reused, as in the run loop
-    for (auto _ : state) engine::serialize_checkpoint(p.world, loop, "scene", bytes);
+    for (auto _ : state) io::serialize_checkpoint(p.world, loop, "scene", bytes);
     counters(state, p, bytes.size());
 }
 
@@ -66,10 +66,10 @@ void write(benchmark::State& state)
 {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     auto& p = prepared(static_cast<int>(state.range(0)));
-    const std::string bytes = engine::serialize_checkpoint(p.world, engine::LoopState{}, "scene");
+    const std::string bytes = io::serialize_checkpoint(p.world, io::LoopState{}, "scene");
     const auto dir = std::filesystem::temp_directory_path() / "suspflow_checkpoint_bench";
     std::filesystem::create_directories(dir);
-    for (auto _ : state) engine::write_checkpoint(dir.string(), bytes);
+    for (auto _ : state) io::write_checkpoint(dir.string(), bytes);
     std::filesystem::remove_all(dir);
     counters(state, p, bytes.size());
 }
@@ -78,13 +78,13 @@ void parse_and_restore(benchmark::State& state)
 {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     auto& p = prepared(static_cast<int>(state.range(0)));
-    const std::string bytes = engine::serialize_checkpoint(p.world, engine::LoopState{}, "scene");
-    engine::World world;
-    engine::setup_world(world, p.scene, bench_support::packing(static_cast<int>(state.range(0))));
+    const std::string bytes = io::serialize_checkpoint(p.world, io::LoopState{}, "scene");
+    components::World world;
+    runtime::setup_world(world, p.scene, bench_support::packing(static_cast<int>(state.range(0))));
     auto program = systems::make_program(p.scene, world);
     for (auto _ : state) {
-        engine::LoopState loop;
-        engine::parse_checkpoint(bytes, "bench", "scene", world, loop);
+        io::LoopState loop;
+        io::parse_checkpoint(bytes, "bench", "scene", world, loop);
         program->restore(world);
     }
     counters(state, p, bytes.size());

@@ -3,8 +3,8 @@
 // Arguments: N, threads, flow (0 shear, 1 extension); names carry "/N/" for the smoke filter.
 #include "systems/neighbours.hpp"
 
-#include "engine/cell_geometry.hpp"
-#include "engine/flow_setup.hpp"
+#include "model/cell_geometry.hpp"
+#include "model/flow_setup.hpp"
 
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>
@@ -20,19 +20,19 @@ using components::CellKind;
 
 // N monodisperse spheres at uniform random positions in a 5:5:2 cell at a moderate strain
 // (shear: strain 0.7; extension: eps = 0.6 of the 0.96 period).
-engine::World make_world(std::size_t n, CellKind kind)
+components::World make_world(std::size_t n, CellKind kind)
 {
-    engine::World w;
+    components::World w;
     const double l = std::cbrt(static_cast<double>(n) * 4.0 / 3.0 * M_PI / 0.55 / 0.4);
-    w.cell = engine::make_cell(kind, l, l, 0.4 * l);
-    w.flow = kind == CellKind::lees_edwards ? engine::make_shear_flow() : engine::make_extension_flow();
-    engine::advance_cell(w.cell, w.flow, kind == CellKind::lees_edwards ? 0.7 : 1.2);
+    w.cell = model::make_cell(kind, l, l, 0.4 * l);
+    w.flow = kind == CellKind::lees_edwards ? model::make_shear_flow() : model::make_extension_flow();
+    model::advance_cell(w.cell, w.flow, kind == CellKind::lees_edwards ? 0.7 : 1.2);
     w.particles.resize(n);
     std::mt19937_64 rng(n);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (std::size_t q = 0; q < n; ++q)
         w.particles.position.col(static_cast<Eigen::Index>(q)) =
-            engine::wrap(w.cell, w.cell.basis * Eigen::Vector3d(u(rng), u(rng), u(rng)));
+            model::wrap(w.cell, w.cell.basis * Eigen::Vector3d(u(rng), u(rng), u(rng)));
     return w;
 }
 
@@ -41,7 +41,7 @@ CellKind kind_of(const benchmark::State& state)
     return state.range(2) == 0 ? CellKind::lees_edwards : CellKind::kraynik_reinelt;
 }
 
-void set_rates(benchmark::State& state, const engine::World& w)
+void set_rates(benchmark::State& state, const components::World& w)
 {
     state.counters["pairs"] = static_cast<double>(w.pairs.size());
     state.counters["pairs/s"] =
@@ -53,7 +53,7 @@ void set_rates(benchmark::State& state, const engine::World& w)
 void BM_NeighbourRebuild(benchmark::State& state)
 {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(1)));
-    engine::World w = make_world(static_cast<std::size_t>(state.range(0)), kind_of(state));
+    components::World w = make_world(static_cast<std::size_t>(state.range(0)), kind_of(state));
     systems::Neighbours nbrs;
     nbrs.rebuild(w);
     for (auto _ : state) {
@@ -68,7 +68,7 @@ void BM_NeighbourRebuild(benchmark::State& state)
 void BM_PairGeometryUpdate(benchmark::State& state)
 {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(1)));
-    engine::World w = make_world(static_cast<std::size_t>(state.range(0)), kind_of(state));
+    components::World w = make_world(static_cast<std::size_t>(state.range(0)), kind_of(state));
     systems::Neighbours nbrs;
     nbrs.rebuild(w);
     auto& pairs = w.pairs;
@@ -79,7 +79,7 @@ void BM_PairGeometryUpdate(benchmark::State& state)
             for (std::size_t p = range.begin(); p != range.end(); ++p) {
                 const auto c = static_cast<Eigen::Index>(p);
                 const auto i = pairs.i[p], j = pairs.j[p];
-                const auto image = engine::minimum_image(w.cell, x.col(j) - x.col(i));
+                const auto image = model::minimum_image(w.cell, x.col(j) - x.col(i));
                 const double distance = image.r.norm();
                 pairs.r.col(c) = image.r;
                 pairs.shift.col(c) = image.shift;

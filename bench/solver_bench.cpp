@@ -6,7 +6,7 @@
 // block-Jacobi preconditioner of the iterative paths as counters (the inputs and calibration of
 // the automatic solver's cost model, solve.hpp).  Args: N, ordering.
 #include "bench/bench_support.hpp"
-#include "engine/world_setup.hpp"
+#include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
 #include "systems/solve.hpp"
 
@@ -18,18 +18,18 @@
 
 namespace {
 
-engine::Ordering ordering_of(long k)
+model::Ordering ordering_of(long k)
 {
-    return k == 0 ? engine::Ordering::amd : k == 1 ? engine::Ordering::metis : engine::Ordering::cholmod;
+    return k == 0 ? model::Ordering::amd : k == 1 ? model::Ordering::metis : model::Ordering::cholmod;
 }
 
 // A world 20 steps into a run (pairs, contacts, resistance blocks current).
-engine::World stepped_world(int n)
+components::World stepped_world(int n)
 {
-    engine::Scene scene;
+    io::Scene scene;
     scene.rate = 0.02;
-    engine::World world;
-    engine::setup_world(world, scene, bench_support::packing(n));
+    components::World world;
+    runtime::setup_world(world, scene, bench_support::packing(n));
     auto program = systems::make_program(scene, world);
     program->initialise(world);
     world.integrator.next_stop = 1e300;
@@ -41,13 +41,13 @@ void factorise(benchmark::State& state)
 {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
     systems::set_blas_threads(1);
-    static std::map<int, engine::World> worlds;
+    static std::map<int, components::World> worlds;
     const int n = static_cast<int>(state.range(0));
     if (!worlds.count(n)) worlds.emplace(n, stepped_world(n));
-    engine::World world = worlds.at(n);
+    components::World world = worlds.at(n);
     systems::SolveOptions options;
     options.ordering = ordering_of(state.range(1));
-    options.solver = engine::Solver::direct;
+    options.solver = model::Solver::direct;
     systems::Solve solve(options);
     solve(world);   // analysis + first factorisation
     const auto lin0 = world.linear;
@@ -89,7 +89,7 @@ void factorise(benchmark::State& state)
 
     // Whole block-Jacobi iterations (mat-vec, preconditioner and vector work), each solve from a
     // zero start, and the automatic switch's break-even for this matrix.
-    options.solver = engine::Solver::block_jacobi;
+    options.solver = model::Solver::block_jacobi;
     systems::Solve jacobi_solve(options);
     auto& lin = world.linear;
     const auto iterations_before = lin.pcg_iterations;

@@ -4,7 +4,7 @@
 // Args: N, flow (0 shear, 1 extension), threads, solver (0 direct, 1 pcg: the scene default,
 // 2 block-Jacobi).
 #include "bench/bench_support.hpp"
-#include "engine/world_setup.hpp"
+#include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
 #include "systems/solve.hpp"
 
@@ -36,21 +36,21 @@ int blas_threads()
     return v ? std::max(1, std::atoi(v)) : 1;
 }
 
-engine::Solver solver_of(long k)
+model::Solver solver_of(long k)
 {
-    return k == 0 ? engine::Solver::direct : k == 1 ? engine::Solver::pcg : engine::Solver::block_jacobi;
+    return k == 0 ? model::Solver::direct : k == 1 ? model::Solver::pcg : model::Solver::block_jacobi;
 }
 
-void run_steps(benchmark::State& state, int n, bool shear, engine::Solver solver)
+void run_steps(benchmark::State& state, int n, bool shear, model::Solver solver)
 {
     systems::set_blas_threads(blas_threads());
     state.counters["blas_threads"] = blas_threads();
-    engine::Scene scene;
-    scene.flow = shear ? engine::FlowType::shear : engine::FlowType::extension;
+    io::Scene scene;
+    scene.flow = shear ? model::FlowType::shear : model::FlowType::extension;
     scene.rate = 0.02;
     scene.numerics.solver = solver;
-    engine::World world;
-    engine::setup_world(world, scene, bench_support::packing(n));
+    components::World world;
+    runtime::setup_world(world, scene, bench_support::packing(n));
     auto program = systems::make_program(scene, world);
     program->initialise(world);
     world.integrator.next_stop = 1e300;

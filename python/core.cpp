@@ -3,17 +3,17 @@
 // same outputs), step() advances the state without outputs, and the arrays are read-only numpy
 // views of the engine's memory.  The GIL is released while the engine steps; Ctrl-C stops a run
 // at the end of the step with a checkpoint, as SIGINT stops the apps.
-#include "engine/checkpoint.hpp"
-#include "engine/configuration.hpp"
-#include "engine/error.hpp"
-#include "engine/run.hpp"
-#include "engine/run_configuration.hpp"
-#include "engine/run_lock.hpp"
-#include "engine/run_output.hpp"
-#include "engine/scene_parser.hpp"
-#include "engine/state_checks.hpp"
-#include "engine/units.hpp"
-#include "engine/world_setup.hpp"
+#include "io/checkpoint.hpp"
+#include "io/configuration.hpp"
+#include "model/error.hpp"
+#include "runtime/run.hpp"
+#include "io/run_configuration.hpp"
+#include "io/run_lock.hpp"
+#include "io/run_output.hpp"
+#include "io/scene_parser.hpp"
+#include "runtime/state_checks.hpp"
+#include "model/units.hpp"
+#include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
 #include "systems/solve.hpp"
 
@@ -64,30 +64,30 @@ public:
     Simulation(const std::string& text, const std::string& source, const std::string& path,
                const std::vector<std::string>& overrides)
     {
-        scene_ = path.empty() ? engine::parse_scene_text(text, source, overrides)
-                              : engine::parse_scene_file(path, overrides);
-        if (const auto note = engine::thicken_thin_generator_box(scene_)) notes_.push_back(*note);
-        engine::check_scene_configuration(scene_);
-        configuration_ = engine::scene_configuration(scene_);
+        scene_ = path.empty() ? io::parse_scene_text(text, source, overrides)
+                              : io::parse_scene_file(path, overrides);
+        if (const auto note = runtime::thicken_thin_generator_box(scene_)) notes_.push_back(*note);
+        runtime::check_scene_configuration(scene_);
+        configuration_ = runtime::scene_configuration(scene_);
         build();
     }
 
-    const engine::Scene& scene() const { return scene_; }
-    engine::World& world() { return world_; }
+    const io::Scene& scene() const { return scene_; }
+    components::World& world() { return world_; }
 
     // The apps' run: the scene's folder, its outputs, a checkpoint at Ctrl-C.  Returns the
     // run's status ("complete", "interrupted") and its kappa.
     py::dict run(double strain, bool resume, const std::function<void(double)>& progress, bool verbose)
     {
-        if (stepped_) throw engine::Error("run(): step() has moved this simulation; make a new Simulation to run the scene");
+        if (stepped_) throw model::Error("run(): step() has moved this simulation; make a new Simulation to run the scene");
         if (strain > 0 && strain != scene_.strain) {   // as --strain would set it
-            if (!scene_.stages.empty()) throw engine::Error("run(strain=...): a sequence lasts its stages' strains");
+            if (!scene_.stages.empty()) throw model::Error("run(strain=...): a sequence lasts its stages' strains");
             if (scene_.output.transient && *scene_.output.transient >= strain)
-                throw engine::Error("run(strain=" + std::to_string(strain) + "): output.transient = " +
+                throw model::Error("run(strain=" + std::to_string(strain) + "): output.transient = " +
                                     std::to_string(*scene_.output.transient) + " is out of range; expected 0 <= transient < strain");
             scene_.strain = strain;
         } else if (!(strain >= 0) || std::isinf(strain)) {
-            throw engine::Error("run(strain=" + std::to_string(strain) + "): expected strain > 0");
+            throw model::Error("run(strain=" + std::to_string(strain) + "): expected strain > 0");
         }
         const std::string summary = scene_.output.dir + "/summary.json";
         py::dict out;
@@ -95,19 +95,19 @@ public:
             out["status"] = "complete already";
             return out;
         }
-        engine::RunFolderLock lock(scene_.output.dir);
-        if (resume && engine::has_checkpoint(scene_.output.dir)) {   // the particles come from the checkpoint
-            configuration_ = engine::checkpoint_configuration(scene_.output.dir);
+        io::RunFolderLock lock(scene_.output.dir);
+        if (resume && io::has_checkpoint(scene_.output.dir)) {   // the particles come from the checkpoint
+            configuration_ = io::checkpoint_configuration(scene_.output.dir);
             build();
         }
-        engine::prepare_run_folder(scene_.output.dir, scene_.output.overwrite || resume);
-        engine::keep_configuration_in_run_folder(scene_, scene_.output.dir, resume);
+        io::prepare_run_folder(scene_.output.dir, scene_.output.overwrite || resume);
+        io::keep_configuration_in_run_folder(scene_, scene_.output.dir, resume);
         bool interrupted = false;
-        engine::RunOptions options;
+        runtime::RunOptions options;
         options.resume = resume;
         options.terminal_progress = verbose;
         options.stop_requested = [&] { return interrupted; };
-        options.after_step = [&](const engine::World& world) {
+        options.after_step = [&](const components::World& world) {
             py::gil_scoped_acquire gil;
             if (PyErr_CheckSignals() != 0) {   // Ctrl-C: finish this step, checkpoint, stop
                 PyErr_Clear();
@@ -116,13 +116,13 @@ public:
             if (progress && world.integrator.landed_on_stop) progress(world.clock.time);
         };
         std::ostringstream quiet;
-        engine::RunResult result;
+        runtime::RunResult result;
         {
             py::gil_scoped_release released;
-            result = engine::run(scene_, world_, *program_, verbose ? static_cast<std::ostream&>(std::cerr) : quiet, options);
+            result = runtime::run(scene_, world_, *program_, verbose ? static_cast<std::ostream&>(std::cerr) : quiet, options);
         }
         ran_ = true;
-        if (result.status == engine::RunStatus::interrupted) {
+        if (result.status == runtime::RunStatus::interrupted) {
             const std::string message = "interrupted at strain " + std::to_string(world_.clock.time) +
                                         ": checkpoint written to " + scene_.output.dir +
                                         "/checkpoint.bin; run(resume=True) continues";
@@ -140,7 +140,7 @@ public:
     // n steps of the scene's integrator, no outputs.
     void step(long n)
     {
-        if (ran_) throw engine::Error("step(): run() has finished this simulation's run; make a new Simulation");
+        if (ran_) throw model::Error("step(): run() has finished this simulation's run; make a new Simulation");
         py::gil_scoped_release released;
         if (!initialised_) {
             program_->initialise(world_);
@@ -151,7 +151,7 @@ public:
             world_.integrator.next_stop = std::numeric_limits<double>::infinity();
             program_->request_stress(true);
             program_->step(world_);
-            engine::check_state(world_, scene_);
+            runtime::check_state(world_, scene_);
         }
         stepped_ = true;
     }
@@ -159,10 +159,10 @@ public:
     const std::vector<std::string>& notes() const { return notes_; }
 
 private:
-    engine::Scene scene_;
-    engine::Configuration configuration_;
-    engine::World world_;
-    std::unique_ptr<engine::StepProgram> program_;
+    io::Scene scene_;
+    io::Configuration configuration_;
+    components::World world_;
+    std::unique_ptr<runtime::StepProgram> program_;
     std::unique_ptr<tbb::global_control> threads_;
     std::vector<std::string> notes_;
     bool initialised_ = false, stepped_ = false, ran_ = false;
@@ -173,8 +173,8 @@ private:
         threads_ = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                          static_cast<std::size_t>(n));
         systems::set_blas_threads(1);   // TBB owns the cores, as in the apps
-        world_ = engine::World{};
-        engine::setup_world(world_, scene_, configuration_);
+        world_ = components::World{};
+        runtime::setup_world(world_, scene_, configuration_);
         program_ = systems::make_program(scene_, world_);
     }
 };
@@ -184,14 +184,14 @@ private:
 PYBIND11_MODULE(_core, m)
 {
     m.doc() = "suspflow's engine: Simulation(scene) runs, steps and shows a dense suspension (docs/python.md)";
-    static py::exception<engine::Error> scene_error(m, "EngineError", PyExc_ValueError);
-    static py::exception<engine::NumericalFailure> numerical(m, "NumericalFailure", PyExc_RuntimeError);
+    static py::exception<model::Error> scene_error(m, "EngineError", PyExc_ValueError);
+    static py::exception<model::NumericalFailure> numerical(m, "NumericalFailure", PyExc_RuntimeError);
     py::register_exception_translator([](std::exception_ptr p) {
         try {
             if (p) std::rethrow_exception(p);
-        } catch (const engine::NumericalFailure& e) {
+        } catch (const model::NumericalFailure& e) {
             PyErr_SetString(numerical.ptr(), e.what());
-        } catch (const engine::Error& e) {
+        } catch (const model::Error& e) {
             PyErr_SetString(scene_error.ptr(), e.what());
         }
     });
@@ -204,7 +204,7 @@ PYBIND11_MODULE(_core, m)
         .def("step", &Simulation::step, py::arg("n") = 1)
         .def_property_readonly("notes", &Simulation::notes)
         .def_property_readonly("run_folder", [](const Simulation& s) { return s.scene().output.dir; })
-        .def_property_readonly("scene_toml", [](const Simulation& s) { return engine::scene_to_toml(s.scene()); })
+        .def_property_readonly("scene_toml", [](const Simulation& s) { return io::scene_to_toml(s.scene()); })
         .def_property_readonly("strain", [](Simulation& s) { return s.world().clock.time; })
         .def_property_readonly("steps", [](Simulation& s) { return s.world().clock.step; })
         .def_property_readonly("rate", [](Simulation& s) { return s.world().control.rate; })
@@ -226,7 +226,7 @@ PYBIND11_MODULE(_core, m)
         .def_property_readonly("pair_sliding", [](py::object self) { return vector_view(self.cast<Simulation&>().world().pairs.sliding, self); })
         .def_property_readonly("stress", [](Simulation& s) {
             // The total stress of the latest solve in eta0 eps_dot (a copy: it is a sum of parts).
-            const Eigen::Matrix3d sigma = engine::stress_in_eta0_epsdot(s.world().stress.total());
+            const Eigen::Matrix3d sigma = model::stress_in_eta0_epsdot(s.world().stress.total());
             py::array_t<double> a({3, 3});
             for (int r = 0; r < 3; ++r)
                 for (int c = 0; c < 3; ++c) a.mutable_at(r, c) = sigma(r, c);
@@ -244,13 +244,13 @@ PYBIND11_MODULE(_core, m)
         })
         .def_property_readonly("response", [](Simulation& s) {
             const auto& w = s.world();
-            const auto f = engine::response_functions(engine::stress_in_eta0_epsdot(w.stress.total()), w.flow);
+            const auto f = model::response_functions(model::stress_in_eta0_epsdot(w.stress.total()), w.flow);
             py::dict d;
             d["kappa"] = f.kappa;
             d["lambda0"] = f.lambda0;
             d["lambda3"] = f.lambda3;
             d["pressure"] = f.pressure;
-            d["angle"] = f.angle * 180.0 / engine::pi;
+            d["angle"] = f.angle * 180.0 / model::pi;
             d["contacts"] = w.stress.contacts;
             return d;
         });

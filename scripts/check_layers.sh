@@ -1,15 +1,36 @@
 #!/bin/sh
 # check_layers.sh: the include direction of design.md 2, checked on every source file.
-# components: std and Eigen only; engine: no systems/ or apps/; systems: never each other
-# (only their own header and systems/shared/), except systems/schedule.cpp.
+#   components  std and Eigen only
+#   model       components
+#   io          components, model
+#   packing     components, model, io
+#   runtime     components, model, io, packing
+#   systems     components, model, runtime; never each other (only their own header and
+#               systems/shared/), except systems/schedule, which also reads the scene (io)
+# Nothing below apps/ includes apps/, python/, tests/ or bench/.
 set -u
 cd "$(dirname "$0")/.."
+upward() {   # upward FOLDER ALLOWED...: includes of FOLDER's files outside ALLOWED
+    dir=$1; shift
+    allowed=$(printf '%s|' "$@" "$dir"); allowed=${allowed%|}
+    for f in "$dir"/*.hpp "$dir"/*.cpp; do
+        [ -e "$f" ] || continue
+        grep -H -E '#include "' "$f" | grep -v -E "#include \"($allowed)/"
+    done
+}
 out=$(
   for f in components/*.hpp; do grep -H '#include' "$f" | grep -v -E '#include (<Eigen/|<(array|cstdint|cstddef|vector|string|optional)>|"components/)'; done
-  for f in engine/*.hpp engine/*.cpp; do grep -H -E '#include "(systems|apps)/' "$f"; done
-  for f in systems/*.hpp systems/*.cpp; do
-      base=$(basename "$f"); stem=${base%.*}; [ "$stem" = schedule ] && continue
-      grep -H -E '#include "systems/' "$f" | grep -v -E "\"systems/(shared/|$stem\\.hpp)"
+  upward model components
+  upward io components model
+  upward packing components model io
+  upward runtime components model io packing
+  for f in systems/*.hpp systems/*.cpp systems/shared/*.hpp systems/shared/*.cpp; do
+      base=$(basename "$f"); stem=${base%.*}
+      if [ "$stem" = schedule ]; then
+          grep -H -E '#include "' "$f" | grep -v -E '#include "(components|model|io|runtime|systems)/'
+          continue
+      fi
+      grep -H -E '#include "' "$f" | grep -v -E "#include \"(components|model|runtime)/|\"systems/(shared/|$stem\\.hpp)"
   done
 )
 [ -z "$out" ] && { echo "layers: ok"; exit 0; }

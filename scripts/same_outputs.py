@@ -91,8 +91,8 @@ def read(path):
 
 
 def scene_less_folder(data, drop):
-    """scene.toml less the keys that name the run folder (and `drop`)."""
-    keys = ("dir = ",) + drop
+    """scene.toml less the lines that name the run folder and the scene file (and `drop`)."""
+    keys = ("dir = ", "# Resolved scene (from ") + drop
     return [line for line in data.decode().splitlines() if not line.startswith(keys)]
 
 

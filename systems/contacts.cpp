@@ -1,7 +1,7 @@
 #include "systems/contacts.hpp"
 
 #include "systems/shared/contact_stiffness.hpp"
-#include "systems/shared/resistance_functions.hpp"
+#include "model/resistance_functions.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -11,9 +11,9 @@
 
 namespace systems {
 
-void Contacts::operator()(engine::World& world) const
+void Contacts::operator()(components::World& world) const
 {
-    using namespace resistance;
+    using namespace model::resistance;
     const auto& pairs = world.pairs;
     const auto& radius = world.particles.radius;
     const auto& flow = world.flow;
@@ -87,9 +87,9 @@ void Contacts::operator()(engine::World& world) const
     });
 }
 
-SpringRate spring_rate(double ai, double aj, const ContactLaw& law, const LubricationLaw& dashpot, double drag)
+SpringRate spring_rate(double ai, double aj, const model::ContactLaw& law, const model::LubricationLaw& dashpot, double drag)
 {
-    using namespace resistance;
+    using namespace model::resistance;
     const Vec3 n = Vec3::UnitZ();   // the mobilities do not depend on the direction
     const auto coeffs = pair_coefficients(ai, aj);
     Eigen::Matrix<double, 12, 12> r = Eigen::Matrix<double, 12, 12>::Zero();

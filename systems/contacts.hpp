@@ -7,9 +7,9 @@
 // load, spring forces and stiffnesses.
 #pragma once
 
-#include "engine/access.hpp"
-#include "engine/world.hpp"
-#include "systems/shared/laws.hpp"
+#include "runtime/access.hpp"
+#include "components/world.hpp"
+#include "model/laws.hpp"
 
 #include <string_view>
 
@@ -17,16 +17,16 @@ namespace systems {
 
 struct Contacts {
     static constexpr std::string_view name = "contacts";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::integrator_state, F::flow}, {F::contact_load}};
     }
-    ContactLaw law;
-    LubricationLaw dashpot;   // zeta_contact, ell_contact
+    model::ContactLaw law;
+    model::LubricationLaw dashpot;   // zeta_contact, ell_contact
     bool implicit_springs = false;
     bool corrector = false;
-    void operator()(engine::World& world) const;
+    void operator()(components::World& world) const;
 };
 
 // The fastest relaxation rate of a contact's springs under explicit integration (physics.md 8.5):
@@ -39,6 +39,6 @@ struct SpringRate {
     double tangential = 0;     // kt abar M_t
     double mobility_t = 0, mobility_n = 0;
 };
-SpringRate spring_rate(double ai, double aj, const ContactLaw& law, const LubricationLaw& dashpot, double drag);
+SpringRate spring_rate(double ai, double aj, const model::ContactLaw& law, const model::LubricationLaw& dashpot, double drag);
 
 }  // namespace systems

@@ -4,8 +4,8 @@
 // Reads the flow and the pending dt; writes cell and clock.
 #pragma once
 
-#include "engine/access.hpp"
-#include "engine/world.hpp"
+#include "runtime/access.hpp"
+#include "components/world.hpp"
 
 #include <string_view>
 
@@ -13,12 +13,12 @@ namespace systems {
 
 struct Deform {
     static constexpr std::string_view name = "deform";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::integrator_state, F::flow}, {F::cell, F::clock}};
     }
-    void operator()(engine::World& world) const;
+    void operator()(components::World& world) const;
 };
 
 }  // namespace systems

@@ -1,6 +1,6 @@
 #include "systems/integrate.hpp"
 
-#include "engine/cell_geometry.hpp"
+#include "model/cell_geometry.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -13,14 +13,14 @@ namespace systems {
 
 namespace {
 
-void wrap_all(engine::World& world)
+void wrap_all(components::World& world)
 {
     auto& x = world.particles.position;
-    tbb::parallel_for(Eigen::Index{0}, x.cols(), [&](Eigen::Index k) { x.col(k) = engine::wrap(world.cell, x.col(k)); });
+    tbb::parallel_for(Eigen::Index{0}, x.cols(), [&](Eigen::Index k) { x.col(k) = model::wrap(world.cell, x.col(k)); });
 }
 
 // X + U^- dt from the state kept at the step start (predictor and Euler moves).
-void move_with_start_velocity(engine::World& world)
+void move_with_start_velocity(components::World& world)
 {
     const auto& s = world.integrator;
     const double dt = s.dt_pending;
@@ -32,15 +32,15 @@ void move_with_start_velocity(engine::World& world)
 }
 
 // Remap the Kraynik-Reinelt lattice when its period strain is reached, then wrap.
-void finish_step(engine::World& world)
+void finish_step(components::World& world)
 {
-    if (engine::remap_due(world.cell)) engine::remap_cell(world.cell);
+    if (model::remap_due(world.cell)) model::remap_cell(world.cell);
     wrap_all(world);
 }
 
 }  // namespace
 
-double adaptive_dt(const engine::World& world, const StepControl& control)
+double adaptive_dt(const components::World& world, const StepControl& control)
 {
     if (control.fixed_dt) return *control.fixed_dt;
     const auto& v = world.particles.velocity_na;
@@ -60,7 +60,7 @@ double adaptive_dt(const engine::World& world, const StepControl& control)
     return dt;
 }
 
-void StepStart::operator()(engine::World& world) const
+void StepStart::operator()(components::World& world) const
 {
     auto& s = world.integrator;
     const auto& pairs = world.pairs;
@@ -77,7 +77,7 @@ void StepStart::operator()(engine::World& world) const
     if (choose) choose_step(world, control);
 }
 
-void choose_step(engine::World& world, const StepControl& control)
+void choose_step(components::World& world, const StepControl& control)
 {
     auto& s = world.integrator;
     // Clip so as not to pass the next output/end time or the next KR remap.
@@ -88,7 +88,7 @@ void choose_step(engine::World& world, const StepControl& control)
         dt = to_stop;
         s.landed_on_stop = true;
     }
-    const double to_remap = engine::strain_to_remap(world.cell, world.flow);
+    const double to_remap = model::strain_to_remap(world.cell, world.flow);
     if (dt > to_remap) {
         dt = to_remap;
         s.landed_on_stop = false;
@@ -96,9 +96,9 @@ void choose_step(engine::World& world, const StepControl& control)
     s.dt_pending = dt;
 }
 
-void PredictorMove::operator()(engine::World& world) const { move_with_start_velocity(world); }
+void PredictorMove::operator()(components::World& world) const { move_with_start_velocity(world); }
 
-void CorrectorMove::operator()(engine::World& world) const
+void CorrectorMove::operator()(components::World& world) const
 {
     const auto& s = world.integrator;
     const double dt = s.dt_pending;
@@ -113,7 +113,7 @@ void CorrectorMove::operator()(engine::World& world) const
     finish_step(world);
 }
 
-void EulerMove::operator()(engine::World& world) const
+void EulerMove::operator()(components::World& world) const
 {
     move_with_start_velocity(world);
     finish_step(world);

@@ -6,9 +6,9 @@
 // remap when due, wrap.   EulerMove (8.4): X + U dt, remap, wrap.
 #pragma once
 
-#include "engine/access.hpp"
-#include "engine/scene.hpp"
-#include "engine/world.hpp"
+#include "runtime/access.hpp"
+#include "model/choices.hpp"
+#include "components/world.hpp"
 
 #include <optional>
 #include <string_view>
@@ -23,64 +23,64 @@ struct StepControl {
 };
 
 // The adaptive step of 8.1 before clipping (the velocities of the latest solve).
-double adaptive_dt(const engine::World& world, const StepControl& control);
+double adaptive_dt(const components::World& world, const StepControl& control);
 
 // dt_pending: the adaptive step clipped to the next output/end time and the next remap.
-void choose_step(engine::World& world, const StepControl& control);
+void choose_step(components::World& world, const StepControl& control);
 
 // Implicit springs (8.5): the step is chosen before the step's first solve, which needs it, from
 // the velocities of the solve before (the previous corrector's, or the solve at t = 0).
 struct StepSize {
     static constexpr std::string_view name = "step_size";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::velocity, F::pair_state, F::cell, F::clock, F::flow}, {F::integrator_state}};
     }
     StepControl control;
-    void operator()(engine::World& world) const { choose_step(world, control); }
+    void operator()(components::World& world) const { choose_step(world, control); }
 };
 
 struct StepStart {
     static constexpr std::string_view name = "step_start";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::position, F::velocity, F::pair_geometry, F::pair_state, F::cell, F::clock, F::flow}, {F::integrator_state}};
     }
     StepControl control;
     bool choose = true;   // false: StepSize chose dt before the solve
-    void operator()(engine::World& world) const;
+    void operator()(components::World& world) const;
 };
 
 struct PredictorMove {
     static constexpr std::string_view name = "predictor_move";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::integrator_state, F::flow}, {F::position}};
     }
-    void operator()(engine::World& world) const;
+    void operator()(components::World& world) const;
 };
 
 struct CorrectorMove {
     static constexpr std::string_view name = "corrector_move";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::integrator_state, F::velocity, F::flow}, {F::position, F::cell}};
     }
-    void operator()(engine::World& world) const;
+    void operator()(components::World& world) const;
 };
 
 struct EulerMove {
     static constexpr std::string_view name = "euler_move";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::integrator_state, F::flow}, {F::position, F::cell}};
     }
-    void operator()(engine::World& world) const;
+    void operator()(components::World& world) const;
 };
 
 }  // namespace systems

@@ -1,6 +1,6 @@
 #include "systems/lubrication.hpp"
 
-#include "systems/shared/resistance_functions.hpp"
+#include "model/resistance_functions.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -9,29 +9,17 @@
 
 namespace systems {
 
-LubricationLaw make_lubrication_law(const engine::PhysicsSpec& physics, double kn)
+void Lubrication::operator()(components::World& world) const
 {
-    LubricationLaw law;
-    law.model = physics.lubrication;
-    law.delta = physics.lub_regularisation;
-    law.h_max = physics.lub_max_gap;
-    const double tc = physics.contact_relaxation_time;
-    law.zeta_contact = tc > 0 ? 4.0 * kn * tc : 1.0 / law.delta;
-    law.ell_contact = law.model == engine::LubricationModel::tangential ? std::log(1.0 / law.delta) : 0.0;
-    return law;
-}
-
-void Lubrication::operator()(engine::World& world) const
-{
-    using namespace resistance;
+    using namespace model::resistance;
     const auto& pairs = world.pairs;
     const auto& radius = world.particles.radius;
     auto& out = world.interactions;
     const Mat3& e = world.flow.strain_rate;
     const std::size_t n = pairs.size();
     if (out.zeta.size() != n) out.resize_resistance(n);
-    const bool tangential = law.model == engine::LubricationModel::tangential;
-    const bool any = law.model != engine::LubricationModel::none;
+    const bool tangential = law.model == model::LubricationModel::tangential;
+    const bool any = law.model != model::LubricationModel::none;
 
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 128), [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t p = range.begin(); p != range.end(); ++p) {

@@ -4,10 +4,10 @@
 // Reads pair geometry/state and radii; writes the resistance blocks and the strain load.
 #pragma once
 
-#include "engine/access.hpp"
-#include "engine/scene.hpp"
-#include "systems/shared/laws.hpp"
-#include "engine/world.hpp"
+#include "runtime/access.hpp"
+#include "model/choices.hpp"
+#include "model/laws.hpp"
+#include "components/world.hpp"
 
 #include <string_view>
 
@@ -15,13 +15,13 @@ namespace systems {
 
 struct Lubrication {
     static constexpr std::string_view name = "lubrication";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::flow}, {F::resistance}};
     }
-    LubricationLaw law;
-    void operator()(engine::World& world) const;
+    model::LubricationLaw law;
+    void operator()(components::World& world) const;
 };
 
 }  // namespace systems

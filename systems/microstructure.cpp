@@ -1,7 +1,7 @@
 #include "systems/microstructure.hpp"
 
-#include "engine/cell_geometry.hpp"
-#include "engine/parallel.hpp"
+#include "model/cell_geometry.hpp"
+#include "runtime/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -54,7 +54,7 @@ void accumulate_pair_distribution(const components::Particles& particles, const 
     const Vec3 d1 = flow.d1, d2 = flow.d2;
 
     const Histograms zero{std::vector<std::uint64_t>(cells, 0), std::vector<std::uint64_t>(cells, 0)};
-    const Histograms sum = engine::deterministic_sum(n, zero, [&](std::size_t i, Histograms& h) {
+    const Histograms sum = runtime::deterministic_sum(n, zero, [&](std::size_t i, Histograms& h) {
         const Vec3 xi = particles.position.col(static_cast<Eigen::Index>(i));
         for (std::size_t j = 0; j < n; ++j) {
             if (j == i) continue;
@@ -130,7 +130,7 @@ double layer_order(const components::Particles& particles, const components::Cel
             return *this;
         }
     };
-    const Max best = engine::deterministic_sum(ks.size(), Max{}, [&](std::size_t q, Max& acc) {
+    const Max best = runtime::deterministic_sum(ks.size(), Max{}, [&](std::size_t q, Max& acc) {
         std::complex<double> s = 0;
         for (std::size_t j = 0; j < n; ++j) s += std::polar(1.0, ks[q].dot(particles.position.col(static_cast<Eigen::Index>(j))));
         acc.value = std::max(acc.value, std::abs(s) / static_cast<double>(n));
@@ -138,7 +138,7 @@ double layer_order(const components::Particles& particles, const components::Cel
     return best.value;
 }
 
-void Observe::operator()(engine::World& world, bool accumulate) const
+void Observe::operator()(components::World& world, bool accumulate) const
 {
     auto& m = world.microstructure;
     m.order = layer_order(world.particles, world.cell);

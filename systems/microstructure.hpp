@@ -9,7 +9,7 @@
 #include "components/microstructure.hpp"
 #include "components/pairs.hpp"
 #include "components/particles.hpp"
-#include "engine/world.hpp"
+#include "components/world.hpp"
 
 namespace systems {
 
@@ -31,7 +31,7 @@ double layer_order(const components::Particles& particles, const components::Cel
 struct Observe {
     static constexpr std::string_view name = "observe";
     // Updates the layer order; adds a frame to the histograms when `accumulate`.
-    void operator()(engine::World& world, bool accumulate) const;
+    void operator()(components::World& world, bool accumulate) const;
 };
 
 }  // namespace systems

@@ -1,7 +1,7 @@
 #include "systems/neighbours.hpp"
 
-#include "engine/cell_geometry.hpp"
-#include "engine/error.hpp"
+#include "model/cell_geometry.hpp"
+#include "model/error.hpp"
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -34,9 +34,9 @@ namespace systems {
 using components::Cell;
 using components::CellKind;
 
-engine::Access Neighbours::access()
+runtime::Access Neighbours::access()
 {
-    using engine::Field;
+    using runtime::Field;
     return {{Field::position, Field::radius, Field::cell},
             {Field::pair_list, Field::pair_geometry, Field::pair_state, Field::linear_system,  // pattern_version
              Field::neighbour_state}};
@@ -78,7 +78,7 @@ ReducedLattice reduce(const Cell& cell)
 }
 
 // Largest list cutoff for which every pair in range has one image in range, the minimum
-// image of engine::minimum_image is exact, and rounding reduced fractional differences finds
+// image of model::minimum_image is exact, and rounding reduced fractional differences finds
 // that image (the prefilter below): half the smallest reduced height (which is below half
 // the shortest lattice vector); Lees-Edwards' rounding along y then x also needs Lx, Ly.
 double cutoff_limit(const Cell& cell, const ReducedLattice& lattice)
@@ -103,7 +103,7 @@ std::optional<Eigen::Matrix3d> affine_map_since(const Cell& build, const Cell& n
         d -= now.lx * std::round(d / now.lx);
         f(0, 1) = d / now.ly;
     } else {
-        f = engine::stretch_between(build, now);
+        f = model::stretch_between(build, now);
     }
     return f;
 }
@@ -112,8 +112,8 @@ double list_cutoff_for(const components::Particles& particles, double skin, doub
 {
     if (particles.size() == 0) return skin;
     const double a_max = particles.radius.maxCoeff();
-    // tracking_range(ai, aj) <= tracking_range(a_max, a_max) in both branches.
-    return tracking_range(a_max, a_max, h_max) + skin;
+    // model::tracking_range(ai, aj) <= model::tracking_range(a_max, a_max) in both branches.
+    return model::tracking_range(a_max, a_max, h_max) + skin;
 }
 
 std::uint64_t pair_key(std::int32_t i, std::int32_t j)
@@ -207,7 +207,7 @@ void build_particle_pairs(std::size_t n, const components::Pairs& pairs, Scratch
 
 }  // namespace
 
-void Neighbours::operator()(engine::World& world)
+void Neighbours::operator()(components::World& world)
 {
     if (needs_rebuild(world))
         rebuild(world);
@@ -215,14 +215,14 @@ void Neighbours::operator()(engine::World& world)
         world.neighbours.rebuilt_this_step = false;
 }
 
-void Neighbours::adopt(engine::World& world)
+void Neighbours::adopt(components::World& world)
 {
     last_build.world = &world;
     last_build.rebuilds = world.neighbours.rebuilds;
     last_build.cell = world.neighbours.cell_at_build;
 }
 
-bool Neighbours::needs_rebuild(const engine::World& world) const
+bool Neighbours::needs_rebuild(const components::World& world) const
 {
     const auto& book = world.neighbours;
     const auto& particles = world.particles;
@@ -253,7 +253,7 @@ bool Neighbours::needs_rebuild(const engine::World& world) const
             for (std::size_t q = range.begin(); q != range.end(); ++q) {
                 const auto c = static_cast<Eigen::Index>(q);
                 const Eigen::Vector3d d = particles.position.col(c) - map * book.position_at_build.col(c);
-                acc = std::max(acc, engine::minimum_image(world.cell, d).r.squaredNorm());
+                acc = std::max(acc, model::minimum_image(world.cell, d).r.squaredNorm());
             }
             return acc;
         },
@@ -261,7 +261,7 @@ bool Neighbours::needs_rebuild(const engine::World& world) const
     return !(max_sq <= allowed * allowed);
 }
 
-void Neighbours::rebuild(engine::World& world)
+void Neighbours::rebuild(components::World& world)
 {
     const auto& particles = world.particles;
     const auto& position = particles.position;
@@ -273,16 +273,16 @@ void Neighbours::rebuild(engine::World& world)
 
     // Checks: finite positions, a cutoff the cell can hold.
     if (static_cast<std::size_t>(position.cols()) != n)
-        throw engine::Error("neighbours: " + std::to_string(position.cols()) + " positions for " +
+        throw model::Error("neighbours: " + std::to_string(position.cols()) + " positions for " +
                             std::to_string(n) + " radii");
     for (std::size_t q = 0; q < n; ++q)
         if (!position.col(static_cast<Eigen::Index>(q)).allFinite())
-            throw engine::Error("neighbours: particle " + std::to_string(q) +
+            throw model::Error("neighbours: particle " + std::to_string(q) +
                                 " has a non-finite position");
     const ReducedLattice lattice = reduce(cell);
     const double limit = cutoff_limit(cell, lattice);
     if (n > 0 && !(cutoff < limit))
-        throw engine::Error("neighbours: r_c + skin = " + std::to_string(cutoff) +
+        throw model::Error("neighbours: r_c + skin = " + std::to_string(cutoff) +
                             " of the largest pair is not below half the smallest cell height " +
                             std::to_string(limit) + " (a); enlarge the cell or reduce the skin");
 
@@ -344,7 +344,7 @@ void Neighbours::rebuild(engine::World& world)
     // Search, bin range by bin range (fixed ranges; spatial order keeps the stencil in cache):
     // every particle i collects its partners j > i, sorted by j.  A cheap prefilter (folded
     // reduced fractional difference, exact below cutoff_limit) spares most minimum images;
-    // the kept geometry is engine::minimum_image's, as in the pair-update system.
+    // the kept geometry is model::minimum_image's, as in the pair-update system.
     const std::size_t bins_per_task = std::max<std::size_t>(
         1, bin_count * particles_per_task / std::max<std::size_t>(n, 1));
     const std::size_t tasks = (bin_count + bins_per_task - 1) / bins_per_task;
@@ -381,8 +381,8 @@ void Neighbours::rebuild(engine::World& world)
                                     for (int k = 0; k < 3; ++k)
                                         dg[k] += dg[k] > 0.5 ? -1.0 : dg[k] < -0.5 ? 1.0 : 0.0;
                                     if ((lattice.basis * dg).squaredNorm() >= prefilter_sq) continue;
-                                    const auto image = engine::minimum_image(cell, sc.member_pos[s] - xi);
-                                    if (image.r.norm() < tracking_range(ai, sc.member_radius[s], h_max) + skin)
+                                    const auto image = model::minimum_image(cell, sc.member_pos[s] - xi);
+                                    if (image.r.norm() < model::tracking_range(ai, sc.member_radius[s], h_max) + skin)
                                         out.push_back({static_cast<std::int32_t>(sc.member[s]), image.r});
                                 }
                             }
@@ -399,7 +399,7 @@ void Neighbours::rebuild(engine::World& world)
     const std::size_t m = sc.first[n];
 
     // The new list in (i, j) order with the build geometry (shift = r - d bit for bit as in
-    // engine::minimum_image); history carried by key.
+    // model::minimum_image); history carried by key.
     save_history(world.pairs, sc);
     auto& pairs = world.pairs;
     pairs.resize(m);
@@ -419,7 +419,7 @@ void Neighbours::rebuild(engine::World& world)
                 if (distance > 0) pairs.normal.col(col) = cand->r / distance;
                 pairs.distance[p] = distance;
                 pairs.gap[p] = distance / (0.5 * (ai + aj)) - 2.0;
-                pairs.tracked[p] = distance < tracking_range(ai, aj, h_max) ? 1 : 0;
+                pairs.tracked[p] = distance < model::tracking_range(ai, aj, h_max) ? 1 : 0;
             }
         }
     });

@@ -3,9 +3,9 @@
 // Reads position, radius, cell; writes pair_list, pair_geometry, pair_state (history carried by (i, j)).
 #pragma once
 
-#include "engine/access.hpp"
-#include "engine/world.hpp"
-#include "systems/shared/pair_range.hpp"   // tracking_range(ai, aj, h_max), r_c of physics.md 4.2
+#include "runtime/access.hpp"
+#include "components/world.hpp"
+#include "model/pair_range.hpp"   // model::tracking_range(ai, aj, h_max), r_c of physics.md 4.2
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -17,7 +17,7 @@ namespace systems {
 // What the last rebuild by this instance saw; needs_rebuild() needs the cell of the build
 // to separate the affine deformation since then from the particles' own motion.
 struct NeighbourBuildRecord {
-    const engine::World* world = nullptr;  // identity only: the world this list was built for
+    const components::World* world = nullptr;  // identity only: the world this list was built for
     std::uint64_t rebuilds = 0;            // world.neighbours.rebuilds right after the build
     components::Cell cell;                 // the cell at the build
 };
@@ -46,7 +46,7 @@ struct NeighbourScratch {
 // serves one World; a fresh instance (or another instance's rebuild) forces a rebuild.
 struct Neighbours {
     static constexpr std::string_view name = "neighbours";
-    static engine::Access access();
+    static runtime::Access access();
 
     double skin = 0.2;         // Verlet skin (a); the scene's numerics.skin
     double lub_max_gap = 0.5;  // h_max of the tracking range
@@ -54,22 +54,22 @@ struct Neighbours {
     NeighbourScratch scratch{};
 
     // Rebuild when needed; sets world.neighbours.rebuilt_this_step either way.
-    void operator()(engine::World& world);
+    void operator()(components::World& world);
 
-    // Unconditional rebuild.  Throws engine::Error when a position is not finite or when
+    // Unconditional rebuild.  Throws model::Error when a position is not finite or when
     // r_c + skin of the largest pair reaches half the shortest lattice vector (a pair could
     // then be in range through two images).
-    void rebuild(engine::World& world);
+    void rebuild(components::World& world);
 
     // Takes the list in `world` (loaded from a checkpoint) as built by this system, so the
     // rebuild test goes on from the bookkeeping saved with it.
-    void adopt(engine::World& world);
+    void adopt(components::World& world);
 
     // True when the list was never built for this world, sizes or radii changed, or the
     // largest non-affine displacement since the build (plus the affine stretch of the skin)
     // could have brought an unlisted pair within r_c.  Without deformation since the build
     // this is "some particle moved more than skin / 2".
-    bool needs_rebuild(const engine::World& world) const;
+    bool needs_rebuild(const components::World& world) const;
 };
 
 }  // namespace systems

@@ -1,7 +1,7 @@
 #include "systems/pair_update.hpp"
 
-#include "engine/cell_geometry.hpp"
-#include "systems/shared/pair_range.hpp"
+#include "model/cell_geometry.hpp"
+#include "model/pair_range.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -27,7 +27,7 @@ Vec3 slip_velocity(const Vec3& n, const Vec3& du_rel, const Vec3& omega_i, const
 
 }  // namespace
 
-void PairUpdate::operator()(engine::World& world) const
+void PairUpdate::operator()(components::World& world) const
 {
     auto& pairs = world.pairs;
     const auto& particles = world.particles;
@@ -82,7 +82,7 @@ void PairUpdate::operator()(engine::World& world) const
                 }
 
                 // 2. Geometry at the current positions.
-                const auto image = engine::minimum_image(cell, particles.position.col(j) - particles.position.col(i));
+                const auto image = model::minimum_image(cell, particles.position.col(j) - particles.position.col(i));
                 const double dist = image.r.norm();
                 const Vec3 n = image.r / dist;
                 const double abar = 0.5 * (ai + aj);
@@ -94,7 +94,7 @@ void PairUpdate::operator()(engine::World& world) const
                 pairs.gap[p] = h;
 
                 // 3. Tracked and contact flags; the predictor finds no new pairs.
-                bool tracked = dist < tracking_range(ai, aj, lub_max_gap);
+                bool tracked = dist < model::tracking_range(ai, aj, lub_max_gap);
                 if (stage == PairStage::predictor) tracked = tracked && start.tracked_start[p];
                 const bool contact = law.contacts && tracked && h <= 0.0;
                 pairs.tracked[p] = tracked;

@@ -5,9 +5,9 @@
 // Reads positions, radii, cell, velocities, integrator state; writes pair geometry and state.
 #pragma once
 
-#include "engine/access.hpp"
-#include "engine/world.hpp"
-#include "systems/shared/laws.hpp"
+#include "runtime/access.hpp"
+#include "components/world.hpp"
+#include "model/laws.hpp"
 
 #include <string_view>
 
@@ -22,17 +22,17 @@ enum class PairStage {
 
 struct PairUpdate {
     static constexpr std::string_view name = "pair_update";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::position, F::radius, F::cell, F::velocity, F::integrator_state, F::clock, F::pair_list, F::flow},
                 {F::pair_geometry, F::pair_state}};
     }
     PairStage stage = PairStage::refresh;
     double lub_max_gap = 0.5;
-    ContactLaw law;
+    model::ContactLaw law;
 
-    void operator()(engine::World& world) const;
+    void operator()(components::World& world) const;
 };
 
 }  // namespace systems

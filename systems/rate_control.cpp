@@ -1,6 +1,6 @@
 #include "systems/rate_control.hpp"
 
-#include "engine/units.hpp"
+#include "model/units.hpp"
 #include "systems/shared/solution_velocities.hpp"
 
 #include <algorithm>
@@ -12,14 +12,14 @@ double rate_for_stress(const components::Stress& stress, const components::Flow&
     const Eigen::Matrix3d d_hat = flow.strain_rate / flow.eps_dot;
     // kappa / eta0 = 6 pi sigma:D_hat, and eps_dot kappa = rate kappa / (12 pi) in F_R(0)/a^2.
     const auto in_fr = [&](const Eigen::Matrix3d& sigma) {
-        return engine::dissipative_stress(6.0 * engine::pi * (sigma.array() * d_hat.array()).sum(), 1.0);
+        return model::dissipative_stress(6.0 * model::pi * (sigma.array() * d_hat.array()).sum(), 1.0);
     };
     const double free = rate * in_fr(stress.rate_free());
     const double scaled = in_fr(stress.total() - stress.rate_free());
     return (target - free) / scaled;
 }
 
-void RateControl::operator()(engine::World& world) const
+void RateControl::operator()(components::World& world) const
 {
     auto& control = world.control;
     if (!(control.stress_target > 0)) return;

@@ -9,8 +9,8 @@
 // Reads the split solution and the stress of this solve; writes the rate, velocities, solution, stress.
 #pragma once
 
-#include "engine/access.hpp"
-#include "engine/world.hpp"
+#include "runtime/access.hpp"
+#include "components/world.hpp"
 
 #include <string_view>
 
@@ -18,14 +18,14 @@ namespace systems {
 
 struct RateControl {
     static constexpr std::string_view name = "rate_control";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::flow}, {F::rate, F::stress, F::linear_system, F::velocity}};
     }
     int stage = 0;   // the solve's stage (0: step start and outputs, 1: corrector), for its warm start
-    components::Stress engine::World::*stress = &engine::World::stress;   // where Stress put this solve's
-    void operator()(engine::World& world) const;
+    components::Stress components::World::*stress = &components::World::stress;   // where Stress put this solve's
+    void operator()(components::World& world) const;
 };
 
 // The rate at which the state of `stress` (computed at `rate`) carries eps_dot kappa = `target`;

@@ -3,9 +3,9 @@
 // Reads pair geometry/state, radii and the rate; writes the repulsive force magnitudes.
 #pragma once
 
-#include "engine/access.hpp"
-#include "engine/scene.hpp"
-#include "engine/world.hpp"
+#include "runtime/access.hpp"
+#include "model/choices.hpp"
+#include "components/world.hpp"
 
 #include <string_view>
 
@@ -14,7 +14,7 @@ namespace systems {
 struct RepulsionLaw {
     double scale = 50;      // F_R(0) / F_H = 1 / rate
     double length = 0.02;   // lambda (a)
-    engine::RepulsionPrefactor prefactor = engine::RepulsionPrefactor::derjaguin;
+    model::RepulsionPrefactor prefactor = model::RepulsionPrefactor::derjaguin;
 
     // Magnitude for radii ai, aj and surface gap g (a).
     double force(double ai, double aj, double g) const;
@@ -24,13 +24,13 @@ struct RepulsionLaw {
 
 struct Repulsion {
     static constexpr std::string_view name = "repulsion";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::rate}, {F::repulsion_load}};
     }
     RepulsionLaw law;   // its scale is replaced by 1 / World::control.rate
-    void operator()(engine::World& world) const;
+    void operator()(components::World& world) const;
 };
 
 }  // namespace systems

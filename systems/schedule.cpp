@@ -1,7 +1,7 @@
 #include "systems/schedule.hpp"
 
-#include "engine/pipeline.hpp"
-#include "engine/stiffness_feedback.hpp"
+#include "runtime/pipeline.hpp"
+#include "model/stiffness.hpp"
 #include "systems/contacts.hpp"
 #include "systems/deform.hpp"
 #include "systems/integrate.hpp"
@@ -22,16 +22,16 @@ namespace systems {
 
 namespace {
 
-using engine::Pipeline;
+using runtime::Pipeline;
 using NodeId = Pipeline::NodeId;
 
-class Program final : public engine::StepProgram {
+class Program final : public runtime::StepProgram {
 public:
-    Program(const engine::Scene& scene, engine::World& world, bool serial) : world_(world)
+    Program(const io::Scene& scene, components::World& world, bool serial) : world_(world)
     {
         const auto& ph = scene.physics;
         physics_ = ph;
-        world.stiffness = engine::initial_stiffness(scene);
+        world.stiffness = io::initial_stiffness(scene);
         law_.contacts = ph.contacts;
         law_.friction = ph.contacts && ph.mu_static > 0;
         law_.mu_static = ph.mu_static;
@@ -39,8 +39,8 @@ public:
 
         neighbours_.skin = scene.numerics.skin;
         neighbours_.lub_max_gap = ph.lub_max_gap;
-        const bool euler = scene.numerics.integrator == engine::Integrator::euler;
-        implicit_ = ph.contacts && scene.numerics.contact_integrator == engine::ContactIntegrator::implicit_springs;
+        const bool euler = scene.numerics.integrator == model::Integrator::euler;
+        implicit_ = ph.contacts && scene.numerics.contact_integrator == model::ContactIntegrator::implicit_springs;
         law_.restick_on_reversal = implicit_;
         contacts_.implicit_springs = implicit_;
         corrector_contacts_.implicit_springs = implicit_;
@@ -54,7 +54,7 @@ public:
         SolveOptions so;
         so.drag = ph.drag;
         // With squeeze-only lubrication and no friction no torque couples to anything.
-        so.rotations = !scene.numerics.elide || ph.lubrication == engine::LubricationModel::tangential || law_.friction;
+        so.rotations = !scene.numerics.elide || ph.lubrication == model::LubricationModel::tangential || law_.friction;
         so.ordering = scene.numerics.ordering;
         so.solver = scene.numerics.solver;
         so.tolerance = scene.numerics.solver_tolerance;
@@ -65,8 +65,8 @@ public:
 
         stress_.volume = world.cell.volume();
         stress_.enabled = &head_stress_;
-        for (const engine::Stage& st : engine::run_stages(scene))
-            stress_control_ = stress_control_ || st.control == engine::Control::stress;
+        for (const io::Stage& st : io::run_stages(scene))
+            stress_control_ = stress_control_ || st.control == model::Control::stress;
         stress_.rate_split = stress_control_;
         control_.disp_max = scene.numerics.disp_max;
         control_.dt_min = scene.numerics.dt_min;
@@ -74,7 +74,7 @@ public:
         control_.fixed_dt = scene.numerics.fixed_dt;
         euler_ = euler;
         drag_ = so.drag;
-        spring_dt_bound_ = engine::resolved_spring_dt_bound(scene);
+        spring_dt_bound_ = io::resolved_spring_dt_bound(scene);
         if (ph.contacts) bound_springs(scene, world);
 
         for (Pipeline* p : {&init_, &eval_, &step_, &restore_}) p->set_serial(serial);
@@ -85,28 +85,28 @@ public:
         for (Pipeline* p : {&init_, &eval_, &step_, &restore_}) p->check_access();
     }
 
-    void initialise(engine::World&) override { init_.run(); }
-    void evaluate(engine::World&) override
+    void initialise(components::World&) override { init_.run(); }
+    void evaluate(components::World&) override
     {
         eval_.run();
         if (controlling()) restore_.run();   // the pair forces at the rate the solve chose
     }
-    void step(engine::World&) override
+    void step(components::World&) override
     {
         head_stress_ = stress_requested_ || controlling();
         step_.run();
         stress_requested_ = false;
     }
-    void control_changed(engine::World&) override { restore_.run(); }
+    void control_changed(components::World&) override { restore_.run(); }
     void request_stress(bool on) override { stress_requested_ = on; }
-    void observe(engine::World& world, bool accumulate) override { Observe{}(world, accumulate); }
-    void restore(engine::World& world) override
+    void observe(components::World& world, bool accumulate) override { Observe{}(world, accumulate); }
+    void restore(components::World& world) override
     {
         neighbours_.adopt(world);
         stiffness_changed(world);   // the loaded stiffnesses, and the forces of the loaded state
         solve_.restore(world);
     }
-    void stiffness_changed(engine::World& world) override
+    void stiffness_changed(components::World& world) override
     {
         take_stiffness(world.stiffness);
         if (physics_.contacts) bound_springs_by(world);
@@ -117,9 +117,9 @@ public:
     std::vector<std::pair<std::string, double>> step_timings() const override { return step_.timings(); }
 
 private:
-    engine::World& world_;
-    engine::PhysicsSpec physics_;
-    ContactLaw law_;
+    components::World& world_;
+    io::PhysicsSpec physics_;
+    model::ContactLaw law_;
     Neighbours neighbours_;
     Lubrication lubrication_;
     Contacts contacts_, corrector_contacts_;
@@ -142,7 +142,7 @@ private:
     // the state's own solve, 1: the corrector's).
     NodeId add_rate_control(Pipeline& p, NodeId stress, int stage)
     {
-        RateControl control{stage, stage == 0 ? &engine::World::stress : &engine::World::corrector_stress};
+        RateControl control{stage, stage == 0 ? &components::World::stress : &components::World::corrector_stress};
         const NodeId id = p.add("rate_control" + std::string(stage ? "_corrector" : ""), RateControl::access(),
                                 [control, this] { control(world_); });
         p.after(stress, id);
@@ -156,13 +156,13 @@ private:
     {
         law_.kn = k.kn;
         law_.kt = k.kt;
-        lubrication_.law = make_lubrication_law(physics_, k.kn);
+        lubrication_.law = io::make_lubrication_law(physics_, k.kn);
         contacts_.law = corrector_contacts_.law = law_;
         contacts_.dashpot = corrector_contacts_.dashpot = lubrication_.law;
     }
 
     // The fastest spring rate of the radii present (physics.md 8.5).
-    SpringRate fastest_spring(const engine::World& world) const
+    SpringRate fastest_spring(const components::World& world) const
     {
         const auto& radius = world.particles.radius;
         const double lo = radius.size() ? radius.minCoeff() : 1.0, hi = radius.size() ? radius.maxCoeff() : 1.0;
@@ -175,7 +175,7 @@ private:
     }
 
     // Bound the adaptive step by spring_dt_bound over the fastest spring rate; returns that rate.
-    SpringRate bound_springs_by(const engine::World& world)
+    SpringRate bound_springs_by(const components::World& world)
     {
         const SpringRate worst = fastest_spring(world);
         control_.spring_dt_max = spring_dt_bound_ > 0 && worst.rate > 0 ? spring_dt_bound_ / worst.rate : 0.0;
@@ -184,7 +184,7 @@ private:
 
     // The bound, and with explicit springs one warning when a fixed or minimum step passes the
     // stability limit.
-    void bound_springs(const engine::Scene& scene, const engine::World& world)
+    void bound_springs(const io::Scene& scene, const components::World& world)
     {
         const SpringRate worst = bound_springs_by(world);
         if (!(worst.rate > 0)) return;
@@ -253,7 +253,7 @@ private:
     // The forces of the loaded pair state (they are pure functions of it).
     void build_restore()
     {
-        const NodeId start = restore_.add("restore_start", engine::Access{}, [] {});
+        const NodeId start = restore_.add("restore_start", runtime::Access{}, [] {});
         add_forces(restore_, start);
     }
 
@@ -316,7 +316,7 @@ private:
             // The corrector's velocity at the rate of the predicted state (second order in the rate too).
             Stress corrector = stress_;
             corrector.enabled = &corrector_stress_;
-            corrector.into = &engine::World::corrector_stress;
+            corrector.into = &components::World::corrector_stress;
             const NodeId stress_corr = p.add("stress_corrector", Stress::access(), [corrector, this] {
                 corrector_stress_ = controlling();
                 corrector(world_);
@@ -348,7 +348,7 @@ private:
 
 }  // namespace
 
-std::unique_ptr<engine::StepProgram> make_program(const engine::Scene& scene, engine::World& world, bool serial)
+std::unique_ptr<runtime::StepProgram> make_program(const io::Scene& scene, components::World& world, bool serial)
 {
     return std::make_unique<Program>(scene, world, serial);
 }

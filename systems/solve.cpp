@@ -1,6 +1,6 @@
 #include "systems/solve.hpp"
 
-#include "engine/error.hpp"
+#include "model/error.hpp"
 #include "systems/shared/contact_stiffness.hpp"
 #include "systems/shared/solution_velocities.hpp"
 
@@ -36,10 +36,10 @@ Solve::Solve(SolveOptions options) : options_(options), cholmod_(std::make_uniqu
     auto& c = cholmod_->common;
     c.supernodal = CHOLMOD_SUPERNODAL;
     c.final_ll = 1;
-    if (options_.ordering == engine::Ordering::cholmod) return;   // CHOLMOD's defaults (AMD, METIS if it fills much)
+    if (options_.ordering == model::Ordering::cholmod) return;   // CHOLMOD's defaults (AMD, METIS if it fills much)
     // METIS measured fastest for these matrices at N = 500 and beyond (docs/performance.md).
     c.nmethods = 1;
-    c.method[0].ordering = options_.ordering == engine::Ordering::amd ? CHOLMOD_AMD : CHOLMOD_METIS;
+    c.method[0].ordering = options_.ordering == model::Ordering::amd ? CHOLMOD_AMD : CHOLMOD_METIS;
     c.postorder = 1;
 }
 
@@ -75,7 +75,7 @@ cholmod_sparse view_sparse(components::Linear& linear)
 
 }  // namespace
 
-void Solve::build_pattern(engine::World& world)
+void Solve::build_pattern(components::World& world)
 {
     const auto& pairs = world.pairs;
     auto& lin = world.linear;
@@ -130,7 +130,7 @@ void Solve::build_pattern(engine::World& world)
 }
 
 // Symbolic analysis (ordering, elimination tree, supernodes) for the current pattern.
-void Solve::analyse(engine::World& world)
+void Solve::analyse(components::World& world)
 {
     auto& lin = world.linear;
     auto& cm = *cholmod_;
@@ -140,14 +140,14 @@ void Solve::analyse(engine::World& world)
     cm.factor = cholmod_analyze(&a, &cm.common);
     lin.seconds_analyse += since(t0);
     if (!cm.factor || cm.common.status < CHOLMOD_OK)
-        throw engine::Error("solve: CHOLMOD symbolic analysis failed (status " + std::to_string(cm.common.status) + ")");
+        throw model::Error("solve: CHOLMOD symbolic analysis failed (status " + std::to_string(cm.common.status) + ")");
     lin.analyses += 1;
     lin.factor_flops = cm.common.fl;
     lin.factor_entries = cm.common.lnz;
     analysed_version_ = lin.pattern_version;
 }
 
-void Solve::assemble(engine::World& world, int stage)
+void Solve::assemble(components::World& world, int stage)
 {
     blocks_current_ = false;
     if (built_version_ != world.linear.pattern_version || world.linear.pair_rank.size() != world.pairs.size())
@@ -179,7 +179,7 @@ void Solve::assemble(engine::World& world, int stage)
                 const auto p = static_cast<std::size_t>(column_pairs_[static_cast<std::size_t>(q)]);
                 components::Block6 stiffened;
                 const bool springs = c > 0 && pairs.contact[p];
-                if (springs) stiffened = inter.block_ij[p] + c * spring_block(p, resistance::ij);
+                if (springs) stiffened = inter.block_ij[p] + c * spring_block(p, model::resistance::ij);
                 const auto& blk = springs ? stiffened : inter.block_ij[p];
                 const int rank = lin.pair_rank[p];
                 for (int b = 0; b < d; ++b) {
@@ -206,7 +206,7 @@ void Solve::assemble(engine::World& world, int stage)
                 load.col(0) += inter.load_strain.col(col).segment<6>(off);
                 if (has_contact) load.col(1) += inter.load_contact.col(col).segment<6>(off);
                 if (c > 0 && pairs.contact[p]) {
-                    diag += c * spring_block(p, second ? resistance::jj : resistance::ii);
+                    diag += c * spring_block(p, second ? model::resistance::jj : model::resistance::ii);
                     load.col(1) -= c * inter.stiffness_load.col(col).segment<6>(off);
                 }
                 if (has_repulsion)
@@ -239,7 +239,7 @@ cholmod_dense view_dense(const Eigen::MatrixXd& m)
 
 }  // namespace
 
-void Solve::factorise(engine::World& world)
+void Solve::factorise(components::World& world)
 {
     auto& lin = world.linear;
     auto& cm = *cholmod_;
@@ -255,7 +255,7 @@ void Solve::factorise(engine::World& world)
         long minor = static_cast<long>(cm.factor->minor);
         if (cm.factor->Perm && minor >= 0 && static_cast<std::size_t>(minor) < cm.factor->n)
             minor = static_cast<const int*>(cm.factor->Perm)[minor];
-        throw engine::NumericalFailure("solve: the resistance matrix is not positive definite (CHOLMOD status " +
+        throw model::NumericalFailure("solve: the resistance matrix is not positive definite (CHOLMOD status " +
                             std::to_string(cm.common.status) + ", failed at dof " + std::to_string(minor) +
                             ", particle " + std::to_string(minor / lin.dofs_per_particle) +
                             ") at step " + std::to_string(world.clock.step) + ", strain " +
@@ -269,7 +269,7 @@ void Solve::factorise(engine::World& world)
     }
 }
 
-void Solve::restore(engine::World& world)
+void Solve::restore(components::World& world)
 {
     auto& lin = world.linear;
     const auto analyses = lin.analyses, factorisations = lin.factorisations;
@@ -284,7 +284,7 @@ void Solve::restore(engine::World& world)
         std::vector<double> values = lin.factored_values;
         build_pattern(world);
         if (values.size() != lin.values.size())
-            throw engine::Error("checkpoint: the stored factor does not match the pair list");
+            throw model::Error("checkpoint: the stored factor does not match the pair list");
         lin.values = std::move(values);
         const bool refactor = lin.refactor_next;
         factorise(world);
@@ -303,7 +303,7 @@ void Solve::apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
     auto& cm = *cholmod_;
     cholmod_dense bd = view_dense(b);
     if (!cholmod_solve2(CHOLMOD_A, cm.factor, &bd, nullptr, &cm.x, nullptr, &cm.y, &cm.e, &cm.common))
-        throw engine::Error("solve: CHOLMOD triangular solve failed");
+        throw model::Error("solve: CHOLMOD triangular solve failed");
     x.resize(b.rows(), b.cols());
     std::copy_n(static_cast<const double*>(cm.x->x), b.size(), x.data());
 }
@@ -312,7 +312,7 @@ void Solve::apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
 int Solve::iteration_limit(const components::Linear& lin) const
 {
     if (!jacobi_now_) return options_.max_iterations;
-    if (options_.solver != engine::Solver::automatic) return options_.block_jacobi_max_iterations;
+    if (options_.solver != model::Solver::automatic) return options_.block_jacobi_max_iterations;
     return switch_by_cost() ? lin.switch_limit : options_.switch_iterations;
 }
 
@@ -363,7 +363,7 @@ void Solve::multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::M
 // A non-finite force or velocity must stop the run before it moves any particle (style.md 9).
 // The forces are checked before solving: an iterative solve would take an infinite residual
 // target as met and return its warm start.
-void Solve::check_finite(const engine::World& world, const Eigen::Ref<const Eigen::MatrixXd>& v, bool forces) const
+void Solve::check_finite(const components::World& world, const Eigen::Ref<const Eigen::MatrixXd>& v, bool forces) const
 {
     if (v.allFinite()) return;
     Eigen::Index k = 0;
@@ -371,7 +371,7 @@ void Solve::check_finite(const engine::World& world, const Eigen::Ref<const Eige
     const int d = world.linear.dofs_per_particle;
     const bool linear = k % d < 3;
     const std::string what = forces ? (linear ? "force" : "torque") : (linear ? "velocity" : "angular velocity");
-    throw engine::NumericalFailure("solve: non-finite " + what + " of particle " + std::to_string(k / d) +
+    throw model::NumericalFailure("solve: non-finite " + what + " of particle " + std::to_string(k / d) +
                                    " at step " + std::to_string(world.clock.step) + ", strain " +
                                    std::to_string(world.clock.time) + " (a force, a radius or the matrix is not finite)");
 }
@@ -389,7 +389,7 @@ double Solve::relative_residual(components::Linear& lin, const Eigen::MatrixXd& 
     return worst;
 }
 
-void Solve::solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
+void Solve::solve_direct(components::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
 {
     auto& lin = world.linear;
     factorise(world);
@@ -403,7 +403,7 @@ void Solve::solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::
 // Conjugate gradients on every column at once (each with its own step lengths), preconditioned
 // by the stored factor or the diagonal blocks.  Returns the iterations, or -1 when some column
 // did not converge.
-int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
+int Solve::solve_pcg(components::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
 {
     auto& lin = world.linear;
     const Eigen::Index m = b.cols();
@@ -465,7 +465,7 @@ int Solve::solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::Matr
 // The pcg or block-Jacobi solve, warm-started from the last split solution, or from the last
 // total solution of the same stage (the last total velocity until the stage has one); a solve
 // that does not converge falls back to a factorisation.
-void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, Columns columns,
+void Solve::solve_iteratively(components::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, Columns columns,
                               int stage, bool jacobi)
 {
     auto& lin = world.linear;
@@ -512,7 +512,7 @@ void Solve::solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Ei
     lin.refactor_next = !jacobi && iterations > options_.refactor_iterations;
 }
 
-void Solve::solve(engine::World& world, Columns columns, int stage)
+void Solve::solve(components::World& world, Columns columns, int stage)
 {
     auto t0 = std::chrono::steady_clock::now();
     auto& lin = world.linear;
@@ -543,8 +543,8 @@ void Solve::solve(engine::World& world, Columns columns, int stage)
     // neighbour rebuild since); then, and for pcg, the kept factor unless it is due for renewal.
     jacobi_now_ = false;
     const bool has_factor = factor_current_ && lin.factored_version == lin.pattern_version;
-    const bool jacobi = options_.solver == engine::Solver::block_jacobi ||
-                        (options_.solver == engine::Solver::automatic && !has_factor);
+    const bool jacobi = options_.solver == model::Solver::block_jacobi ||
+                        (options_.solver == model::Solver::automatic && !has_factor);
     if (jacobi)
         solve_iteratively(world, b, x, columns, stage, true);
     else if (keeps_factor() && factor_current_ && !lin.refactor_next)

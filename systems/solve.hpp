@@ -21,9 +21,9 @@
 // Reads pair list and geometry, resistance, loads, radii, the step; writes the linear system and the velocities.
 #pragma once
 
-#include "engine/access.hpp"
-#include "engine/scene.hpp"
-#include "engine/world.hpp"
+#include "runtime/access.hpp"
+#include "model/choices.hpp"
+#include "components/world.hpp"
 #include "systems/shared/block_jacobi.hpp"
 
 #include <memory>
@@ -34,8 +34,8 @@ namespace systems {
 struct SolveOptions {
     double drag = 1.0;                 // c_sd
     bool rotations = true;             // false: 3 dofs per particle (no torque couples)
-    engine::Ordering ordering = engine::Ordering::automatic;
-    engine::Solver solver = engine::Solver::automatic;
+    model::Ordering ordering = model::Ordering::automatic;
+    model::Solver solver = model::Solver::automatic;
     double tolerance = 1e-6;           // pcg, block_jacobi: relative residual per right-hand side
     int refactor_iterations = 8;       // pcg: refactorise after a solve that needed more
     int max_iterations = 60;           // pcg: give up and factorise beyond this
@@ -53,9 +53,9 @@ enum class Columns { total, rate_free, origin };
 class Solve {
 public:
     static constexpr std::string_view name = "solve";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
                  F::radius, F::integrator_state},
                 {F::linear_system, F::velocity}};
@@ -67,25 +67,25 @@ public:
     Solve& operator=(Solve&&) noexcept;
 
     // Solve with the split by origin (what the stress needs).
-    void operator()(engine::World& world) { solve(world, true); }
+    void operator()(components::World& world) { solve(world, true); }
     // split = false solves for the total velocity only (column 0 of the solution).  `stage`
     // (0: a step's first solve, 1: the corrector's) picks the warm start of an iterative solve.
-    void solve(engine::World& world, bool split, int stage = 0)
+    void solve(components::World& world, bool split, int stage = 0)
     {
         solve(world, split ? Columns::origin : Columns::total, stage);
     }
     // rate_free solves for the total and the repulsion's part and leaves the solution's columns as
     // (strain + contact, 0, repulsion).
-    void solve(engine::World& world, Columns columns, int stage);
+    void solve(components::World& world, Columns columns, int stage);
 
     // After a checkpoint was loaded into `world`: rebuild the pattern and, when the pcg path
     // kept a factor of the current pattern, refactorise the matrix it was computed from, so
     // the next solve iterates exactly as it would have without the interruption.  The counters
     // do not count this work.
-    void restore(engine::World& world);
+    void restore(components::World& world);
 
     // Assemble values and right-hand sides only (tests, benchmarks).
-    void assemble(engine::World& world, int stage = 0);
+    void assemble(components::World& world, int stage = 0);
 
     const SolveOptions& options() const { return options_; }
 
@@ -106,24 +106,24 @@ private:
     SymmetricBlocks blocks_;          // iterative paths: the matrix as dense blocks (their mat-vec)
     DiagonalBlockInverse jacobi_;     // block-Jacobi path: the preconditioner
 
-    void build_pattern(engine::World& world);
-    void analyse(engine::World& world);
+    void build_pattern(components::World& world);
+    void analyse(components::World& world);
     bool jacobi_now_ = false;         // the solve under way is a block-Jacobi one
     double common_norm_ = 0;          // > 0: every column's residual target is relative to this norm
     bool blocks_current_ = false;     // blocks_ holds the values of the latest assembly
-    bool keeps_factor() const { return options_.solver == engine::Solver::pcg || options_.solver == engine::Solver::automatic; }
-    bool uses_jacobi() const { return options_.solver == engine::Solver::block_jacobi || options_.solver == engine::Solver::automatic; }
-    bool switch_by_cost() const { return options_.solver == engine::Solver::automatic && options_.switch_iterations == 0; }
-    void factorise(engine::World& world);
-    void solve_direct(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
-    int solve_pcg(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);   // -1: not converged
-    void solve_iteratively(engine::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, Columns columns, int stage,
+    bool keeps_factor() const { return options_.solver == model::Solver::pcg || options_.solver == model::Solver::automatic; }
+    bool uses_jacobi() const { return options_.solver == model::Solver::block_jacobi || options_.solver == model::Solver::automatic; }
+    bool switch_by_cost() const { return options_.solver == model::Solver::automatic && options_.switch_iterations == 0; }
+    void factorise(components::World& world);
+    void solve_direct(components::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
+    int solve_pcg(components::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);   // -1: not converged
+    void solve_iteratively(components::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x, Columns columns, int stage,
                            bool jacobi);
     void precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z);
     int iteration_limit(const components::Linear& lin) const;
     void apply_factor(const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
     void multiply(components::Linear& lin, const Eigen::MatrixXd& x, Eigen::MatrixXd& y);
-    void check_finite(const engine::World& world, const Eigen::Ref<const Eigen::MatrixXd>& v, bool forces) const;
+    void check_finite(const components::World& world, const Eigen::Ref<const Eigen::MatrixXd>& v, bool forces) const;
     double relative_residual(components::Linear& lin, const Eigen::MatrixXd& b, const Eigen::MatrixXd& x);
 };
 

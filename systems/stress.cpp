@@ -1,9 +1,9 @@
 #include "systems/stress.hpp"
 
-#include "engine/parallel.hpp"
-#include "engine/units.hpp"
+#include "runtime/parallel.hpp"
+#include "model/units.hpp"
 #include "systems/shared/contact_stiffness.hpp"
-#include "systems/shared/resistance_functions.hpp"
+#include "model/resistance_functions.hpp"
 
 #include <algorithm>
 
@@ -26,9 +26,9 @@ struct Parts {
 
 }  // namespace
 
-void Stress::operator()(engine::World& world) const
+void Stress::operator()(components::World& world) const
 {
-    using namespace resistance;
+    using namespace model::resistance;
     if (enabled && !*enabled) return;
     const auto& pairs = world.pairs;
     const auto& inter = world.interactions;
@@ -45,7 +45,7 @@ void Stress::operator()(engine::World& world) const
 
     const bool has_repulsion = inter.repulsion.size() == pairs.size();
     const double spring_c = world.linear.spring_coefficient;
-    const Parts sums = engine::deterministic_sum(pairs.size(), Parts{}, [&](std::size_t p, Parts& acc) {
+    const Parts sums = runtime::deterministic_sum(pairs.size(), Parts{}, [&](std::size_t p, Parts& acc) {
         if (!pairs.tracked[p]) return;
         const auto c = static_cast<Eigen::Index>(p);
         const int i = pairs.i[p], j = pairs.j[p];
@@ -111,7 +111,7 @@ void Stress::operator()(engine::World& world) const
     });
 
     auto& out = world.*into;
-    out.hydrodynamic = 2.0 * e / (6.0 * engine::pi) + sums.hydro / volume;
+    out.hydrodynamic = 2.0 * e / (6.0 * model::pi) + sums.hydro / volume;
     out.contact = sums.contact / volume;
     out.repulsive = sums.repulsive / volume;
     out.contact_of_repulsion = sums.contact_of_repulsion / volume;

@@ -8,8 +8,8 @@
 // Reads pair geometry/state, resistance, loads, the split solution; writes the stress.
 #pragma once
 
-#include "engine/access.hpp"
-#include "engine/world.hpp"
+#include "runtime/access.hpp"
+#include "components/world.hpp"
 
 #include <string_view>
 
@@ -17,9 +17,9 @@ namespace systems {
 
 struct Stress {
     static constexpr std::string_view name = "stress";
-    static engine::Access access()
+    static runtime::Access access()
     {
-        using F = engine::Field;
+        using F = runtime::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
                  F::linear_system, F::radius, F::flow, F::rate},
                 {F::stress}};
@@ -27,8 +27,8 @@ struct Stress {
     double volume = 1;   // cell volume (a^3); constant for both flows
     bool* enabled = nullptr;   // evaluate only when *enabled (output steps); null = always
     bool rate_split = false;   // also Stress::contact_of_repulsion
-    components::Stress engine::World::*into = &engine::World::stress;   // the corrector's rate: a scratch copy
-    void operator()(engine::World& world) const;
+    components::Stress components::World::*into = &components::World::stress;   // the corrector's rate: a scratch copy
+    void operator()(components::World& world) const;
 };
 
 }  // namespace systems

@@ -11,15 +11,15 @@ function(suspflow_test_binary name)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-suspflow_test_binary(engine_tests
-    engine/cell_geometry_test.cpp
-    engine/mixed_cell_test.cpp
-    engine/configuration_test.cpp
-    engine/packing_test.cpp
-    engine/pipeline_test.cpp
-    engine/response_functions_test.cpp
-    engine/scene_parser_test.cpp
-    engine/stiffness_feedback_test.cpp
+suspflow_test_binary(model_io_runtime_tests
+    model/cell_geometry_test.cpp
+    model/mixed_cell_test.cpp
+    model/response_functions_test.cpp
+    model/stiffness_feedback_test.cpp
+    io/configuration_test.cpp
+    io/scene_parser_test.cpp
+    packing/packing_test.cpp
+    runtime/pipeline_test.cpp
 )
 
 suspflow_test_binary(systems_tests
@@ -84,7 +84,7 @@ add_test(NAME independent_implementation_reproduces_the_monodisperse_references
 set_tests_properties(independent_implementation_reproduces_the_monodisperse_references PROPERTIES LABELS long
     TIMEOUT 600 ENVIRONMENT "OMP_THREAD_LIMIT=1;OPENBLAS_NUM_THREADS=1")
 
-# The include direction of design.md 2 (components <- engine <- systems, systems never each other).
+# The include direction of design.md 2 (components <- model <- io <- packing <- runtime <- systems, systems never each other).
 add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)
 
 # The apps: bad input is one clear line and exit status 2, before anything runs.  Each test

@@ -1,6 +1,6 @@
 #include "systems/shared/block_jacobi.hpp"
 
-#include "engine/error.hpp"
+#include "model/error.hpp"
 
 #include <Eigen/Cholesky>
 #include <tbb/blocked_range.h>
@@ -137,7 +137,7 @@ void DiagonalBlockInverse::compute(const components::Linear& lin)
             }
             Eigen::LLT<Block> llt(block);
             if (llt.info() != Eigen::Success)
-                throw engine::NumericalFailure("solve: the diagonal block of particle " + std::to_string(k) +
+                throw model::NumericalFailure("solve: the diagonal block of particle " + std::to_string(k) +
                                                " is not positive definite; the assembly or an input is wrong");
             Eigen::Map<Block> inv(inverse_.data() + k * static_cast<std::size_t>(d * d), d, d);
             inv = llt.solve(Block::Identity(d, d));

@@ -8,28 +8,28 @@
 // K (V_aff - V_ref)), solve (R + c K) and stress (the force the solve used).
 #pragma once
 
-#include "systems/shared/resistance_functions.hpp"
+#include "model/resistance_functions.hpp"
 
 namespace systems::stiffness {
 
-using resistance::Block6;
-using resistance::Mat3;
-using resistance::Vec3;
+using model::resistance::Block6;
+using model::resistance::Mat3;
+using model::resistance::Vec3;
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 
-// K^{ab} for ab = ii, ij or jj (resistance::ii, ij, jj); K^{ji} = (K^{ij})^T.
+// K^{ab} for ab = ii, ij or jj (model::resistance::ii, ij, jj); K^{ji} = (K^{ij})^T.
 inline Block6 block(double kn_e, double kt_e, double ai, double aj, const Vec3& n, int ab)
 {
     const Mat3 p = n * n.transpose();
     const Mat3 q = Mat3::Identity() - p;
-    const Mat3 nx = resistance::cross_matrix(n);
+    const Mat3 nx = model::resistance::cross_matrix(n);
     Block6 k;
-    if (ab == resistance::ii) {
+    if (ab == model::resistance::ii) {
         k.topLeftCorner<3, 3>() = kn_e * p + kt_e * q;
         k.topRightCorner<3, 3>() = -kt_e * ai * nx;
         k.bottomLeftCorner<3, 3>() = kt_e * ai * nx;
         k.bottomRightCorner<3, 3>() = kt_e * ai * ai * q;
-    } else if (ab == resistance::jj) {
+    } else if (ab == model::resistance::jj) {
         k.topLeftCorner<3, 3>() = kn_e * p + kt_e * q;
         k.topRightCorner<3, 3>() = kt_e * aj * nx;
         k.bottomLeftCorner<3, 3>() = -kt_e * aj * nx;

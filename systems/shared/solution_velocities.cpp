@@ -2,7 +2,7 @@
 
 namespace systems {
 
-void take_solution(engine::World& world, int stage)
+void take_solution(components::World& world, int stage)
 {
     auto& lin = world.linear;
     lin.warm_total = lin.solution.rowwise().sum();

@@ -11,9 +11,9 @@ set(suspflow_fuzz_options -O1 -fno-omit-frame-pointer -fno-sanitize-recover=all)
 # The two parsers compiled again with coverage and the sanitizers; toml++ header-only, so
 # that its parser is instrumented too (the installed shared library is not).
 add_library(suspflow_fuzz_parsers STATIC
-    ${PROJECT_SOURCE_DIR}/engine/scene_parser.cpp
-    ${PROJECT_SOURCE_DIR}/engine/configuration.cpp
-    ${PROJECT_SOURCE_DIR}/engine/toml_text_check.cpp
+    ${PROJECT_SOURCE_DIR}/io/scene_parser.cpp
+    ${PROJECT_SOURCE_DIR}/io/configuration.cpp
+    ${PROJECT_SOURCE_DIR}/io/toml_text_check.cpp
 )
 target_include_directories(suspflow_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(suspflow_fuzz_parsers PUBLIC suspflow_components)

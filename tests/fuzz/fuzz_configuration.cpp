@@ -1,8 +1,8 @@
 // fuzz_configuration.cpp: libFuzzer target for the configuration reader
-// (engine/configuration.*), built by scripts/fuzz.sh.  engine::Error is the expected
+// (io/configuration.*), built by scripts/fuzz.sh.  model::Error is the expected
 // rejection; any other exception, a sanitizer report, a crash or a hang is a bug.
-#include "engine/configuration.hpp"
-#include "engine/error.hpp"
+#include "io/configuration.hpp"
+#include "model/error.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -14,11 +14,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 {
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
-        const engine::Configuration c = engine::parse_configuration_text(text, "<fuzz>");
+        const io::Configuration c = io::parse_configuration_text(text, "<fuzz>");
         // What the reader accepts, the overlap measure must handle (finite, in the box).
-        const double overlap = engine::max_surface_overlap(c);
+        const double overlap = io::max_surface_overlap(c);
         if (!std::isfinite(overlap) || c.size() < 2) std::abort();
-    } catch (const engine::Error&) {
+    } catch (const model::Error&) {
     }
     return 0;
 }

@@ -1,9 +1,9 @@
-// fuzz_scene.cpp: libFuzzer target for the scene parser (engine/scene_parser.*), built by
+// fuzz_scene.cpp: libFuzzer target for the scene parser (io/scene_parser.*), built by
 // scripts/fuzz.sh.  The bytes are tried as a whole scene, as one --set override of the
-// default scene, and split at NUL bytes into a scene plus overrides.  engine::Error is the
+// default scene, and split at NUL bytes into a scene plus overrides.  model::Error is the
 // expected rejection; any other exception, a sanitizer report, a crash or a hang is a bug.
-#include "engine/error.hpp"
-#include "engine/scene_parser.hpp"
+#include "model/error.hpp"
+#include "io/scene_parser.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -14,15 +14,15 @@ namespace {
 
 void parse_or_reject(const std::string& text, const std::vector<std::string>& overrides)
 {
-    engine::Scene scene;
+    io::Scene scene;
     try {
-        scene = engine::parse_scene_text(text, "<fuzz>", overrides);
-    } catch (const engine::Error&) {
+        scene = io::parse_scene_text(text, "<fuzz>", overrides);
+    } catch (const model::Error&) {
         return;
     }
     // A scene that parses must echo to TOML that parses back (the run folder's scene.toml):
     // an error here escapes and is reported as a crash.
-    (void)engine::parse_scene_text(engine::scene_to_toml(scene), "<fuzz echo>");
+    (void)io::parse_scene_text(io::scene_to_toml(scene), "<fuzz echo>");
 }
 
 }  // namespace
@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 {
     const std::string bytes(reinterpret_cast<const char*>(data), size);
     parse_or_reject(bytes, {});
-    parse_or_reject(engine::default_scene_text(), {bytes});
+    parse_or_reject(io::default_scene_text(), {bytes});
 
     std::vector<std::string> parts;
     std::size_t start = 0;

@@ -3,15 +3,15 @@
 // of the cell-list searches.
 #pragma once
 
-#include "engine/configuration.hpp"
+#include "io/configuration.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace test_support {
 
-// `floor` is returned when no pair overlaps deeper (engine::max_surface_overlap uses -1).
-inline double brute_force_max_overlap(const engine::Configuration& c, double floor)
+// `floor` is returned when no pair overlaps deeper (io::max_surface_overlap uses -1).
+inline double brute_force_max_overlap(const io::Configuration& c, double floor)
 {
     const double box[3] = {c.lx, c.ly, c.lz};
     double worst = floor;

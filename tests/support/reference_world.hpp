@@ -2,10 +2,10 @@
 // file of tests/reference and a scene, and to compare tensors with a relative tolerance.
 #pragma once
 
-#include "engine/configuration.hpp"
-#include "engine/scene.hpp"
-#include "engine/world.hpp"
-#include "engine/world_setup.hpp"
+#include "io/configuration.hpp"
+#include "io/scene.hpp"
+#include "components/world.hpp"
+#include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
 
 #include <nlohmann/json.hpp>
@@ -38,22 +38,22 @@ inline Eigen::Matrix3d tensor(const nlohmann::json& j)
 // The scene of the reference files: kn = 1e4, kt = 5e3, t_c = 1e-3 (hydrodynamic units), mu = 1,
 // explicit springs (the scheme of the independent implementation); solves to 1e-10 (the default
 // 1e-6 is looser than the 1e-9 comparisons of the reference tests).
-inline engine::Scene reference_scene(engine::FlowType flow, double rate)
+inline io::Scene reference_scene(model::FlowType flow, double rate)
 {
-    engine::Scene s;
+    io::Scene s;
     s.flow = flow;
     s.rate = rate;
     s.physics.kn = 1e4;
     s.physics.kt = 5e3;
     s.numerics.solver_tolerance = 1e-10;
-    s.numerics.contact_integrator = engine::ContactIntegrator::explicit_springs;
+    s.numerics.contact_integrator = model::ContactIntegrator::explicit_springs;
     return s;
 }
 
 // Two spheres in a 30^3 box, far from every periodic image.
-inline engine::Configuration two_spheres(const Eigen::Vector3d& xi, double ai, const Eigen::Vector3d& xj, double aj)
+inline io::Configuration two_spheres(const Eigen::Vector3d& xi, double ai, const Eigen::Vector3d& xj, double aj)
 {
-    engine::Configuration c;
+    io::Configuration c;
     c.lx = c.ly = c.lz = 30;
     c.position.resize(3, 2);
     c.position.col(0) = xi;
@@ -64,14 +64,14 @@ inline engine::Configuration two_spheres(const Eigen::Vector3d& xi, double ai, c
 }
 
 struct Simulation {
-    engine::World world;
-    std::unique_ptr<engine::StepProgram> program;
+    components::World world;
+    std::unique_ptr<runtime::StepProgram> program;
 };
 
-inline std::unique_ptr<Simulation> make_simulation(const engine::Scene& scene, const engine::Configuration& config)
+inline std::unique_ptr<Simulation> make_simulation(const io::Scene& scene, const io::Configuration& config)
 {
     auto sim = std::make_unique<Simulation>();
-    engine::setup_world(sim->world, scene, config);
+    runtime::setup_world(sim->world, scene, config);
     sim->program = systems::make_program(scene, sim->world);
     sim->program->initialise(sim->world);
     return sim;

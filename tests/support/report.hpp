@@ -1,7 +1,7 @@
 // report.hpp: small helpers for tests that record measured figures (gtest RecordProperty).
 #pragma once
 
-#include "engine/scene.hpp"
+#include "io/scene.hpp"
 
 #include <cstdio>
 #include <string>
@@ -16,6 +16,6 @@ inline std::string sci(double v)
     return buf;
 }
 
-inline const char* flow_name(engine::FlowType f) { return f == engine::FlowType::shear ? "shear" : "extension"; }
+inline const char* flow_name(model::FlowType f) { return f == model::FlowType::shear ? "shear" : "extension"; }
 
 }  // namespace test_support

@@ -2,10 +2,10 @@
 // run folder, a World and program for it, and reading files back.
 #pragma once
 
-#include "engine/run.hpp"
-#include "engine/scene.hpp"
-#include "engine/world.hpp"
-#include "engine/world_setup.hpp"
+#include "runtime/run.hpp"
+#include "io/scene.hpp"
+#include "components/world.hpp"
+#include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
 
 #include <filesystem>
@@ -20,14 +20,14 @@ namespace test_support {
 
 // N = 100 generated at phi = 0.54 in a cubic cell, friction on (mu = 1), checkpoints every
 // 0.05 strain; the folder is emptied.
-inline engine::Scene small_run_scene(engine::FlowType flow, double rate, double strain, const std::string& name)
+inline io::Scene small_run_scene(model::FlowType flow, double rate, double strain, const std::string& name)
 {
-    engine::Scene s;
+    io::Scene s;
     s.flow = flow;
     s.rate = rate;
     s.strain = strain;
     s.numerics.disp_max = 4e-3;
-    engine::GeneratorSpec g;
+    io::GeneratorSpec g;
     g.n = 100;
     g.phi = 0.54;
     g.aspect = {1, 1, 1};
@@ -43,14 +43,14 @@ inline engine::Scene small_run_scene(engine::FlowType flow, double rate, double 
 }
 
 struct RunSetup {
-    engine::World world;
-    std::unique_ptr<engine::StepProgram> program;
+    components::World world;
+    std::unique_ptr<runtime::StepProgram> program;
 };
 
-inline std::unique_ptr<RunSetup> setup_run(const engine::Scene& scene)
+inline std::unique_ptr<RunSetup> setup_run(const io::Scene& scene)
 {
     auto r = std::make_unique<RunSetup>();
-    engine::setup_world(r->world, scene, engine::scene_configuration(scene));
+    runtime::setup_world(r->world, scene, runtime::scene_configuration(scene));
     r->program = systems::make_program(scene, r->world);
     return r;
 }

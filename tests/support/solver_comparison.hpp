@@ -16,12 +16,12 @@
 namespace test_support {
 
 // The velocities of a direct solve (fresh factor) of the world's current matrix.
-inline Eigen::Matrix3Xd direct_velocities(const engine::World& world)
+inline Eigen::Matrix3Xd direct_velocities(const components::World& world)
 {
-    engine::World copy = world;
+    components::World copy = world;
     systems::SolveOptions options;
     options.rotations = world.linear.dofs_per_particle == 6;
-    options.solver = engine::Solver::direct;
+    options.solver = model::Solver::direct;
     systems::Solve direct(options);
     direct(copy);
     return copy.particles.velocity_na;
@@ -34,10 +34,10 @@ struct TrajectoryDifference {
 };
 
 // `steps` steps with the scene's solver and with the direct one from the same start.
-inline TrajectoryDifference against_direct(const engine::Scene& scene, const engine::Configuration& config, int steps)
+inline TrajectoryDifference against_direct(const io::Scene& scene, const io::Configuration& config, int steps)
 {
     auto direct_scene = scene;
-    direct_scene.numerics.solver = engine::Solver::direct;
+    direct_scene.numerics.solver = model::Solver::direct;
     TrajectoryDifference out;
     out.iterative = make_simulation(scene, config);
     auto direct = make_simulation(direct_scene, config);
@@ -84,12 +84,12 @@ inline std::string check_tolerance_sweep(const std::function<std::unique_ptr<Sim
 // Both flows: 40 frictional steps with the scene's solver follow the direct path to 1e-10 a in
 // position and 1e-8 in stress; `check` looks at the iterative run's world (its counters).
 // Returns "flow: position stress ..." for the test report.
-inline std::string check_follows_direct(const std::function<engine::Scene(engine::FlowType)>& scene_of,
-                                        const engine::Configuration& config,
-                                        const std::function<void(const engine::World&)>& check)
+inline std::string check_follows_direct(const std::function<io::Scene(model::FlowType)>& scene_of,
+                                        const io::Configuration& config,
+                                        const std::function<void(const components::World&)>& check)
 {
     std::string record;
-    for (const engine::FlowType flow : {engine::FlowType::shear, engine::FlowType::extension}) {
+    for (const model::FlowType flow : {model::FlowType::shear, model::FlowType::extension}) {
         SCOPED_TRACE(flow_name(flow));
         const auto d = against_direct(scene_of(flow), config, 40);
         check(d.iterative->world);

@@ -3,8 +3,8 @@
 // 1 and 2 TBB threads, in simple shear and in planar extension (style.md 5).
 #include "systems/neighbours.hpp"
 
-#include "engine/cell_geometry.hpp"
-#include "engine/flow_setup.hpp"
+#include "model/cell_geometry.hpp"
+#include "model/flow_setup.hpp"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -33,9 +33,9 @@ Trajectory run(CellKind kind, int threads)
     const std::size_t n = 2000;
     const double phi = 0.55;
     const double l = std::cbrt(n * 4.0 / 3.0 * M_PI / phi / 0.4);
-    engine::World w;
-    w.cell = engine::make_cell(kind, l, l, 0.4 * l);
-    w.flow = kind == CellKind::lees_edwards ? engine::make_shear_flow() : engine::make_extension_flow();
+    components::World w;
+    w.cell = model::make_cell(kind, l, l, 0.4 * l);
+    w.flow = kind == CellKind::lees_edwards ? model::make_shear_flow() : model::make_extension_flow();
     w.particles.resize(n);
     std::mt19937_64 rng(42);
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -46,11 +46,11 @@ Trajectory run(CellKind kind, int threads)
     const double dt = 2.5e-3;   // 1000 steps: strain 2.5, KR eps 1.25 > eps_p
     auto& x = w.particles.position;
     for (int step = 0; step < 1000; ++step) {
-        const double h = std::min(dt, engine::strain_to_remap(w.cell, w.flow));
-        engine::advance_cell(w.cell, w.flow, h);
+        const double h = std::min(dt, model::strain_to_remap(w.cell, w.flow));
+        model::advance_cell(w.cell, w.flow, h);
         for (Eigen::Index q = 0; q < x.cols(); ++q) x.col(q) += h * (w.flow.grad_u * x.col(q));
-        if (engine::remap_due(w.cell)) engine::remap_cell(w.cell);
-        for (Eigen::Index q = 0; q < x.cols(); ++q) x.col(q) = engine::wrap(w.cell, x.col(q));
+        if (model::remap_due(w.cell)) model::remap_cell(w.cell);
+        for (Eigen::Index q = 0; q < x.cols(); ++q) x.col(q) = model::wrap(w.cell, x.col(q));
         nbrs(w);
     }
     return {x, w.pairs.i, w.pairs.j, w.pairs.r, w.neighbours.rebuilds, w.cell.remaps};

@@ -5,12 +5,13 @@
 // Kraynik-Reinelt remap, with friction.  The checkpoint format refuses damage with the reason
 // and falls back to the previous checkpoint.  The random step is printed; SUSPFLOW_TEST_SEED
 // repeats it.
-#include "engine/checkpoint.hpp"
-#include "engine/error.hpp"
-#include "engine/scene_parser.hpp"
+#include "io/checkpoint.hpp"
+#include "model/error.hpp"
+#include "io/scene_parser.hpp"
+#include "model/units.hpp"
 #include "tests/support/run_folder.hpp"
 
-#include "engine/cell_geometry.hpp"
+#include "model/cell_geometry.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,7 +27,7 @@
 
 namespace {
 
-using engine::FlowType;
+using model::FlowType;
 namespace fs = std::filesystem;
 using test_support::read_file;
 
@@ -37,12 +38,12 @@ std::uint32_t test_seed()
 }
 
 // The world's state as bytes, leaving out the wall-clock timers.
-std::string state_bytes(const engine::World& world)
+std::string state_bytes(const components::World& world)
 {
-    engine::World w = world;
+    components::World w = world;
     w.linear.seconds_assemble = w.linear.seconds_analyse = w.linear.seconds_factorise = 0;
     w.linear.seconds_solve = w.linear.seconds_pcg = 0;
-    return engine::serialize_checkpoint(w, engine::LoopState{}, "");
+    return io::serialize_checkpoint(w, io::LoopState{}, "");
 }
 
 struct Outcome {
@@ -51,38 +52,38 @@ struct Outcome {
     double remaps = 0;
 };
 
-Outcome run_whole(const engine::Scene& scene)
+Outcome run_whole(const io::Scene& scene)
 {
     auto r = test_support::setup_run(scene);
     std::ostringstream log;
-    const auto result = engine::run(scene, r->world, *r->program, log);
-    EXPECT_EQ(result.status, engine::RunStatus::complete);
+    const auto result = runtime::run(scene, r->world, *r->program, log);
+    EXPECT_EQ(result.status, runtime::RunStatus::complete);
     return {state_bytes(r->world), result.steps, static_cast<double>(r->world.cell.remaps)};
 }
 
 // Resumes the run of `scene` from its folder's checkpoint in a fresh setup (as a new process
 // would) and runs it to the end.
-std::pair<std::unique_ptr<test_support::RunSetup>, engine::RunResult> resume_to_end(const engine::Scene& scene)
+std::pair<std::unique_ptr<test_support::RunSetup>, runtime::RunResult> resume_to_end(const io::Scene& scene)
 {
     auto r = test_support::setup_run(scene);
-    engine::RunOptions options;
+    runtime::RunOptions options;
     options.resume = true;
     std::ostringstream log;
-    const auto result = engine::run(scene, r->world, *r->program, log, options);
-    EXPECT_EQ(result.status, engine::RunStatus::complete);
+    const auto result = runtime::run(scene, r->world, *r->program, log, options);
+    EXPECT_EQ(result.status, runtime::RunStatus::complete);
     return {std::move(r), result};
 }
 
 // Stops after `stop_step` steps, then resumes in a fresh setup; returns the final state.
-Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stopped_at, std::int64_t* remaps_at_stop)
+Outcome run_interrupted(const io::Scene& scene, long stop_step, double* stopped_at, std::int64_t* remaps_at_stop)
 {
     {
         auto r = test_support::setup_run(scene);
-        engine::RunOptions options;
+        runtime::RunOptions options;
         options.stop_requested = [&w = r->world, stop_step] { return w.clock.step >= stop_step; };
         std::ostringstream log;
-        const auto result = engine::run(scene, r->world, *r->program, log, options);
-        EXPECT_EQ(result.status, engine::RunStatus::interrupted);
+        const auto result = runtime::run(scene, r->world, *r->program, log, options);
+        EXPECT_EQ(result.status, runtime::RunStatus::interrupted);
         EXPECT_TRUE(fs::exists(scene.output.dir + "/checkpoint.bin"));
         EXPECT_FALSE(fs::exists(scene.output.dir + "/summary.json"));
         *stopped_at = r->world.clock.time;
@@ -94,17 +95,17 @@ Outcome run_interrupted(const engine::Scene& scene, long stop_step, double* stop
 }
 
 void expect_same_run(FlowType flow, double rate, double strain, const std::string& name, double stop_before,
-                     engine::Solver solver = engine::Solver::pcg, int switch_iterations = 50,
+                     model::Solver solver = model::Solver::pcg, int switch_iterations = 50,
                      double stiffness_window = 0.1, double beta3 = 0.0,
-                     const std::function<void(engine::Scene&)>& adjust = {})
+                     const std::function<void(io::Scene&)>& adjust = {})
 {
-    engine::Scene whole = test_support::small_run_scene(flow, rate, strain, name + "_whole");
-    engine::Scene parts = test_support::small_run_scene(flow, rate, strain, name + "_parts");
+    io::Scene whole = test_support::small_run_scene(flow, rate, strain, name + "_whole");
+    io::Scene parts = test_support::small_run_scene(flow, rate, strain, name + "_parts");
     if (adjust)
-        for (engine::Scene* s : {&whole, &parts}) adjust(*s);
+        for (io::Scene* s : {&whole, &parts}) adjust(*s);
     if (flow == FlowType::mixed)
-        for (engine::Scene* s : {&whole, &parts}) {   // the mixed cell's starting rectangle, the same volume
-            const double ratio = engine::mixed_aspect(beta3);
+        for (io::Scene* s : {&whole, &parts}) {   // the mixed cell's starting rectangle, the same volume
+            const double ratio = model::mixed_aspect(beta3);
             s->beta3 = beta3;
             s->particles.generator->aspect = {std::sqrt(ratio), 1 / std::sqrt(ratio), 1};
             s->numerics.dt_max = 1e-3;   // the displacement rule alone: a shorter test across the remap
@@ -156,28 +157,28 @@ TEST(CheckpointResume, ExtensionInterruptedMidPeriodRepeatsTheRunAcrossTheRemapB
 TEST(CheckpointResume, MixedFlowInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
 {
     // beta3 = 0.3: the period is a strain of 2 eps_p / sqrt(0.91) = 2.018.
-    expect_same_run(FlowType::mixed, 0.02, 2.1, "resume_mixed", 1.95, engine::Solver::pcg, 50, 0.1, 0.3);
+    expect_same_run(FlowType::mixed, 0.02, 2.1, "resume_mixed", 1.95, model::Solver::pcg, 50, 0.1, 0.3);
 }
 
 // Stress control: the rate of the state and the solves' rate-free warm starts come back.
 TEST(CheckpointResume, StressControlledShearInterruptedAtARandomStepRepeatsTheRunBitwise)
 {
-    expect_same_run(FlowType::shear, 0.05, 0.2, "resume_shear_stress", 0.2, engine::Solver::pcg, 50, 0.1, 0.0,
-                    [](engine::Scene& s) {
-                        s.control = engine::Control::stress;
+    expect_same_run(FlowType::shear, 0.05, 0.2, "resume_shear_stress", 0.2, model::Solver::pcg, 50, 0.1, 0.0,
+                    [](io::Scene& s) {
+                        s.control = model::Control::stress;
                         s.stress = 0.1;
-                        s.rate = engine::stress_start_rate(s.stress);
+                        s.rate = model::stress_start_rate(s.stress);
                     });
 }
 
 // A sequence of a rate, a stress and a rate: the stop may fall in any stage.
 TEST(CheckpointResume, SequenceOfRateAndStressStagesInterruptedRepeatsTheRunBitwise)
 {
-    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_sequence", 0.3, engine::Solver::pcg, 50, 0.1, 0.0,
-                    [](engine::Scene& s) {
-                        s.stages = {{engine::Control::rate, 0.05, 0.1, {}},
-                                    {engine::Control::stress, 0.1, 0.1, {}},
-                                    {engine::Control::rate, 0.02, 0.1, 0.05}};
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_sequence", 0.3, model::Solver::pcg, 50, 0.1, 0.0,
+                    [](io::Scene& s) {
+                        s.stages = {{model::Control::rate, 0.05, 0.1, {}},
+                                    {model::Control::stress, 0.1, 0.1, {}},
+                                    {model::Control::rate, 0.02, 0.1, 0.05}};
                     });
 }
 
@@ -185,26 +186,26 @@ TEST(CheckpointResume, SequenceOfRateAndStressStagesInterruptedRepeatsTheRunBitw
 // and the resumed run must take that window's maxima from the checkpoint.
 TEST(CheckpointResume, StiffnessFeedbackAdjustingEveryThreeOutputsRepeatsTheRunBitwise)
 {
-    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_feedback", 0.3, engine::Solver::pcg, 50, 0.03);
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_feedback", 0.3, model::Solver::pcg, 50, 0.03);
 }
 
 // The automatic solver switches from block-Jacobi to the factor within the run (switch 50).
 TEST(CheckpointResume, AutomaticSolverInterruptedAtARandomStepRepeatsTheRunBitwise)
 {
-    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_automatic", 0.3, engine::Solver::automatic);
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_automatic", 0.3, model::Solver::automatic);
 }
 
 // The same with the switch by cost (the default): the model reads the pattern's analysis, which
 // the resumed run redoes.
 TEST(CheckpointResume, AutomaticSolverSwitchingByCostRepeatsTheRunBitwise)
 {
-    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_automatic_cost", 0.3, engine::Solver::automatic, 0);
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_automatic_cost", 0.3, model::Solver::automatic, 0);
 }
 
 // The block-Jacobi solver carries only its warm starts from step to step.
 TEST(CheckpointResume, BlockJacobiShearInterruptedAtARandomStepRepeatsTheRunBitwise)
 {
-    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_block_jacobi", 0.3, engine::Solver::block_jacobi);
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_block_jacobi", 0.3, model::Solver::block_jacobi);
 }
 
 // A run folder interrupted by an older build (tests/data/checkpoint_v<version>, N = 30, shear),
@@ -212,7 +213,7 @@ TEST(CheckpointResume, BlockJacobiShearInterruptedAtARandomStepRepeatsTheRunBitw
 struct OldRun {
     fs::path dir;
     std::unique_ptr<test_support::RunSetup> loaded, resumed;
-    engine::RunResult result;
+    runtime::RunResult result;
 };
 
 OldRun resume_old_run(std::uint32_t version)
@@ -229,13 +230,13 @@ OldRun resume_old_run(std::uint32_t version)
     EXPECT_EQ(found, version);
     // Those builds had explicit springs without a spring bound on dt and kn "auto" by the rate rule:
     // the resumed run says so, as a user's would.
-    const engine::Scene scene = engine::parse_scene_file(
+    const io::Scene scene = io::parse_scene_file(
         (o.dir / "scene.toml").string(),
         {"output.dir=" + o.dir.string(), "numerics.contact_integrator=explicit", "numerics.spring_dt_bound=0",
          "physics.auto_stiffness=rate"});
     o.loaded = test_support::setup_run(scene);
-    engine::LoopState loop;
-    engine::parse_checkpoint(bytes, name, engine::checkpoint_scene_key(scene), o.loaded->world, loop);
+    io::LoopState loop;
+    io::parse_checkpoint(bytes, name, io::checkpoint_scene_key(scene), o.loaded->world, loop);
     std::tie(o.resumed, o.result) = resume_to_end(scene);
     EXPECT_TRUE(fs::exists(o.dir / "summary.json"));
     return o;
@@ -281,10 +282,10 @@ protected:
         scene = test_support::small_run_scene(FlowType::shear, 0.05, 0.1, "format_" + test);
         setup = test_support::setup_run(scene);
         std::ostringstream log;
-        engine::RunOptions options;
+        runtime::RunOptions options;
         options.stop_requested = [&w = setup->world] { return w.clock.step >= 40; };
-        engine::run(scene, setup->world, *setup->program, log, options);
-        key = engine::checkpoint_scene_key(scene);
+        runtime::run(scene, setup->world, *setup->program, log, options);
+        key = io::checkpoint_scene_key(scene);
         bytes = read_file(scene.output.dir + "/checkpoint.bin");
     }
     void TearDown() override { fs::remove_all(scene.output.dir); }
@@ -292,16 +293,16 @@ protected:
     std::string load_error(const std::string& damaged)
     {
         auto fresh = test_support::setup_run(scene);
-        engine::LoopState loop;
+        io::LoopState loop;
         try {
-            engine::parse_checkpoint(damaged, "ck", key, fresh->world, loop);
-        } catch (const engine::Error& e) {
+            io::parse_checkpoint(damaged, "ck", key, fresh->world, loop);
+        } catch (const model::Error& e) {
             return e.what();
         }
         return "";
     }
 
-    engine::Scene scene;
+    io::Scene scene;
     std::unique_ptr<test_support::RunSetup> setup;
     std::string key, bytes;
 };
@@ -309,23 +310,23 @@ protected:
 TEST_F(CheckpointFormat, RoundTripGivesTheSameBytes)
 {
     auto fresh = test_support::setup_run(scene);
-    engine::LoopState loop;
-    engine::parse_checkpoint(bytes, "ck", key, fresh->world, loop);
+    io::LoopState loop;
+    io::parse_checkpoint(bytes, "ck", key, fresh->world, loop);
     EXPECT_EQ(fresh->world.clock.step, 40);
     EXPECT_GT(fresh->world.pairs.size(), 0u);
-    EXPECT_TRUE(engine::serialize_checkpoint(fresh->world, loop, key) == bytes);
+    EXPECT_TRUE(io::serialize_checkpoint(fresh->world, loop, key) == bytes);
 }
 
 // The feedback's state (physics.md 8.6) in the middle of a window comes back field by field.
 TEST_F(CheckpointFormat, TheStiffnessFeedbackStateRoundTrips)
 {
-    engine::World& w = setup->world;
+    components::World& w = setup->world;
     w.stiffness = {1.7e5, 6.1e4, 0.09, 0.0041, 0.0033, 7};
     w.stress.max_stretch = 0.0029;
-    engine::LoopState loop;
-    const std::string written = engine::serialize_checkpoint(w, loop, key);
+    io::LoopState loop;
+    const std::string written = io::serialize_checkpoint(w, loop, key);
     auto fresh = test_support::setup_run(scene);
-    engine::parse_checkpoint(written, "ck", key, fresh->world, loop);
+    io::parse_checkpoint(written, "ck", key, fresh->world, loop);
     const auto& k = fresh->world.stiffness;
     EXPECT_EQ(k.kn, 1.7e5);
     EXPECT_EQ(k.kt, 6.1e4);
@@ -351,9 +352,9 @@ TEST_F(CheckpointFormat, DamageIsRefusedWithTheReason)
 
 TEST_F(CheckpointFormat, AnotherSceneIsRefusedNamingTheLine)
 {
-    engine::Scene other = scene;
+    io::Scene other = scene;
     other.physics.mu_static = other.physics.mu_dynamic = 0.5;
-    key = engine::checkpoint_scene_key(other);
+    key = io::checkpoint_scene_key(other);
     const std::string e = load_error(bytes);
     EXPECT_NE(e.find("written for another scene"), std::string::npos) << e;
     EXPECT_NE(e.find("mu_static"), std::string::npos) << e;
@@ -362,17 +363,17 @@ TEST_F(CheckpointFormat, AnotherSceneIsRefusedNamingTheLine)
 TEST_F(CheckpointFormat, ADamagedNewestFallsBackToThePreviousCheckpoint)
 {
     const std::string dir = scene.output.dir;
-    engine::write_checkpoint(dir, bytes);                           // bytes become checkpoint.prev.bin
-    engine::write_checkpoint(dir, bytes.substr(0, bytes.size() / 3));  // a torn newest
+    io::write_checkpoint(dir, bytes);                           // bytes become checkpoint.prev.bin
+    io::write_checkpoint(dir, bytes.substr(0, bytes.size() / 3));  // a torn newest
     auto fresh = test_support::setup_run(scene);
-    engine::LoopState loop;
-    EXPECT_EQ(engine::load_checkpoint(dir, key, fresh->world, loop), dir + "/checkpoint.prev.bin");
+    io::LoopState loop;
+    EXPECT_EQ(io::load_checkpoint(dir, key, fresh->world, loop), dir + "/checkpoint.prev.bin");
     EXPECT_EQ(fresh->world.clock.step, 40);
     fs::remove(dir + "/checkpoint.prev.bin");
     try {
-        engine::load_checkpoint(dir, key, fresh->world, loop);
+        io::load_checkpoint(dir, key, fresh->world, loop);
         ADD_FAILURE() << "a torn checkpoint loaded";
-    } catch (const engine::Error& e) {
+    } catch (const model::Error& e) {
         EXPECT_NE(std::string(e.what()).find("no checkpoint in " + dir + " loads"), std::string::npos) << e.what();
     }
 }

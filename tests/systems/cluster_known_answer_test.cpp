@@ -3,7 +3,7 @@
 // independent implementation from physics.md alone: the resistance matrix entry by entry, the
 // right-hand sides by origin, their solutions and the stress split.  The code's own pair blocks
 // appear on neither side.
-#include "engine/units.hpp"
+#include "model/units.hpp"
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
 
@@ -26,7 +26,7 @@ TEST(ClusterKnownAnswer, BidisperseResistanceMatrixRightHandSidesSolutionsAndStr
 {
     const auto ref = test_support::load_json("cluster_known_answers_bidisperse.json");
     ASSERT_EQ(ref.at("flow").get<std::string>(), "shear");
-    engine::Configuration config;
+    io::Configuration config;
     config.lx = ref.at("box")[0];
     config.ly = ref.at("box")[1];
     config.lz = ref.at("box")[2];
@@ -35,8 +35,8 @@ TEST(ClusterKnownAnswer, BidisperseResistanceMatrixRightHandSidesSolutionsAndStr
     config.radius = vector_of(ref.at("radii"));
     for (std::size_t k = 0; k < n; ++k) config.position.col(static_cast<Eigen::Index>(k)) = vector_of(ref.at("positions")[k]);
 
-    auto scene = test_support::reference_scene(engine::FlowType::shear, ref.at("model").at("rate").get<double>());
-    scene.numerics.solver = engine::Solver::direct;
+    auto scene = test_support::reference_scene(model::FlowType::shear, ref.at("model").at("rate").get<double>());
+    scene.numerics.solver = model::Solver::direct;
     scene.numerics.elide = false;
     auto sim = test_support::make_simulation(scene, config);
     sim->program->evaluate(sim->world);
@@ -65,10 +65,10 @@ TEST(ClusterKnownAnswer, BidisperseResistanceMatrixRightHandSidesSolutionsAndStr
     const auto& st = sim->world.stress;
     const auto& s = ref.at("stress_over_eta0_epsdot");
     const double tol = 1e-10 * tensor(s.at("total")).cwiseAbs().maxCoeff();
-    EXPECT_LE(worst(engine::stress_in_eta0_epsdot(st.total()), tensor(s.at("total"))), tol);
-    EXPECT_LE(worst(engine::stress_in_eta0_epsdot(st.hydrodynamic), tensor(s.at("hydrodynamic"))), tol);
-    EXPECT_LE(worst(engine::stress_in_eta0_epsdot(st.repulsive), tensor(s.at("repulsive"))), tol);
-    const auto resp = engine::response_functions(engine::stress_in_eta0_epsdot(st.total()), sim->world.flow);
+    EXPECT_LE(worst(model::stress_in_eta0_epsdot(st.total()), tensor(s.at("total"))), tol);
+    EXPECT_LE(worst(model::stress_in_eta0_epsdot(st.hydrodynamic), tensor(s.at("hydrodynamic"))), tol);
+    EXPECT_LE(worst(model::stress_in_eta0_epsdot(st.repulsive), tensor(s.at("repulsive"))), tol);
+    const auto resp = model::response_functions(model::stress_in_eta0_epsdot(st.total()), sim->world.flow);
     EXPECT_NEAR(resp.kappa, ref.at("response_total").at("kappa").get<double>(), tol);
 }
 

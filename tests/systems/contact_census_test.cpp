@@ -5,7 +5,7 @@
 // its tangential spring force at the Coulomb limit kt abar |xi| = mu kn abar^2 (-h) (5.2) while
 // a sticking one is below it. The stress system's counts and the sample's Z = 2 C / N and
 // sliding fraction S / C must be these.
-#include "engine/run_output.hpp"
+#include "io/run_output.hpp"
 #include "tests/support/reference_world.hpp"
 
 #include <gtest/gtest.h>
@@ -14,17 +14,17 @@
 
 namespace {
 
-void expect_census(engine::FlowType flow)
+void expect_census(model::FlowType flow)
 {
-    const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
-    const engine::Scene scene = test_support::reference_scene(flow, 0.05);
+    const auto config = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    const io::Scene scene = test_support::reference_scene(flow, 0.05);
     auto sim = test_support::make_simulation(scene, config);
     auto& w = sim->world;
     w.integrator.next_stop = 1e300;
     for (int k = 0; k < 20; ++k) sim->program->step(w);
     sim->program->evaluate(w);
 
-    const double kn = engine::resolved_kn(scene), kt = engine::resolved_kt(scene), mu = scene.physics.mu_dynamic;
+    const double kn = io::resolved_kn(scene), kt = io::resolved_kt(scene), mu = scene.physics.mu_dynamic;
     ASSERT_EQ(scene.physics.mu_static, mu);   // one Coulomb limit for sticking and sliding
     const auto& pairs = w.pairs;
     int contacts = 0, sliding = 0;
@@ -54,7 +54,7 @@ void expect_census(engine::FlowType flow)
     EXPECT_EQ(w.stress.contacts, contacts);
     EXPECT_EQ(w.stress.sliding, sliding);
 
-    const auto sample = engine::make_sample(w, scene, 0.0);   // dt only labels the sample
+    const auto sample = io::make_sample(w, scene, 0.0);   // dt only labels the sample
     const double n = static_cast<double>(w.particles.size());
     EXPECT_DOUBLE_EQ(sample.contacts_per_particle, 2.0 * contacts / n);
     EXPECT_DOUBLE_EQ(sample.sliding_fraction, static_cast<double>(sliding) / contacts);
@@ -62,12 +62,12 @@ void expect_census(engine::FlowType flow)
 
 TEST(ContactCensus, ShearZAndSlidingFractionCountGapsAndSpringsAtTheCoulombLimit)
 {
-    expect_census(engine::FlowType::shear);
+    expect_census(model::FlowType::shear);
 }
 
 TEST(ContactCensus, ExtensionZAndSlidingFractionCountGapsAndSpringsAtTheCoulombLimit)
 {
-    expect_census(engine::FlowType::extension);
+    expect_census(model::FlowType::extension);
 }
 
 }  // namespace

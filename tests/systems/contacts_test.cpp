@@ -5,12 +5,12 @@
 // the tangent plane while the normal turns; no tangential spring without friction; the life
 // cycle (created at h <= 0 with xi = 0, removed at h > 0); spring forces and torques in the
 // contact load; the closed form of the dashpot's affine part (5.3).
-#include "engine/cell_geometry.hpp"
+#include "model/cell_geometry.hpp"
 #include "systems/contacts.hpp"
 #include "systems/integrate.hpp"
 #include "systems/lubrication.hpp"
 #include "systems/pair_update.hpp"
-#include "systems/shared/resistance_functions.hpp"
+#include "model/resistance_functions.hpp"
 #include "tests/support/reference_world.hpp"
 
 #include "tests/support/report.hpp"
@@ -26,7 +26,7 @@ namespace {
 
 using test_support::sci;
 
-using engine::FlowType;
+using model::FlowType;
 using Vec3 = Eigen::Vector3d;
 
 using test_support::flow_name;
@@ -34,22 +34,22 @@ using test_support::flow_name;
 using test_support::two_spheres;
 
 // kn = 1e4, kt = 5e3, t_c = 1e-3 (hydrodynamic units), no repulsion.
-engine::Scene contact_scene(FlowType flow)
+io::Scene contact_scene(FlowType flow)
 {
     auto s = test_support::reference_scene(flow, 0.05);
     s.physics.repulsion = false;
     return s;
 }
 
-double overlap(const engine::World& w)
+double overlap(const components::World& w)
 {
     const Vec3 d = w.particles.position.col(1) - w.particles.position.col(0);
-    return w.particles.radius[0] + w.particles.radius[1] - engine::minimum_image(w.cell, d).r.norm();
+    return w.particles.radius[0] + w.particles.radius[1] - model::minimum_image(w.cell, d).r.norm();
 }
 
 // Overlaps delta_k after each of `steps` fixed steps of two equal spheres on the vorticity /
 // neutral axis (no imposed relative motion: L e_z = 0, E e_z = 0, Omega_inf x e_z = 0).
-std::vector<double> relaxation(FlowType flow, engine::Integrator integrator, double dt, int steps)
+std::vector<double> relaxation(FlowType flow, model::Integrator integrator, double dt, int steps)
 {
     auto scene = contact_scene(flow);
     scene.numerics.integrator = integrator;
@@ -69,9 +69,9 @@ std::vector<double> relaxation(FlowType flow, engine::Integrator integrator, dou
 // A world of two touching spheres for driving the pair update and the contact system by hand:
 // the flow is switched off (so the dashpot has no affine part) after initialisation.
 struct Bench {
-    engine::Scene scene;
+    io::Scene scene;
     std::unique_ptr<test_support::Simulation> sim;
-    systems::ContactLaw law;
+    model::ContactLaw law;
     systems::Contacts contacts;
     systems::StepControl control;
 
@@ -93,11 +93,11 @@ struct Bench {
         law.mu_static = mu_s;
         law.mu_dynamic = mu_d;
         contacts.law = law;
-        contacts.dashpot = systems::make_lubrication_law(scene.physics, law.kn);
+        contacts.dashpot = io::make_lubrication_law(scene.physics, law.kn);
         control.fixed_dt = dt;
     }
 
-    engine::World& world() { return sim->world; }
+    components::World& world() { return sim->world; }
 
     // One explicit spring update (8.4) with prescribed non-affine velocities, then the loads.
     void step(const Vec3& ui, const Vec3& oi, const Vec3& uj, const Vec3& oj)
@@ -127,7 +127,7 @@ TEST(Contacts, OverlapShrinksByOneMinusDtOverTauPerExplicitEulerStep)
     const double tau = 1e-3 + 1.0 / (2 * 1e4), dt = 1e-5;
     for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
         SCOPED_TRACE(flow_name(flow));
-        const auto delta = relaxation(flow, engine::Integrator::euler, dt, 20);
+        const auto delta = relaxation(flow, model::Integrator::euler, dt, 20);
         EXPECT_NEAR(delta[0], 0.01, 1e-12);
         double worst = 0;
         for (std::size_t k = 1; k < delta.size(); ++k)
@@ -146,7 +146,7 @@ TEST(Contacts, OverlapFollowsTheHeunFactorAndTheExponentialToSecondOrderWithPred
         for (int level = 0; level < 2; ++level) {
             const double dt = 2e-5 / (1 << level);
             const int steps = static_cast<int>(std::lround(tau / dt * 1.5));
-            const auto delta = relaxation(flow, engine::Integrator::predictor_corrector, dt, steps);
+            const auto delta = relaxation(flow, model::Integrator::predictor_corrector, dt, steps);
             const double x = dt / tau;
             double worst = 0;
             for (std::size_t k = 1; k < delta.size(); ++k)
@@ -362,7 +362,7 @@ TEST(Contacts, ContactIsCreatedAtZeroGapWithZeroSpringAndRemovedAtPositiveGap)
 
 TEST(Contacts, DashpotAffineForceAndTorquesMatchTheClosedFormOfSection5_3)
 {
-    using namespace systems::resistance;
+    using namespace model::resistance;
     const double ai = 1.0, aj = 1.4, kn = 1e4, tc = 1e-3, delta = 1e-3;
     const double zc = 4 * kn * tc, lc = std::log(1 / delta), beta = aj / ai;
     for (const FlowType flow : {FlowType::shear, FlowType::extension}) {

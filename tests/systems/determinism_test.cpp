@@ -16,7 +16,7 @@
 
 namespace {
 
-using engine::FlowType;
+using model::FlowType;
 
 struct Outcome {
     Eigen::Matrix3Xd position, velocity, omega, xi;
@@ -33,10 +33,10 @@ struct Outcome {
 // N = 500 step keep the two runs per flow within a few seconds.
 constexpr int steps = 50;
 
-Outcome run(FlowType flow, int threads, engine::ContactIntegrator springs)
+Outcome run(FlowType flow, int threads, model::ContactIntegrator springs)
 {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    const auto config = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     auto scene = test_support::reference_scene(flow, 0.05);
     scene.numerics.contact_integrator = springs;
     auto sim = test_support::make_simulation(scene, config);
@@ -73,7 +73,7 @@ bool same_bits(const M& a, const M& b)
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-void check(FlowType flow, engine::ContactIntegrator springs = engine::ContactIntegrator::explicit_springs)
+void check(FlowType flow, model::ContactIntegrator springs = model::ContactIntegrator::explicit_springs)
 {
     systems::set_blas_threads(1);
     const Outcome one = run(flow, 1, springs);
@@ -113,10 +113,10 @@ TEST(Determinism, FiftyFrictionalStepsAreBitwiseIdenticalOnOneAndTwoThreadsInExt
 
 TEST(Determinism, FiftyFrictionalStepsWithImplicitSpringsAreBitwiseIdenticalOnOneAndTwoThreadsInShear)
 {
-    check(FlowType::shear, engine::ContactIntegrator::implicit_springs);
+    check(FlowType::shear, model::ContactIntegrator::implicit_springs);
 }
 
 TEST(Determinism, FiftyFrictionalStepsWithImplicitSpringsAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
 {
-    check(FlowType::extension, engine::ContactIntegrator::implicit_springs);
+    check(FlowType::extension, model::ContactIntegrator::implicit_springs);
 }

@@ -9,8 +9,8 @@
 // resistance matrix (a stresslet term of the wrong family breaks it), not the coefficients
 // themselves: those are checked against the independent dense system of
 // cluster_known_answer_test.cpp and the bidisperse reference files.
-#include "engine/units.hpp"
-#include "systems/shared/resistance_functions.hpp"
+#include "model/units.hpp"
+#include "model/resistance_functions.hpp"
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
 
@@ -28,18 +28,18 @@ namespace {
 
 using test_support::sci;
 
-using engine::FlowType;
+using model::FlowType;
 using Vec3 = Eigen::Vector3d;
 
 // A connected random cluster in a 30^3 box: each new sphere (radius 1 or 1.4 with equal odds)
 // sits at a reduced gap in [0.005, 0.4] from a random earlier sphere, in a random direction,
 // and keeps a reduced gap >= 0.005 from every other sphere.
-engine::Configuration random_cluster(int n, std::uint64_t seed)
+io::Configuration random_cluster(int n, std::uint64_t seed)
 {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u01(0.0, 1.0);
     std::normal_distribution<double> gauss(0.0, 1.0);
-    engine::Configuration c;
+    io::Configuration c;
     c.lx = c.ly = c.lz = 30;
     c.position.resize(3, n);
     c.radius.resize(n);
@@ -73,9 +73,9 @@ struct Balance {
     int lubricated = 0, contacts = 0;
 };
 
-Balance balance(const engine::World& w)
+Balance balance(const components::World& w)
 {
-    using namespace systems::resistance;
+    using namespace model::resistance;
     const auto& lin = w.linear;
     const auto& pairs = w.pairs;
     const Eigen::Matrix3d& d = w.flow.strain_rate;
@@ -83,7 +83,7 @@ Balance balance(const engine::World& w)
     const int dofs = lin.dofs_per_particle;
     Balance b;
 
-    const Eigen::Matrix3d particle_stress = w.stress.total() - 2.0 * d / (6.0 * engine::pi);
+    const Eigen::Matrix3d particle_stress = w.stress.total() - 2.0 * d / (6.0 * model::pi);
     b.lhs = w.cell.volume() * (particle_stress.array() * d.array()).sum();
 
     const Eigen::VectorXd dv = lin.solution.rowwise().sum();

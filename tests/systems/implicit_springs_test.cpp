@@ -8,7 +8,7 @@
 //   1000 with no oscillation, where the explicit springs at the same step do not;
 // - one implicit step from a thickened state equals the explicit one to O(dt^2);
 // - a sliding contact whose slip reverses in one long step sticks again (the implicit law).
-#include "engine/cell_geometry.hpp"
+#include "model/cell_geometry.hpp"
 #include "systems/contacts.hpp"
 #include "systems/integrate.hpp"
 #include "systems/lubrication.hpp"
@@ -25,7 +25,7 @@
 
 namespace {
 
-using engine::FlowType;
+using model::FlowType;
 using Vec3 = Eigen::Vector3d;
 using Vec12 = systems::stiffness::Vec12;
 using Mat12 = Eigen::Matrix<double, 12, 12>;
@@ -36,15 +36,15 @@ Mat12 full_stiffness(double kn_e, double kt_e, double ai, double aj, const Vec3&
 {
     using namespace systems;
     Mat12 k;
-    k.topLeftCorner<6, 6>() = stiffness::block(kn_e, kt_e, ai, aj, n, resistance::ii);
-    k.topRightCorner<6, 6>() = stiffness::block(kn_e, kt_e, ai, aj, n, resistance::ij);
+    k.topLeftCorner<6, 6>() = stiffness::block(kn_e, kt_e, ai, aj, n, model::resistance::ii);
+    k.topRightCorner<6, 6>() = stiffness::block(kn_e, kt_e, ai, aj, n, model::resistance::ij);
     k.bottomLeftCorner<6, 6>() = k.topRightCorner<6, 6>().transpose();
-    k.bottomRightCorner<6, 6>() = stiffness::block(kn_e, kt_e, ai, aj, n, resistance::jj);
+    k.bottomRightCorner<6, 6>() = stiffness::block(kn_e, kt_e, ai, aj, n, model::resistance::jj);
     return k;
 }
 
 // The spring load of pair 0 (the flow is off, so the dashpot adds nothing).
-Vec12 spring_load(const engine::World& w) { return w.interactions.load_contact.col(0); }
+Vec12 spring_load(const components::World& w) { return w.interactions.load_contact.col(0); }
 
 }  // namespace
 
@@ -64,12 +64,12 @@ TEST(ContactStiffness, MatchesFiniteDifferencesOfTheContactSystemsSpringLoad)
     w.flow.strain_rate.setZero();
     w.flow.omega_inf.setZero();
     w.integrator.next_stop = 1e300;
-    systems::ContactLaw law;
+    model::ContactLaw law;
     law.kn = *scene.physics.kn;
     law.kt = *scene.physics.kt;
     systems::Contacts contacts;
     contacts.law = law;
-    contacts.dashpot = systems::make_lubrication_law(scene.physics, law.kn);
+    contacts.dashpot = io::make_lubrication_law(scene.physics, law.kn);
     contacts.implicit_springs = true;
     contacts(w);
     ASSERT_EQ(w.pairs.contact.at(0), 1);
@@ -144,10 +144,10 @@ TEST(ContactStiffness, IsSymmetricPositiveSemiDefiniteWithTranslationAndTouching
 // No dashpot: M_n = 1/a_i + 1/a_j and M_t = 7/4 (1/a_i + 1/a_j) from F = c_sd a U, T = c_sd 4/3 a^3 Omega.
 TEST(SpringRate, WithoutDashpotTheMobilitiesAreThoseOfTheDragAlone)
 {
-    systems::ContactLaw law;
+    model::ContactLaw law;
     law.kn = 2e4;
     law.kt = 1e4;
-    systems::LubricationLaw dashpot;
+    model::LubricationLaw dashpot;
     dashpot.zeta_contact = 0;
     dashpot.ell_contact = 0;
     for (const auto& [ai, aj] : {std::pair{1.0, 1.0}, std::pair{1.0, 1.4}, std::pair{1.4, 1.0}}) {
@@ -170,20 +170,20 @@ namespace {
 // lubrication: the contact dashpot is normal and the rigid doublet does not approach), no
 // repulsion, mu = 1; kt from the target kt M_t dt, kn = 2 kt.
 struct Doublet {
-    engine::Scene scene;
+    io::Scene scene;
     std::unique_ptr<test_support::Simulation> sim;
     double kt = 0;
 
-    Doublet(FlowType flow, double theta, double z, double dt, engine::ContactIntegrator integrator)
+    Doublet(FlowType flow, double theta, double z, double dt, model::ContactIntegrator integrator)
     {
         scene = test_support::reference_scene(flow, 0.05);
         scene.physics.repulsion = false;
-        scene.physics.lubrication = engine::LubricationModel::normal;
+        scene.physics.lubrication = model::LubricationModel::normal;
         scene.numerics.contact_integrator = integrator;
         scene.numerics.fixed_dt = dt;
-        systems::ContactLaw law;
+        model::ContactLaw law;
         law.kn = law.kt = 1;
-        const auto dashpot = systems::make_lubrication_law(scene.physics, 1.0);
+        const auto dashpot = io::make_lubrication_law(scene.physics, 1.0);
         const double mt = systems::spring_rate(1, 1, law, dashpot, 1.0).mobility_t;
         kt = z / (mt * dt);
         scene.physics.kt = kt;
@@ -210,7 +210,7 @@ struct Doublet {
 
 // Largest deviation of the spring from the rigid-doublet force over steps [skip, steps), in units
 // of 2/7 (the largest rigid force in shear); -1 when the contact slid or opened.
-double doublet_deviation(FlowType flow, double theta, double z, engine::ContactIntegrator integrator,
+double doublet_deviation(FlowType flow, double theta, double z, model::ContactIntegrator integrator,
                          int steps = 200, int skip = 10, int* sign_changes = nullptr)
 {
     Doublet d(flow, theta, z, 1e-3, integrator);
@@ -240,17 +240,17 @@ TEST(ImplicitSprings, StickingDoubletFollowsTheRigidContactForceWithoutOscillati
     for (const auto& [flow, theta] : {std::pair{FlowType::shear, 0.8 * M_PI}, std::pair{FlowType::extension, M_PI / 3}}) {
         for (const double z : {100.0, 1000.0}) {
             int changes = -1;
-            const double dev = doublet_deviation(flow, theta, z, engine::ContactIntegrator::implicit_springs, 200, 10, &changes);
+            const double dev = doublet_deviation(flow, theta, z, model::ContactIntegrator::implicit_springs, 200, 10, &changes);
             EXPECT_GE(dev, 0) << test_support::flow_name(flow) << " z = " << z << ": the contact slid or opened";
             EXPECT_LT(dev, 1e-3) << test_support::flow_name(flow) << " z = " << z;
             EXPECT_EQ(changes, 0) << test_support::flow_name(flow) << " z = " << z << ": the error changes sign";
         }
         // At kt M_t dt = 1 both schemes resolve the spring and agree with the rigid force.
-        EXPECT_LT(doublet_deviation(flow, theta, 1.0, engine::ContactIntegrator::explicit_springs), 2e-3);
+        EXPECT_LT(doublet_deviation(flow, theta, 1.0, model::ContactIntegrator::explicit_springs), 2e-3);
         // The explicit springs at kt M_t dt = 100 oscillate to the Coulomb limit or blow up.
         double explicit_dev = 0;
         try {
-            explicit_dev = doublet_deviation(flow, theta, 100.0, engine::ContactIntegrator::explicit_springs);
+            explicit_dev = doublet_deviation(flow, theta, 100.0, model::ContactIntegrator::explicit_springs);
         } catch (const std::exception&) {
             explicit_dev = -1;   // non-finite forces or an overlap beyond the limit
         }
@@ -262,12 +262,12 @@ namespace {
 
 // Positions after one fixed step of `dt` from the thickened reference state (conf_N500_contacts,
 // kn = 1e4, kt = 5e3, rate 0.05).
-Eigen::Matrix3Xd one_step(FlowType flow, double dt, engine::ContactIntegrator integrator)
+Eigen::Matrix3Xd one_step(FlowType flow, double dt, model::ContactIntegrator integrator)
 {
     auto scene = test_support::reference_scene(flow, 0.05);
     scene.numerics.contact_integrator = integrator;
     scene.numerics.fixed_dt = dt;
-    const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    const auto config = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     auto sim = test_support::make_simulation(scene, config);
     sim->world.integrator.next_stop = 1e300;
     sim->program->step(sim->world);
@@ -281,8 +281,8 @@ TEST(ImplicitSprings, OneStepEqualsTheExplicitStepToSecondOrderInDtWhereBothReso
     for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
         double previous = 0;
         for (const double dt : {2e-5, 1e-5, 5e-6}) {
-            const auto imp = one_step(flow, dt, engine::ContactIntegrator::implicit_springs);
-            const auto exp = one_step(flow, dt, engine::ContactIntegrator::explicit_springs);
+            const auto imp = one_step(flow, dt, model::ContactIntegrator::implicit_springs);
+            const auto exp = one_step(flow, dt, model::ContactIntegrator::explicit_springs);
             const double diff = (imp - exp).colwise().norm().maxCoeff();
             EXPECT_GT(diff, 0) << "the implicit springs changed nothing";
             if (previous > 0) {
@@ -312,7 +312,7 @@ SlidingContact slide_once(const Vec3& slip, double dt, bool restick_on_reversal)
     auto& w = sim->world;
     w.flow.grad_u.setZero();
     w.flow.omega_inf.setZero();
-    systems::ContactLaw law;
+    model::ContactLaw law;
     law.kn = *scene.physics.kn;
     law.kt = *scene.physics.kt;
     law.restick_on_reversal = restick_on_reversal;

@@ -1,9 +1,9 @@
 // Time integration bookkeeping (physics.md 8): the step that reaches the Kraynik-Reinelt
 // period lands on it exactly and remaps; clock, strain and cell stay consistent; the
 // adaptive dt follows disp_max and the spring bound; output stops are reached exactly; Euler runs.
-#include "engine/cell_geometry.hpp"
-#include "engine/packing.hpp"
-#include "engine/world_setup.hpp"
+#include "model/cell_geometry.hpp"
+#include "packing/packing.hpp"
+#include "runtime/world_setup.hpp"
 #include "systems/contacts.hpp"
 #include "systems/lubrication.hpp"
 #include "systems/schedule.hpp"
@@ -19,14 +19,14 @@
 namespace {
 
 struct Small {
-    engine::Scene scene;
-    engine::World world;
-    std::unique_ptr<engine::StepProgram> program;
+    io::Scene scene;
+    components::World world;
+    std::unique_ptr<runtime::StepProgram> program;
 
-    explicit Small(engine::FlowType flow, std::optional<double> fixed_dt = std::nullopt,
-                   engine::Integrator integrator = engine::Integrator::predictor_corrector,
+    explicit Small(model::FlowType flow, std::optional<double> fixed_dt = std::nullopt,
+                   model::Integrator integrator = model::Integrator::predictor_corrector,
                    std::optional<double> spring_dt_bound = 0.0,
-                   engine::ContactIntegrator springs = engine::ContactIntegrator::implicit_springs)
+                   model::ContactIntegrator springs = model::ContactIntegrator::implicit_springs)
     {
         scene.numerics.contact_integrator = springs;
         scene.flow = flow;
@@ -35,12 +35,12 @@ struct Small {
         scene.numerics.spring_dt_bound = spring_dt_bound;
         scene.numerics.dt_max = 0;   // the displacement rule alone
         scene.numerics.integrator = integrator;
-        engine::GeneratorSpec g;
+        io::GeneratorSpec g;
         g.n = 50;
         g.phi = 0.3;
         g.aspect = {1, 1, 1};
         g.seed = 5;
-        engine::setup_world(world, scene, engine::generate_packing(g, 2.9));
+        runtime::setup_world(world, scene, packing::generate_packing(g, 2.9));
         program = systems::make_program(scene, world);
         program->initialise(world);
         world.integrator.next_stop = 1e300;
@@ -49,8 +49,8 @@ struct Small {
 
 TEST(Integrate, KraynikReineltStepLandsExactlyOnThePeriodAndRemaps)
 {
-    Small s(engine::FlowType::extension, 0.013);
-    const double period = 2 * engine::kr_period_strain;   // in strain gamma = 2 eps
+    Small s(model::FlowType::extension, 0.013);
+    const double period = 2 * model::kr_period_strain;   // in strain gamma = 2 eps
     double remap_time = -1;
     while (s.world.clock.time < 1.5 * period) {
         const auto remaps = s.world.cell.remaps;
@@ -64,7 +64,7 @@ TEST(Integrate, KraynikReineltStepLandsExactlyOnThePeriodAndRemaps)
     EXPECT_NEAR(remap_time, period, 1e-12);
     // After the remap the basis is the initial one again: every particle inside it.
     for (Eigen::Index k = 0; k < s.world.particles.position.cols(); ++k) {
-        const Eigen::Vector3d f = engine::fractional(s.world.cell, s.world.particles.position.col(k));
+        const Eigen::Vector3d f = model::fractional(s.world.cell, s.world.particles.position.col(k));
         for (int a = 0; a < 3; ++a) {
             EXPECT_GE(f[a], 0.0);
             EXPECT_LT(f[a], 1.0);
@@ -77,7 +77,7 @@ TEST(Integrate, KraynikReineltStepLandsExactlyOnThePeriodAndRemaps)
 // a pair's image shift or the cell strain behind would change the minimum images and jump.
 TEST(Integrate, StressIsContinuousAcrossAKraynikReineltRemap)
 {
-    Small s(engine::FlowType::extension, 0.013);
+    Small s(model::FlowType::extension, 0.013);
     std::vector<Eigen::Matrix3d> stress;
     std::vector<std::int64_t> remaps;
     auto sample = [&] {
@@ -108,7 +108,7 @@ TEST(Integrate, StressIsContinuousAcrossAKraynikReineltRemap)
 
 TEST(Integrate, AdaptiveStepFollowsDispMaxAndLandsOnTheNextStop)
 {
-    Small s(engine::FlowType::shear);
+    Small s(model::FlowType::shear);
     s.program->evaluate(s.world);
     const double max_u = s.world.particles.velocity_na.colwise().norm().maxCoeff();
     s.world.integrator.next_stop = 1.0;
@@ -128,20 +128,20 @@ TEST(Integrate, AdaptiveStepFollowsDispMaxAndLandsOnTheNextStop)
 // at rate 0.05, kt = kn / 2); implicit springs take the displacement rule alone.
 TEST(Integrate, AdaptiveStepIsCappedByTheSpringBound)
 {
-    EXPECT_EQ(engine::auto_spring_dt_bound(engine::ContactIntegrator::implicit_springs), 0.0);
-    Small s(engine::FlowType::shear, std::nullopt, engine::Integrator::predictor_corrector, std::nullopt,
-            engine::ContactIntegrator::explicit_springs);
+    EXPECT_EQ(model::auto_spring_dt_bound(model::ContactIntegrator::implicit_springs), 0.0);
+    Small s(model::FlowType::shear, std::nullopt, model::Integrator::predictor_corrector, std::nullopt,
+            model::ContactIntegrator::explicit_springs);
     s.program->evaluate(s.world);
     const double max_u = s.world.particles.velocity_na.colwise().norm().maxCoeff();
     s.world.integrator.next_stop = 1.0;
     s.program->step(s.world);
-    systems::ContactLaw law;
-    law.kn = engine::resolved_kn(s.scene);
-    law.kt = engine::resolved_kt(s.scene);
-    const auto rate = systems::spring_rate(1, 1, law, systems::make_lubrication_law(s.scene.physics, law.kn), 1.0);
+    model::ContactLaw law;
+    law.kn = io::resolved_kn(s.scene);
+    law.kt = io::resolved_kt(s.scene);
+    const auto rate = systems::spring_rate(1, 1, law, io::make_lubrication_law(s.scene.physics, law.kn), 1.0);
     EXPECT_NEAR(rate.mobility_t, 0.696, 1e-3);
     const double by_displacement = std::min(1e-3 / std::max(max_u, s.world.pairs.max_slip_speed), 1e-3);
-    const double bound = engine::auto_spring_dt_bound(engine::ContactIntegrator::explicit_springs);
+    const double bound = model::auto_spring_dt_bound(model::ContactIntegrator::explicit_springs);
     ASSERT_LT(bound / rate.rate, by_displacement) << "the bound must bind here to be tested";
     EXPECT_NEAR(s.world.clock.dt, bound / rate.rate, 1e-15);
 }
@@ -152,13 +152,13 @@ TEST(Integrate, AdaptiveStepIsCappedByTheSpringBound)
 // the successive differences of the positions fall by 2^p.  (In the 50-sphere suspension of
 // Small the same measurement gives about 1 for the predictor-corrector with lubrication on and 2
 // with it off, which points at pairs crossing the lubrication cutoff, where the resistance jumps.)
-Eigen::Matrix3Xd positions_after(engine::FlowType flow, engine::Integrator integrator, int steps, double strain)
+Eigen::Matrix3Xd positions_after(model::FlowType flow, model::Integrator integrator, int steps, double strain)
 {
-    engine::Scene scene = test_support::reference_scene(flow, 0.05);
+    io::Scene scene = test_support::reference_scene(flow, 0.05);
     scene.numerics.integrator = integrator;
     scene.numerics.fixed_dt = strain / steps;
-    scene.numerics.solver = engine::Solver::direct;
-    engine::Configuration c = test_support::two_spheres({15, 15, 15}, 1.0, Eigen::Vector3d(15, 15, 15) + 2.2 * Eigen::Vector3d(0.8, 0.6, 0.0), 1.0);
+    scene.numerics.solver = model::Solver::direct;
+    io::Configuration c = test_support::two_spheres({15, 15, 15}, 1.0, Eigen::Vector3d(15, 15, 15) + 2.2 * Eigen::Vector3d(0.8, 0.6, 0.0), 1.0);
     c.position.conservativeResize(3, 3);
     c.radius.conservativeResize(3);
     c.position.col(2) = Eigen::Vector3d(15, 15, 15) + 2.56 * Eigen::Vector3d(-0.6, 0.8, 0.0);
@@ -171,12 +171,12 @@ Eigen::Matrix3Xd positions_after(engine::FlowType flow, engine::Integrator integ
         for (std::size_t p = 0; p < w.pairs.size(); ++p) EXPECT_EQ(w.pairs.contact[p], 0);
     }
     EXPECT_NEAR(w.clock.time, strain, 1e-15);
-    EXPECT_EQ(w.linear.solves, static_cast<std::uint64_t>(steps) * (integrator == engine::Integrator::euler ? 1u : 2u))
+    EXPECT_EQ(w.linear.solves, static_cast<std::uint64_t>(steps) * (integrator == model::Integrator::euler ? 1u : 2u))
         << "one solve per Euler step, two per predictor-corrector step";
     return w.particles.position;
 }
 
-double measured_order(engine::FlowType flow, engine::Integrator integrator)
+double measured_order(model::FlowType flow, model::Integrator integrator)
 {
     const double strain = 0.04;
     const Eigen::Matrix3Xd x1 = positions_after(flow, integrator, 8, strain),
@@ -190,14 +190,14 @@ double measured_order(engine::FlowType flow, engine::Integrator integrator)
 
 TEST(Integrate, EulerIsFirstOrderInDt)
 {
-    for (const auto flow : {engine::FlowType::shear, engine::FlowType::extension})
-        EXPECT_NEAR(measured_order(flow, engine::Integrator::euler), 1.0, 0.2);
+    for (const auto flow : {model::FlowType::shear, model::FlowType::extension})
+        EXPECT_NEAR(measured_order(flow, model::Integrator::euler), 1.0, 0.2);
 }
 
 TEST(Integrate, PredictorCorrectorIsSecondOrderInDt)
 {
-    for (const auto flow : {engine::FlowType::shear, engine::FlowType::extension})
-        EXPECT_NEAR(measured_order(flow, engine::Integrator::predictor_corrector), 2.0, 0.2);
+    for (const auto flow : {model::FlowType::shear, model::FlowType::extension})
+        EXPECT_NEAR(measured_order(flow, model::Integrator::predictor_corrector), 2.0, 0.2);
 }
 
 }  // namespace

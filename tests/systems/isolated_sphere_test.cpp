@@ -4,8 +4,8 @@
 // non-interacting spheres give the Newtonian stress 2 eta0 D (kappa = 2 eta0,
 // lambda0 = lambda3 = p = phi = 0, eta = eta0, eta_E = 4 eta0, Trouton ratio 4) and move
 // affinely under the predictor-corrector.
-#include "engine/cell_geometry.hpp"
-#include "engine/units.hpp"
+#include "model/cell_geometry.hpp"
+#include "model/units.hpp"
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
 
@@ -17,14 +17,14 @@
 
 namespace {
 
-using engine::FlowType;
+using model::FlowType;
 using Vec3 = Eigen::Vector3d;
 
 const char* flow_name(FlowType f) { return f == FlowType::shear ? "shear" : "extension"; }
 
-engine::Configuration spheres(const std::vector<Vec3>& x, const std::vector<double>& a)
+io::Configuration spheres(const std::vector<Vec3>& x, const std::vector<double>& a)
 {
-    engine::Configuration c;
+    io::Configuration c;
     c.lx = c.ly = c.lz = 30;
     c.position.resize(3, static_cast<Eigen::Index>(x.size()));
     c.radius.resize(static_cast<Eigen::Index>(a.size()));
@@ -36,7 +36,7 @@ engine::Configuration spheres(const std::vector<Vec3>& x, const std::vector<doub
 }
 
 // Eight spheres (radii 1 and 1.4) on a cubic grid of spacing 8: no pair within range.
-engine::Configuration far_apart()
+io::Configuration far_apart()
 {
     std::vector<Vec3> x;
     std::vector<double> a;
@@ -49,13 +49,13 @@ engine::Configuration far_apart()
     return spheres(x, a);
 }
 
-void expect_solvent_stress(const engine::World& w)
+void expect_solvent_stress(const components::World& w)
 {
-    const Eigen::Matrix3d solvent = 2.0 * w.flow.strain_rate / (6.0 * engine::pi);
+    const Eigen::Matrix3d solvent = 2.0 * w.flow.strain_rate / (6.0 * model::pi);
     EXPECT_LE((w.stress.total() - solvent).cwiseAbs().maxCoeff(), 1e-16);
     EXPECT_EQ(w.stress.contact.cwiseAbs().maxCoeff(), 0.0);
     EXPECT_EQ(w.stress.repulsive.cwiseAbs().maxCoeff(), 0.0);
-    const auto r = engine::response_functions(engine::stress_in_eta0_epsdot(w.stress.total()), w.flow);
+    const auto r = model::response_functions(model::stress_in_eta0_epsdot(w.stress.total()), w.flow);
     EXPECT_NEAR(r.kappa, 2.0, 1e-13);
     EXPECT_NEAR(r.lambda0, 0.0, 1e-13);
     EXPECT_NEAR(r.lambda3, 0.0, 1e-13);
@@ -145,15 +145,15 @@ TEST(IsolatedSphere, NonInteractingSpheresGiveTheNewtonianResponseAndMoveAffinel
         for (std::size_t p = 0; p < w.pairs.size(); ++p) EXPECT_EQ(w.pairs.tracked[p], 0);
         EXPECT_EQ(w.particles.velocity_na.cwiseAbs().maxCoeff(), 0.0);
         expect_solvent_stress(w);
-        const auto r = engine::response_functions(engine::stress_in_eta0_epsdot(w.stress.total()), w.flow);
+        const auto r = model::response_functions(model::stress_in_eta0_epsdot(w.stress.total()), w.flow);
         kappa[flow == FlowType::shear ? 0 : 1] = r.kappa;
         if (flow == FlowType::shear) {
-            const auto sf = engine::shear_functions(r);
+            const auto sf = model::shear_functions(r);
             EXPECT_NEAR(sf.viscosity, 1.0, 1e-13);
             EXPECT_NEAR(sf.n1, 0.0, 1e-13);
             EXPECT_NEAR(sf.n2, 0.0, 1e-13);
         } else {
-            EXPECT_NEAR(engine::extensional_viscosity(r), 4.0, 1e-13);
+            EXPECT_NEAR(model::extensional_viscosity(r), 4.0, 1e-13);
         }
 
         // Twenty predictor-corrector steps: X <- (I + L dt + L^2 dt^2 / 2) X for a linear field.
@@ -168,10 +168,10 @@ TEST(IsolatedSphere, NonInteractingSpheresGiveTheNewtonianResponseAndMoveAffinel
         }
         for (Eigen::Index q = 0; q < x0.cols(); ++q) {
             const Vec3 d = w.particles.position.col(q) - map * x0.col(q);
-            EXPECT_LE(engine::minimum_image(w.cell, d).r.norm(), 1e-12) << "particle " << q;
+            EXPECT_LE(model::minimum_image(w.cell, d).r.norm(), 1e-12) << "particle " << q;
         }
         sim->program->evaluate(w);
         expect_solvent_stress(w);
     }
-    EXPECT_NEAR(engine::trouton_ratio(kappa[1], kappa[0]), 4.0, 1e-13);
+    EXPECT_NEAR(model::trouton_ratio(kappa[1], kappa[0]), 4.0, 1e-13);
 }

@@ -4,8 +4,8 @@
 // a simple cubic lattice gives peaks exactly at the lattice distances; g_c(theta) of
 // constructed pairs lands in the bins of their angles with the stated normalisation; the
 // layer order is 1 on lattice planes and small for random points.
-#include "engine/cell_geometry.hpp"
-#include "engine/flow_setup.hpp"
+#include "model/cell_geometry.hpp"
+#include "model/flow_setup.hpp"
 #include "systems/microstructure.hpp"
 #include "tests/support/report.hpp"
 
@@ -28,10 +28,10 @@ struct Box {
 // A sheared (LE shift 3.7 a) or extended (mid-period KR) cell of edges l, l, lz.
 Box deformed_box(CellKind kind, double l, double lz)
 {
-    Box b{engine::make_cell(kind, l, l, lz),
-          kind == CellKind::lees_edwards ? engine::make_shear_flow() : engine::make_extension_flow()};
-    const double dt = kind == CellKind::lees_edwards ? 3.7 / l : 0.45 * engine::kr_period_strain / b.flow.eps_dot;
-    engine::advance_cell(b.cell, b.flow, dt);
+    Box b{model::make_cell(kind, l, l, lz),
+          kind == CellKind::lees_edwards ? model::make_shear_flow() : model::make_extension_flow()};
+    const double dt = kind == CellKind::lees_edwards ? 3.7 / l : 0.45 * model::kr_period_strain / b.flow.eps_dot;
+    model::advance_cell(b.cell, b.flow, dt);
     return b;
 }
 
@@ -91,8 +91,8 @@ TEST(Microstructure, SimpleCubicLatticeGivesPeaksExactlyAtTheLatticeDistances)
 {
     const double b = 2.5;
     const int cells = 4;
-    const components::Cell cell = engine::make_cell(CellKind::lees_edwards, b * cells, b * cells, b * cells);
-    const components::Flow flow = engine::make_shear_flow();
+    const components::Cell cell = model::make_cell(CellKind::lees_edwards, b * cells, b * cells, b * cells);
+    const components::Flow flow = model::make_shear_flow();
     components::Particles p;
     p.resize(cells * cells * cells);
     int k = 0;
@@ -124,7 +124,7 @@ TEST(Microstructure, SimpleCubicLatticeGivesPeaksExactlyAtTheLatticeDistances)
 
 TEST(Microstructure, ContactAnglesOfConstructedPairsLandInTheirBinsWithPerParticleNormalisation)
 {
-    components::Flow flow = engine::make_extension_flow();
+    components::Flow flow = model::make_extension_flow();
     const double tilt = 0.3;   // d1, d2 rotated in the plane: angles are measured from d1
     flow.d1 = Vec3(std::cos(tilt), std::sin(tilt), 0);
     flow.d2 = Vec3(-std::sin(tilt), std::cos(tilt), 0);

@@ -3,9 +3,9 @@
 // history carried across a rebuild, the rebuild trigger, and the Verlet guarantee over a run.
 #include "systems/neighbours.hpp"
 
-#include "engine/cell_geometry.hpp"
-#include "engine/error.hpp"
-#include "engine/flow_setup.hpp"
+#include "model/cell_geometry.hpp"
+#include "model/error.hpp"
+#include "model/flow_setup.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,7 +19,7 @@
 namespace {
 
 using components::CellKind;
-using engine::World;
+using components::World;
 using systems::Neighbours;
 
 constexpr double phi = 0.55;
@@ -41,26 +41,26 @@ World random_world(CellKind kind, std::size_t n, bool bidisperse, double time, s
     }
     const double l = std::cbrt(solid / phi / lz_ratio);
     if (kind == CellKind::mixed) {   // the same flow-plane area, in the mixed cell's starting rectangle
-        const double ratio = engine::mixed_aspect(beta3);
-        w.cell = engine::make_cell(kind, l * std::sqrt(ratio), l / std::sqrt(ratio), lz_ratio * l, beta3);
-        w.flow = engine::make_mixed_flow(beta3);
+        const double ratio = model::mixed_aspect(beta3);
+        w.cell = model::make_cell(kind, l * std::sqrt(ratio), l / std::sqrt(ratio), lz_ratio * l, beta3);
+        w.flow = model::make_mixed_flow(beta3);
     } else {
-        w.cell = engine::make_cell(kind, l, l, lz_ratio * l);
-        w.flow = kind == CellKind::lees_edwards ? engine::make_shear_flow() : engine::make_extension_flow();
+        w.cell = model::make_cell(kind, l, l, lz_ratio * l);
+        w.flow = kind == CellKind::lees_edwards ? model::make_shear_flow() : model::make_extension_flow();
     }
-    engine::advance_cell(w.cell, w.flow, time);
+    model::advance_cell(w.cell, w.flow, time);
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (std::size_t q = 0; q < n; ++q) {
         const Eigen::Vector3d f(u(rng), u(rng), u(rng));
-        w.particles.position.col(static_cast<Eigen::Index>(q)) = engine::wrap(w.cell, w.cell.basis * f);
+        w.particles.position.col(static_cast<Eigen::Index>(q)) = model::wrap(w.cell, w.cell.basis * f);
     }
     return w;
 }
 
 struct BrutePair {
     std::int32_t i, j;
-    engine::MinimumImage image;
+    model::MinimumImage image;
 };
 
 // Every pair with minimum-image |r| < range(a_i, a_j) + extra, in (i, j) order.
@@ -71,8 +71,8 @@ std::vector<BrutePair> brute_force(const World& w, double extra, double h_max = 
     const auto& a = w.particles.radius;
     for (Eigen::Index i = 0; i < x.cols(); ++i)
         for (Eigen::Index j = i + 1; j < x.cols(); ++j) {
-            const auto image = engine::minimum_image(w.cell, x.col(j) - x.col(i));
-            if (image.r.norm() < systems::tracking_range(a[i], a[j], h_max) + extra)
+            const auto image = model::minimum_image(w.cell, x.col(j) - x.col(i));
+            if (image.r.norm() < model::tracking_range(a[i], a[j], h_max) + extra)
                 out.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), image});
         }
     return out;
@@ -97,7 +97,7 @@ void expect_matches_brute_force(const World& w, const Neighbours& nbrs, const ch
         EXPECT_LT((pairs.normal.col(c) - e.image.r / distance).norm(), 1e-12);
         EXPECT_NEAR(pairs.distance[p], distance, 1e-12);
         EXPECT_NEAR(pairs.gap[p], distance / abar - 2, 1e-12);
-        EXPECT_EQ(pairs.tracked[p], distance < systems::tracking_range(a[e.i], a[e.j], nbrs.lub_max_gap));
+        EXPECT_EQ(pairs.tracked[p], distance < model::tracking_range(a[e.i], a[e.j], nbrs.lub_max_gap));
     }
 }
 
@@ -106,23 +106,23 @@ std::uint64_t key(std::int32_t i, std::int32_t j)
     return (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint32_t>(j);
 }
 
-double kr_period_time() { return engine::kr_period_strain / engine::make_extension_flow().eps_dot; }
+double kr_period_time() { return model::kr_period_strain / model::make_extension_flow().eps_dot; }
 
 }  // namespace
 
 TEST(Neighbours, TrackingRangeFollowsPhysics42)
 {
-    EXPECT_DOUBLE_EQ(systems::tracking_range(1.0, 1.0, 0.5), 2.5);
-    EXPECT_DOUBLE_EQ(systems::tracking_range(1.0, 1.4, 0.5), 2.5 * 1.2);
-    EXPECT_DOUBLE_EQ(systems::tracking_range(1.4, 1.0, 0.5), 2.5 * 1.2);
-    EXPECT_DOUBLE_EQ(systems::tracking_range(1.0, 2.0, 0.5), 3.5);   // beta = 2: outside the open interval
-    EXPECT_DOUBLE_EQ(systems::tracking_range(2.0, 1.0, 0.5), 3.5);
-    EXPECT_DOUBLE_EQ(systems::tracking_range(1.0, 3.0, 0.5), 4.5);
+    EXPECT_DOUBLE_EQ(model::tracking_range(1.0, 1.0, 0.5), 2.5);
+    EXPECT_DOUBLE_EQ(model::tracking_range(1.0, 1.4, 0.5), 2.5 * 1.2);
+    EXPECT_DOUBLE_EQ(model::tracking_range(1.4, 1.0, 0.5), 2.5 * 1.2);
+    EXPECT_DOUBLE_EQ(model::tracking_range(1.0, 2.0, 0.5), 3.5);   // beta = 2: outside the open interval
+    EXPECT_DOUBLE_EQ(model::tracking_range(2.0, 1.0, 0.5), 3.5);
+    EXPECT_DOUBLE_EQ(model::tracking_range(1.0, 3.0, 0.5), 4.5);
 }
 
 TEST(Neighbours, AccessListNamesWhatItTouches)
 {
-    using engine::Field;
+    using runtime::Field;
     const auto access = Neighbours::access();
     EXPECT_EQ(access.reads, (std::vector<Field>{Field::position, Field::radius, Field::cell}));
     EXPECT_EQ(access.writes, (std::vector<Field>{Field::pair_list, Field::pair_geometry, Field::pair_state, Field::linear_system,
@@ -150,8 +150,8 @@ TEST(Neighbours, MatchesBruteForceAtRandomStrainsInBothFlows)
 
 TEST(Neighbours, MatchesBruteForceJustBeforeTheKraynikReineltRemap)
 {
-    const double eps_dot = engine::make_extension_flow().eps_dot;
-    for (const double eps : {engine::kr_period_strain - 1e-9, engine::kr_period_strain})
+    const double eps_dot = model::make_extension_flow().eps_dot;
+    for (const double eps : {model::kr_period_strain - 1e-9, model::kr_period_strain})
         for (const std::size_t n : {500u, 2000u})
             for (const bool bidisperse : {false, true}) {
                 World w = random_world(CellKind::kraynik_reinelt, n, bidisperse, eps / eps_dot, 17 + n);
@@ -178,8 +178,8 @@ TEST(Neighbours, MatchesBruteForceOverAMixedFlowPeriodAndJustBeforeItsRemap)
     for (const double beta : {0.2, 0.5, 0.9})
         for (const bool bidisperse : {false, true}) {
             SCOPED_TRACE("beta3 " + std::to_string(beta) + (bidisperse ? " bidisperse" : ""));
-            const double eps_dot = engine::make_mixed_flow(beta).eps_dot;
-            const double period = engine::kr_period_strain / engine::mixed_kappa(beta) / eps_dot;
+            const double eps_dot = model::make_mixed_flow(beta).eps_dot;
+            const double period = model::kr_period_strain / model::mixed_kappa(beta) / eps_dot;
             for (int k = 0; k <= 13; ++k) {
                 const double t = k < 13 ? period * k / 12.0 * (1 - 1e-12) : period - 1e-9;
                 World w = random_world(CellKind::mixed, 500, bidisperse, t, 300 + k, 0.4, beta);
@@ -207,9 +207,9 @@ TEST(Neighbours, RefusesACellTooSmallForTheCutoff)
     World w = random_world(CellKind::lees_edwards, 30, false, 0.0, 1, 0.9);
     Neighbours nbrs;
     nbrs.skin = 0.4;   // r_c + skin = 2.9 a: both cells below are too small for it
-    EXPECT_THROW(nbrs.rebuild(w), engine::Error);
+    EXPECT_THROW(nbrs.rebuild(w), model::Error);
     World thin = random_world(CellKind::lees_edwards, 500, false, 0.0, 1, 0.2);   // Lz = 5.3 < 2 (r_c + skin)
-    EXPECT_THROW(nbrs.rebuild(thin), engine::Error);
+    EXPECT_THROW(nbrs.rebuild(thin), model::Error);
 }
 
 TEST(Neighbours, AcceptsPositionsOutsideThePrimaryCell)
@@ -281,7 +281,7 @@ TEST(Neighbours, CarriesContactHistoryAcrossARebuild)
     std::mt19937_64 rng(1);
     std::normal_distribution<double> g(0.0, 0.3);
     for (Eigen::Index q = 0; q < w.particles.position.cols(); ++q)
-        w.particles.position.col(q) = engine::wrap(w.cell, w.particles.position.col(q) + Eigen::Vector3d(g(rng), g(rng), g(rng)));
+        w.particles.position.col(q) = model::wrap(w.cell, w.particles.position.col(q) + Eigen::Vector3d(g(rng), g(rng), g(rng)));
     nbrs(w);
     ASSERT_TRUE(w.neighbours.rebuilt_this_step);
     expect_matches_brute_force(w, nbrs, "after move");
@@ -320,14 +320,14 @@ TEST(Neighbours, RebuildsWhenAParticleMovedMoreThanHalfTheSkin)
         const Eigen::Vector3d dir = Eigen::Vector3d(1, 2, -1).normalized();
 
         // Less than skin / 2: the list stays.
-        w.particles.position.col(7) = engine::wrap(w.cell, w.particles.position.col(7) + 0.475 * nbrs.skin * dir);
+        w.particles.position.col(7) = model::wrap(w.cell, w.particles.position.col(7) + 0.475 * nbrs.skin * dir);
         nbrs(w);
         EXPECT_FALSE(w.neighbours.rebuilt_this_step);
         EXPECT_EQ(w.neighbours.rebuilds, 1u);
         EXPECT_EQ(w.linear.pattern_version, 1u);
 
         // More than skin / 2 in total since the build: rebuilt.
-        w.particles.position.col(7) = engine::wrap(w.cell, w.particles.position.col(7) + 0.05 * nbrs.skin * dir);
+        w.particles.position.col(7) = model::wrap(w.cell, w.particles.position.col(7) + 0.05 * nbrs.skin * dir);
         nbrs(w);
         EXPECT_TRUE(w.neighbours.rebuilt_this_step);
         EXPECT_EQ(w.neighbours.rebuilds, 2u);
@@ -375,14 +375,14 @@ TEST(Neighbours, ListHoldsEveryPairWithinTrackingRangeUntilTheNextRebuild)
             const double dt = 0.015;
             const int steps = 150;   // strain 2.25: KR passes one remap, the mixed cell at 0.5 (2.22) one
             for (int s = 0; s < steps; ++s) {
-                const double h = std::min(dt, engine::strain_to_remap(w.cell, w.flow));
-                engine::advance_cell(w.cell, w.flow, h);
+                const double h = std::min(dt, model::strain_to_remap(w.cell, w.flow));
+                model::advance_cell(w.cell, w.flow, h);
                 auto& x = w.particles.position;
                 if (affine)
                     for (Eigen::Index q = 0; q < x.cols(); ++q)
                         x.col(q) += h * (w.flow.grad_u * x.col(q)) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-                if (engine::remap_due(w.cell)) engine::remap_cell(w.cell);
-                for (Eigen::Index q = 0; q < x.cols(); ++q) x.col(q) = engine::wrap(w.cell, x.col(q));
+                if (model::remap_due(w.cell)) model::remap_cell(w.cell);
+                for (Eigen::Index q = 0; q < x.cols(); ++q) x.col(q) = model::wrap(w.cell, x.col(q));
                 nbrs(w);
 
                 std::vector<std::uint64_t> listed;

@@ -3,7 +3,7 @@
 // conf_N500_contacts.txt (steps_known_answers_friction.json) and the bidisperse
 // conf_N400_bidisperse14.txt (steps_known_answers_friction_bidisperse.json, from
 // tests/reference/independent, written from physics.md alone).
-#include "engine/units.hpp"
+#include "model/units.hpp"
 #include "tests/support/reference_world.hpp"
 
 #include <gtest/gtest.h>
@@ -26,13 +26,13 @@ void run_case(const nlohmann::json& ref, const nlohmann::json& c, const std::str
     const auto& proto = ref.at("protocol");
     const std::string flow = c.at("flow");
     SCOPED_TRACE(flow);
-    auto scene = test_support::reference_scene(flow == "shear" ? engine::FlowType::shear : engine::FlowType::extension,
+    auto scene = test_support::reference_scene(flow == "shear" ? model::FlowType::shear : model::FlowType::extension,
                                                proto.at("rate_eps_dot_over_eps_dot0").get<double>());
     scene.physics.kn = proto.at("kn").get<double>();
     scene.physics.kt = proto.at("kt").get<double>();
     scene.numerics.fixed_dt = proto.at("dt").get<double>();
     const int steps = proto.at("K").get<int>();
-    const auto config = engine::read_configuration(test_support::reference_path(conf_name));
+    const auto config = io::read_configuration(test_support::reference_path(conf_name));
     auto sim = test_support::make_simulation(scene, config);
     auto& w = sim->world;
     w.integrator.next_stop = 1e300;
@@ -44,13 +44,13 @@ void run_case(const nlohmann::json& ref, const nlohmann::json& c, const std::str
             const auto& o = outputs[next_output++];
             SCOPED_TRACE("step " + std::to_string(k));
             sim->program->evaluate(w);
-            const Eigen::Matrix3d total = engine::stress_in_eta0_epsdot(w.stress.total());
+            const Eigen::Matrix3d total = model::stress_in_eta0_epsdot(w.stress.total());
             const double tol = 1e-8 * tensor(o.at("total")).cwiseAbs().maxCoeff();
             EXPECT_LE((total - tensor(o.at("total"))).cwiseAbs().maxCoeff(), tol);
-            EXPECT_LE((engine::stress_in_eta0_epsdot(w.stress.hydrodynamic) - tensor(o.at("hydro"))).cwiseAbs().maxCoeff(), tol);
-            EXPECT_LE((engine::stress_in_eta0_epsdot(w.stress.contact) - tensor(o.at("contact"))).cwiseAbs().maxCoeff(), tol);
-            EXPECT_LE((engine::stress_in_eta0_epsdot(w.stress.repulsive) - tensor(o.at("repulsion"))).cwiseAbs().maxCoeff(), tol);
-            const auto r = engine::response_functions(total, w.flow);
+            EXPECT_LE((model::stress_in_eta0_epsdot(w.stress.hydrodynamic) - tensor(o.at("hydro"))).cwiseAbs().maxCoeff(), tol);
+            EXPECT_LE((model::stress_in_eta0_epsdot(w.stress.contact) - tensor(o.at("contact"))).cwiseAbs().maxCoeff(), tol);
+            EXPECT_LE((model::stress_in_eta0_epsdot(w.stress.repulsive) - tensor(o.at("repulsion"))).cwiseAbs().maxCoeff(), tol);
+            const auto r = model::response_functions(total, w.flow);
             const double kappa = o.at("kappa").get<double>();
             EXPECT_NEAR(r.kappa, kappa, 1e-8 * std::abs(kappa));
             EXPECT_NEAR(r.lambda0, o.at("lambda0").get<double>(), 1e-8 * std::abs(kappa));

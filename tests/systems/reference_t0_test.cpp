@@ -3,7 +3,7 @@
 // functions, for both flows and every rate listed in tests/reference/t0_known_answers*.json,
 // within the files' tolerance.  The bidisperse answers come from tests/reference/independent,
 // written from physics.md alone.
-#include "engine/units.hpp"
+#include "model/units.hpp"
 #include "tests/support/reference_world.hpp"
 
 #include <gtest/gtest.h>
@@ -16,29 +16,29 @@ void check_file(const std::string& answers, const std::string& conf_name)
 {
     const auto ref = test_support::load_json(answers);
     const double rtol = ref.at("tolerance").at("rtol").get<double>();
-    const auto config = engine::read_configuration(test_support::reference_path(conf_name));
+    const auto config = io::read_configuration(test_support::reference_path(conf_name));
     for (const auto& c : ref.at("cases")) {
         const std::string flow = c.at("flow");
         const double rate = c.at("rate_epsdot_over_epsdot0");
         SCOPED_TRACE(answers + " " + flow + " rate " + std::to_string(rate));
         auto sim = test_support::make_simulation(
-            test_support::reference_scene(flow == "shear" ? engine::FlowType::shear : engine::FlowType::extension, rate),
+            test_support::reference_scene(flow == "shear" ? model::FlowType::shear : model::FlowType::extension, rate),
             config);
         sim->program->evaluate(sim->world);
         const auto& st = sim->world.stress;
         const auto& s = c.at("stress_over_eta0_epsdot");
-        const Eigen::Matrix3d total = engine::stress_in_eta0_epsdot(st.total());
+        const Eigen::Matrix3d total = model::stress_in_eta0_epsdot(st.total());
         const double tol = rtol * tensor(s.at("total")).cwiseAbs().maxCoeff();
         EXPECT_LE((total - tensor(s.at("total"))).cwiseAbs().maxCoeff(), tol);
-        EXPECT_LE((engine::stress_in_eta0_epsdot(st.hydrodynamic) - tensor(s.at("hydrodynamic"))).cwiseAbs().maxCoeff(), tol);
-        EXPECT_LE((engine::stress_in_eta0_epsdot(st.repulsive) - tensor(s.at("repulsive"))).cwiseAbs().maxCoeff(), tol);
-        EXPECT_LE((engine::stress_in_eta0_epsdot(st.contact) - tensor(s.at("contact"))).cwiseAbs().maxCoeff(), tol);
-        const auto r = engine::response_functions(total, sim->world.flow);
+        EXPECT_LE((model::stress_in_eta0_epsdot(st.hydrodynamic) - tensor(s.at("hydrodynamic"))).cwiseAbs().maxCoeff(), tol);
+        EXPECT_LE((model::stress_in_eta0_epsdot(st.repulsive) - tensor(s.at("repulsive"))).cwiseAbs().maxCoeff(), tol);
+        EXPECT_LE((model::stress_in_eta0_epsdot(st.contact) - tensor(s.at("contact"))).cwiseAbs().maxCoeff(), tol);
+        const auto r = model::response_functions(total, sim->world.flow);
         EXPECT_NEAR(r.kappa, c.at("kappa").get<double>(), tol);
         EXPECT_NEAR(r.lambda0, c.at("lambda0").get<double>(), tol);
         EXPECT_NEAR(r.lambda3, c.at("lambda3").get<double>(), tol);
         EXPECT_NEAR(r.pressure, c.at("p").get<double>(), tol);
-        EXPECT_NEAR(r.angle * 180 / engine::pi, c.at("phi_deg").get<double>(), 1e-6);
+        EXPECT_NEAR(r.angle * 180 / model::pi, c.at("phi_deg").get<double>(), 1e-6);
     }
 }
 

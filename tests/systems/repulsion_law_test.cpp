@@ -11,7 +11,7 @@
 
 namespace {
 
-using engine::RepulsionPrefactor;
+using model::RepulsionPrefactor;
 using systems::RepulsionLaw;
 
 const std::vector<std::array<double, 2>> radii = {{1.0, 1.0}, {1.0, 1.4}, {1.2, 1.0}, {1.4, 1.4}, {1.0, 2.5}};

@@ -3,7 +3,7 @@
 // null-space identities of 13.6, the symmetry and semi-definiteness of the pair and grand
 // resistance matrices, the squeeze and shear modes (13.3, 13.4), two spheres on the extension
 // axis (13.7) and label/frame invariance (13.13).  Hydrodynamic units (6 pi eta0 = a = 1).
-#include "systems/shared/resistance_functions.hpp"
+#include "model/resistance_functions.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +18,7 @@
 
 namespace {
 
-namespace rf = systems::resistance;
+namespace rf = model::resistance;
 using rf::Family;
 using rf::Mat3;
 using rf::PairCoefficients;

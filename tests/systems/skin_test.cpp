@@ -4,8 +4,8 @@
 // trajectory; only the number of rebuilds changes. Checked in both flows from a packing
 // dense enough for contacts, at skins from 0.1 to 0.8 against 0.4 (measured: bitwise equal,
 // 17, 9, 5 and 3 rebuilds in 300 steps).
-#include "engine/cell_geometry.hpp"
-#include "engine/packing.hpp"
+#include "model/cell_geometry.hpp"
+#include "packing/packing.hpp"
 #include "tests/support/reference_world.hpp"
 #include "tests/support/report.hpp"
 
@@ -17,7 +17,7 @@
 
 namespace {
 
-using engine::FlowType;
+using model::FlowType;
 
 struct SkinRun {
     Eigen::Matrix3Xd position;
@@ -26,12 +26,12 @@ struct SkinRun {
     components::Cell cell;
 };
 
-SkinRun run_with_skin(FlowType flow, double skin, const engine::Configuration& config)
+SkinRun run_with_skin(FlowType flow, double skin, const io::Configuration& config)
 {
     auto scene = test_support::reference_scene(flow, 0.05);
     scene.numerics.skin = skin;
     scene.numerics.fixed_dt = 1e-3;
-    scene.numerics.solver = engine::Solver::block_jacobi;   // no factor whose pattern follows the list
+    scene.numerics.solver = model::Solver::block_jacobi;   // no factor whose pattern follows the list
     auto sim = test_support::make_simulation(scene, config);
     auto& w = sim->world;
     w.integrator.next_stop = 1e300;
@@ -58,12 +58,12 @@ TEST(Skin, ChangesTheRebuildsButNotTheTrajectory)
         // One packing for every skin, generated for the widest list (skin 0.8).
         auto widest = test_support::reference_scene(flow, 0.05);
         widest.numerics.skin = skins.back();
-        engine::GeneratorSpec g;
+        io::GeneratorSpec g;
         g.n = 80;
         g.phi = 0.52;
         g.aspect = {1, 1, 1};
         g.seed = 5;
-        const auto config = engine::generate_packing(g, engine::scene_interaction_range(widest, 1.0));
+        const auto config = packing::generate_packing(g, runtime::scene_interaction_range(widest, 1.0));
 
         const SkinRun base = run_with_skin(flow, 0.4, config);
         EXPECT_GT(base.most_contacts, 0) << "no contact formed: the test would not exercise the contact history";
@@ -73,7 +73,7 @@ TEST(Skin, ChangesTheRebuildsButNotTheTrajectory)
             // Positions are wrapped at rebuilds, so compare minimum images.
             double diff = 0;
             for (Eigen::Index k = 0; k < r.position.cols(); ++k)
-                diff = std::max(diff, engine::minimum_image(base.cell, r.position.col(k) - base.position.col(k)).r.norm());
+                diff = std::max(diff, model::minimum_image(base.cell, r.position.col(k) - base.position.col(k)).r.norm());
             EXPECT_LE(diff, 1e-10) << "skin " << skin;
             EXPECT_LT(r.rebuilds, previous_rebuilds) << "skin " << skin << ": a wider skin must rebuild less often";
             previous_rebuilds = r.rebuilds;

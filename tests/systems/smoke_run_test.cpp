@@ -2,9 +2,9 @@
 // across the first Kraynik-Reinelt remap at 1.925), through the whole run loop and output; kappa
 // finite, positive and above the solvent value 2 eta0, maximum overlap below 0.05 a, run folder
 // complete.
-#include "engine/packing.hpp"
-#include "engine/run.hpp"
-#include "engine/world_setup.hpp"
+#include "packing/packing.hpp"
+#include "runtime/run.hpp"
+#include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
 #include "tests/support/run_folder.hpp"
 
@@ -18,14 +18,14 @@
 
 namespace {
 
-void smoke(engine::FlowType flow, const std::string& name)
+void smoke(model::FlowType flow, const std::string& name)
 {
-    engine::Scene scene;
+    io::Scene scene;
     scene.flow = flow;
     scene.rate = 0.02;
-    scene.strain = flow == engine::FlowType::extension ? 2.0 : 1.0;
+    scene.strain = flow == model::FlowType::extension ? 2.0 : 1.0;
     scene.numerics.disp_max = 2e-3;   // half the steps of the default; still a full physics run
-    engine::GeneratorSpec g;
+    io::GeneratorSpec g;
     g.n = 100;
     g.phi = 0.54;
     g.aspect = {1, 1, 1};
@@ -36,16 +36,16 @@ void smoke(engine::FlowType flow, const std::string& name)
     std::filesystem::remove_all(scene.output.dir);
     std::filesystem::create_directories(scene.output.dir);
 
-    engine::World world;
-    engine::setup_world(world, scene, engine::scene_configuration(scene));
+    components::World world;
+    runtime::setup_world(world, scene, runtime::scene_configuration(scene));
     auto program = systems::make_program(scene, world);
     std::ostringstream log;
-    const auto r = engine::run(scene, world, *program, log);
+    const auto r = runtime::run(scene, world, *program, log);
     EXPECT_TRUE(std::isfinite(r.kappa_mean));
     EXPECT_GT(r.kappa_mean, 2.0);
     EXPECT_LT(r.max_overlap, 0.05);
     EXPECT_NEAR(world.clock.time, scene.strain, 1e-12);
-    if (flow == engine::FlowType::extension) {
+    if (flow == model::FlowType::extension) {
         EXPECT_EQ(world.cell.remaps, 1) << "the run crosses the first remap";
     }
     for (const char* f : {"timeseries.tsv", "summary.json", "scene.toml", "snapshots.xyz"})
@@ -64,12 +64,12 @@ void smoke(engine::FlowType flow, const std::string& name)
 
 TEST(SmokeRun, ShortShearRunGivesThickerThanSolventViscosityWithSmallOverlaps)
 {
-    smoke(engine::FlowType::shear, "shear");
+    smoke(model::FlowType::shear, "shear");
 }
 
 TEST(SmokeRun, ShortExtensionRunGivesThickerThanSolventViscosityWithSmallOverlaps)
 {
-    smoke(engine::FlowType::extension, "extension");
+    smoke(model::FlowType::extension, "extension");
 }
 
 }  // namespace

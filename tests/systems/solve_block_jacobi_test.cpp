@@ -19,25 +19,25 @@
 
 namespace {
 
-using engine::FlowType;
+using model::FlowType;
 using test_support::flow_name;
 using test_support::direct_velocities;
 using test_support::sci;
 
 double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
 
-engine::Scene jacobi_scene(FlowType flow, double tolerance = 1e-10)
+io::Scene jacobi_scene(FlowType flow, double tolerance = 1e-10)
 {
     auto scene = test_support::reference_scene(flow, 0.05);
-    scene.numerics.solver = engine::Solver::block_jacobi;
+    scene.numerics.solver = model::Solver::block_jacobi;
     scene.numerics.solver_tolerance = tolerance;
     scene.numerics.fixed_dt = 1e-5;
     return scene;
 }
 
-const engine::Configuration& contacts_configuration()
+const io::Configuration& contacts_configuration()
 {
-    static const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    static const auto config = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     return config;
 }
 
@@ -52,10 +52,10 @@ std::unique_ptr<test_support::Simulation> stepped(FlowType flow, double toleranc
 }
 
 // Squeeze-only lubrication without friction: no torque, so 3 unknowns per particle (elided).
-engine::Scene translational_scene(FlowType flow)
+io::Scene translational_scene(FlowType flow)
 {
     auto scene = jacobi_scene(flow);
-    scene.physics.lubrication = engine::LubricationModel::normal;
+    scene.physics.lubrication = model::LubricationModel::normal;
     scene.physics.mu_static = 0;
     scene.physics.mu_dynamic = 0;
     return scene;
@@ -86,7 +86,7 @@ TEST(SolveBlockJacobi, BlockMatVecEqualsTheSymmetricProductOfTheStoredTriangle)
 TEST(SolveBlockJacobi, TranslationalTrajectoryFollowsTheDirectPath)
 {
     RecordProperty("position_stress_difference",
-                   test_support::check_follows_direct(translational_scene, contacts_configuration(), [](const engine::World& w) {
+                   test_support::check_follows_direct(translational_scene, contacts_configuration(), [](const components::World& w) {
                        EXPECT_EQ(w.linear.dofs_per_particle, 3);
                        EXPECT_EQ(w.linear.factorisations, 0u);
                    }));
@@ -143,7 +143,7 @@ TEST(SolveBlockJacobi, FrictionalTrajectoryFollowsTheDirectPath)
 {
     RecordProperty("position_stress_difference",
                    test_support::check_follows_direct([](FlowType flow) { return jacobi_scene(flow); }, contacts_configuration(),
-                                                      [](const engine::World& w) { EXPECT_EQ(w.linear.factorisations, 0u); }));
+                                                      [](const components::World& w) { EXPECT_EQ(w.linear.factorisations, 0u); }));
 }
 
 TEST(SolveBlockJacobi, BitwiseTheSameOnOneAndTwoThreads)
@@ -169,10 +169,10 @@ TEST(SolveBlockJacobi, BitwiseTheSameOnOneAndTwoThreads)
 TEST(SolveBlockJacobi, EachStageStartsItsIterationsFromItsOwnLastSolution)
 {
     auto sim = stepped(FlowType::shear, 1e-8);
-    engine::World w = sim->world;
+    components::World w = sim->world;
     systems::SolveOptions options;
     options.rotations = w.linear.dofs_per_particle == 6;
-    options.solver = engine::Solver::block_jacobi;
+    options.solver = model::Solver::block_jacobi;
     options.tolerance = 1e-8;
     systems::Solve solve(options);
     solve.solve(w, false, 0);
@@ -194,13 +194,13 @@ TEST(SolveBlockJacobi, EachStageStartsItsIterationsFromItsOwnLastSolution)
 TEST(SolveBlockJacobi, ASolveThatDoesNotConvergeFallsBackToAFactorisation)
 {
     auto sim = stepped(FlowType::shear);
-    engine::World w = sim->world;
+    components::World w = sim->world;
     w.linear.warm_split.resize(0, 0);   // a cold start: two iterations cannot reach the tolerance
     w.linear.warm_total.resize(0);
     for (auto& warm : w.linear.warm_stage) warm.resize(0);
     systems::SolveOptions options;
     options.rotations = w.linear.dofs_per_particle == 6;
-    options.solver = engine::Solver::block_jacobi;
+    options.solver = model::Solver::block_jacobi;
     options.block_jacobi_max_iterations = 2;
     systems::Solve solve(options);
     const auto before = w.linear;
@@ -219,10 +219,10 @@ namespace {
 // The automatic path: block-Jacobi until a solve needs more than `switch_iterations`, then the
 // factor (pcg) until the next neighbour rebuild.  At rate 0.05 on this configuration a
 // block-Jacobi solve takes about 190 iterations.
-engine::Scene automatic_scene(FlowType flow, int switch_iterations)
+io::Scene automatic_scene(FlowType flow, int switch_iterations)
 {
     auto scene = jacobi_scene(flow);
-    scene.numerics.solver = engine::Solver::automatic;
+    scene.numerics.solver = model::Solver::automatic;
     scene.numerics.switch_iterations = switch_iterations;
     return scene;
 }
@@ -268,7 +268,7 @@ TEST(SolveAutomatic, ByCostSwitchesWhereTheFactorIsCheaperAndFollowsTheDirectPat
 {
     RecordProperty("position_stress_difference",
                    test_support::check_follows_direct([](FlowType flow) { return automatic_scene(flow, 0); },
-                                                      contacts_configuration(), [](const engine::World& w) {
+                                                      contacts_configuration(), [](const components::World& w) {
                                                           const auto& lin = w.linear;
                                                           EXPECT_GT(lin.switch_limit, 50);
                                                           EXPECT_LT(lin.switch_limit, 190);
@@ -282,7 +282,7 @@ TEST(SolveAutomatic, SwitchesToTheFactorWhenBlockJacobiNeedsMoreAndFollowsTheDir
 {
     RecordProperty("position_stress_difference",
                    test_support::check_follows_direct([](FlowType flow) { return automatic_scene(flow, 50); },
-                                                      contacts_configuration(), [](const engine::World& w) {
+                                                      contacts_configuration(), [](const components::World& w) {
                                                           const auto& lin = w.linear;
                                                           EXPECT_GE(lin.factorisations, 1u);
                                                           EXPECT_GE(lin.pcg_fallbacks, 1u);   // the switches

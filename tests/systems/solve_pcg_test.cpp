@@ -14,26 +14,26 @@
 
 namespace {
 
-using engine::FlowType;
+using model::FlowType;
 using test_support::flow_name;
 using test_support::direct_velocities;
 using test_support::sci;
 
 double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
 
-engine::Scene pcg_scene(FlowType flow, double tolerance = 1e-10, int refactor = 8)
+io::Scene pcg_scene(FlowType flow, double tolerance = 1e-10, int refactor = 8)
 {
     auto scene = test_support::reference_scene(flow, 0.05);
-    scene.numerics.solver = engine::Solver::pcg;
+    scene.numerics.solver = model::Solver::pcg;
     scene.numerics.solver_tolerance = tolerance;
     scene.numerics.refactor_iterations = refactor;
     scene.numerics.fixed_dt = 1e-5;   // small steps: the older factor stays a good preconditioner
     return scene;
 }
 
-const engine::Configuration& contacts_configuration()
+const io::Configuration& contacts_configuration()
 {
-    static const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    static const auto config = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     return config;
 }
 
@@ -111,7 +111,7 @@ TEST(SolvePcg, FrictionalTrajectoryFollowsTheDirectPath)
 {
     RecordProperty("position_stress_difference",
                    test_support::check_follows_direct([](FlowType flow) { return pcg_scene(flow); }, contacts_configuration(),
-                                                      [](const engine::World& w) { EXPECT_GT(w.linear.pcg_solves, 70u); }));
+                                                      [](const components::World& w) { EXPECT_GT(w.linear.pcg_solves, 70u); }));
 }
 
 }  // namespace

@@ -5,8 +5,8 @@
 // Stokes drag; the symbolic analysis runs once per neighbour rebuild and the numerical
 // factorisation once per solve; the 3-dof path (squeeze-only lubrication, no friction) gives
 // the velocities and stresses of the full 6-dof path with zero rotations.
-#include "engine/packing.hpp"
-#include "systems/shared/resistance_functions.hpp"
+#include "packing/packing.hpp"
+#include "model/resistance_functions.hpp"
 #include "systems/solve.hpp"
 #include "systems/stress.hpp"
 #include "tests/support/reference_world.hpp"
@@ -26,7 +26,7 @@ namespace {
 
 using test_support::sci;
 
-using engine::FlowType;
+using model::FlowType;
 
 using test_support::flow_name;
 
@@ -37,16 +37,16 @@ int count(const std::vector<std::uint8_t>& flags)
     return n;
 }
 
-// A random overlap-free packing in a cubic periodic box (engine/packing.hpp).
-engine::Configuration packing(int n, double phi, double size_ratio, std::uint64_t seed, const engine::Scene& scene)
+// A random overlap-free packing in a cubic periodic box (packing/packing.hpp).
+io::Configuration random_packing(int n, double phi, double size_ratio, std::uint64_t seed, const io::Scene& scene)
 {
-    engine::GeneratorSpec g;
+    io::GeneratorSpec g;
     g.n = n;
     g.phi = phi;
     g.size_ratio = size_ratio;
     g.aspect = {1, 1, 1};
     g.seed = seed;
-    return engine::generate_packing(g, engine::scene_interaction_range(scene, size_ratio));
+    return packing::generate_packing(g, runtime::scene_interaction_range(scene, size_ratio));
 }
 
 // R (6N x 6N) and b (6N x 3: strain, contact, repulsion) assembled densely and directly from
@@ -55,7 +55,7 @@ struct DenseSystem {
     Eigen::MatrixXd r, b;
 };
 
-DenseSystem dense_system(const engine::World& w, double drag)
+DenseSystem dense_system(const components::World& w, double drag)
 {
     const auto n = static_cast<Eigen::Index>(w.particles.size());
     const auto& pairs = w.pairs;
@@ -94,13 +94,13 @@ DenseSystem dense_system(const engine::World& w, double drag)
 double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
 
 // No torque can arise: squeeze-only lubrication and frictionless contacts (3 dofs elide rotations).
-engine::Scene squeeze_only_frictionless_scene(FlowType flow)
+io::Scene squeeze_only_frictionless_scene(FlowType flow)
 {
     auto scene = test_support::reference_scene(flow, 0.05);
-    scene.physics.lubrication = engine::LubricationModel::normal;
+    scene.physics.lubrication = model::LubricationModel::normal;
     scene.physics.mu_static = 0;
     scene.physics.mu_dynamic = 0;
-    scene.numerics.solver = engine::Solver::direct;   // both paths factorise: they agree to round-off
+    scene.numerics.solver = model::Solver::direct;   // both paths factorise: they agree to round-off
     return scene;
 }
 
@@ -108,7 +108,7 @@ engine::Scene squeeze_only_frictionless_scene(FlowType flow)
 
 TEST(Solve, RelativeResidualIsBelow1e10ForEachRightHandSideOnTheDenseConfigurationWithContacts)
 {
-    const auto config = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    const auto config = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     double worst = 0;
     for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
         SCOPED_TRACE(flow_name(flow));
@@ -139,8 +139,8 @@ TEST(Solve, CholmodSolutionEqualsDenseLltSolveOfTheSamePairBlocksAddedDirectlyFo
         for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
             SCOPED_TRACE(std::string(flow_name(flow)) + " size ratio " + std::to_string(ratio));
             auto scene = test_support::reference_scene(flow, 0.05);
-            scene.numerics.solver = engine::Solver::direct;   // the factorisation itself, not an iteration
-            const auto config = packing(ratio == 1.0 ? 40 : 60, 0.5, ratio, 7, scene);
+            scene.numerics.solver = model::Solver::direct;   // the factorisation itself, not an iteration
+            const auto config = random_packing(ratio == 1.0 ? 40 : 60, 0.5, ratio, 7, scene);
             auto sim = test_support::make_simulation(scene, config);
             sim->program->evaluate(sim->world);
             const auto& w = sim->world;
@@ -171,7 +171,7 @@ TEST(Solve, CholmodSolutionEqualsDenseLltSolveOfTheSamePairBlocksAddedDirectlyFo
 
 TEST(Solve, ResistanceMatrixIsSymmetricPositiveDefiniteWithSmallestEigenvalueAtLeastTheDrag)
 {
-    using namespace systems::resistance;
+    using namespace model::resistance;
     for (const double ratio : {1.0, 1.4}) {
         for (const double drag : {1.0, 0.5}) {
             for (const std::uint64_t seed : {1u, 2u}) {
@@ -179,7 +179,7 @@ TEST(Solve, ResistanceMatrixIsSymmetricPositiveDefiniteWithSmallestEigenvalueAtL
                              std::to_string(seed));
                 auto scene = test_support::reference_scene(FlowType::shear, 0.05);
                 scene.physics.drag = drag;
-                const auto config = packing(ratio == 1.0 ? 40 : 60, 0.5, ratio, seed, scene);
+                const auto config = random_packing(ratio == 1.0 ? 40 : 60, 0.5, ratio, seed, scene);
                 auto sim = test_support::make_simulation(scene, config);
                 sim->program->evaluate(sim->world);
                 const auto& w = sim->world;
@@ -221,8 +221,8 @@ TEST(Solve, ResistanceMatrixIsSymmetricPositiveDefiniteWithSmallestEigenvalueAtL
 TEST(Solve, SymbolicAnalysisRunsOncePerNeighbourRebuildAndFactorisationOncePerSolve)
 {
     for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
-        for (const auto integrator : {engine::Integrator::predictor_corrector, engine::Integrator::euler}) {
-            const bool pc = integrator == engine::Integrator::predictor_corrector;
+        for (const auto integrator : {model::Integrator::predictor_corrector, model::Integrator::euler}) {
+            const bool pc = integrator == model::Integrator::predictor_corrector;
             if (!pc && flow == FlowType::extension) continue;
             SCOPED_TRACE(std::string(flow_name(flow)) + (pc ? " predictor-corrector" : " euler"));
             // A thin Verlet skin makes the list rebuild every few tens of steps.
@@ -230,8 +230,8 @@ TEST(Solve, SymbolicAnalysisRunsOncePerNeighbourRebuildAndFactorisationOncePerSo
             scene.numerics.integrator = integrator;
             scene.numerics.fixed_dt = 1e-3;
             scene.numerics.skin = 0.1;
-            scene.numerics.solver = engine::Solver::direct;   // the pcg path: solve_pcg_test.cpp
-            const auto config = packing(40, 0.5, 1.0, 3, scene);
+            scene.numerics.solver = model::Solver::direct;   // the pcg path: solve_pcg_test.cpp
+            const auto config = random_packing(40, 0.5, 1.0, 3, scene);
             auto sim = test_support::make_simulation(scene, config);
             auto& w = sim->world;
             w.integrator.next_stop = 1e300;
@@ -259,7 +259,7 @@ TEST(Solve, SymbolicAnalysisRunsOncePerNeighbourRebuildAndFactorisationOncePerSo
 
 TEST(Solve, SqueezeOnlyFrictionlessSceneSolvesThreeDofsAndMatchesTheSixDofPath)
 {
-    const auto reference = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    const auto reference = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
         SCOPED_TRACE(flow_name(flow));
         auto scene = squeeze_only_frictionless_scene(flow);
@@ -273,9 +273,9 @@ TEST(Solve, SqueezeOnlyFrictionlessSceneSolvesThreeDofsAndMatchesTheSixDofPath)
         ASSERT_GT(count(w3.pairs.contact), 100);
         EXPECT_EQ(w3.particles.omega_na.cwiseAbs().maxCoeff(), 0.0);
 
-        engine::World w6 = w3;
+        components::World w6 = w3;
         systems::SolveOptions options;
-        options.solver = engine::Solver::direct;
+        options.solver = model::Solver::direct;
         options.rotations = true;
         systems::Solve solve6(options);
         solve6(w6);
@@ -296,7 +296,7 @@ TEST(Solve, SqueezeOnlyFrictionlessSceneSolvesThreeDofsAndMatchesTheSixDofPath)
         EXPECT_LE((w3.stress.repulsive - w6.stress.repulsive).cwiseAbs().maxCoeff(), 1e-12 * s);
 
         // N = 40 with contacts: the 3-dof velocities against a dense 6N solve of the pair blocks.
-        const auto small = packing(40, 0.5, 1.0, 5, scene);
+        const auto small = random_packing(40, 0.5, 1.0, 5, scene);
         auto sim40 = test_support::make_simulation(scene, small);
         sim40->program->evaluate(sim40->world);
         const auto& w = sim40->world;
@@ -319,7 +319,7 @@ TEST(Solve, SqueezeOnlyFrictionlessSceneSolvesThreeDofsAndMatchesTheSixDofPath)
 
 TEST(Solve, ElidedRotationsGiveTheSixDofTrajectoryTo1e10)
 {
-    const auto reference = engine::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
+    const auto reference = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
         SCOPED_TRACE(flow_name(flow));
         auto scene = squeeze_only_frictionless_scene(flow);

@@ -2,8 +2,8 @@
 // is replayed against the rule by hand (each window's largest overlap and stretch give the next
 // kn, kt), and an adjustment gives the forces that a program built with the new stiffnesses
 // gives for the same state.
-#include "engine/run.hpp"
-#include "engine/world_setup.hpp"
+#include "runtime/run.hpp"
+#include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
 #include "tests/support/run_folder.hpp"
 
@@ -30,18 +30,18 @@ double moved(double k, double measured, double target, double lo, double hi)
 
 // Shear or extension at rate 0.05 (thickened), N = 100, window 0.05: the rows written between the
 // first and the last are the output states the feedback takes.
-void expect_feedback_replayed(engine::FlowType flow, const std::string& name)
+void expect_feedback_replayed(model::FlowType flow, const std::string& name)
 {
-    engine::Scene scene = test_support::small_run_scene(flow, 0.05, 0.5, name);
+    io::Scene scene = test_support::small_run_scene(flow, 0.05, 0.5, name);
     scene.physics.stiffness_window = 0.05;
     auto r = test_support::setup_run(scene);
     std::ostringstream log;
-    engine::run(scene, r->world, *r->program, log);
+    runtime::run(scene, r->world, *r->program, log);
     const auto rows = read_series(scene.output.dir + "/timeseries.tsv");
     ASSERT_GT(rows.size(), 10u);
     const double target_n = scene.physics.overlap_target, target_t = scene.physics.stretch_target;
     double start = 0, overlap = 0, stretch = 0, kn = rows[0].at("kn"), kt = rows[0].at("kt");
-    EXPECT_NEAR(kn / engine::auto_kn(0.05), 1.0, 1e-9);   // the time series prints 10 digits
+    EXPECT_NEAR(kn / model::auto_kn(0.05), 1.0, 1e-9);   // the time series prints 10 digits
     int moves = 0;
     for (std::size_t k = 1; k + 1 < rows.size(); ++k) {
         const Row& row = rows[k];
@@ -78,23 +78,23 @@ void expect_feedback_replayed(engine::FlowType flow, const std::string& name)
 
 TEST(StiffnessFeedbackRun, ShearTimeSeriesFollowsTheRuleFromItsOwnOverlapsAndStretches)
 {
-    expect_feedback_replayed(engine::FlowType::shear, "feedback_shear");
+    expect_feedback_replayed(model::FlowType::shear, "feedback_shear");
 }
 
 TEST(StiffnessFeedbackRun, ExtensionTimeSeriesFollowsTheRuleFromItsOwnOverlapsAndStretches)
 {
-    expect_feedback_replayed(engine::FlowType::extension, "feedback_extension");
+    expect_feedback_replayed(model::FlowType::extension, "feedback_extension");
 }
 
 // Mid-run, kn and kt are changed to new values: the recomputed pair forces equal those of a
 // program built for a scene with those stiffnesses, restored on the same state.
 TEST(StiffnessFeedbackRun, AnAdjustmentGivesTheForcesOfAProgramBuiltWithTheNewStiffnesses)
 {
-    engine::Scene scene = test_support::small_run_scene(engine::FlowType::shear, 0.05, 0.2, "feedback_forces");
-    scene.physics.auto_stiffness = engine::AutoStiffness::rate;
+    io::Scene scene = test_support::small_run_scene(model::FlowType::shear, 0.05, 0.2, "feedback_forces");
+    scene.physics.auto_stiffness = model::AutoStiffness::rate;
     auto r = test_support::setup_run(scene);
     std::ostringstream log;
-    engine::run(scene, r->world, *r->program, log);
+    runtime::run(scene, r->world, *r->program, log);
     int contacts = 0;
     for (auto c : r->world.pairs.contact) contacts += c;
     ASSERT_GT(contacts, 0);
@@ -105,10 +105,10 @@ TEST(StiffnessFeedbackRun, AnAdjustmentGivesTheForcesOfAProgramBuiltWithTheNewSt
     r->world.stiffness.kt = 0.9e5;
     r->program->stiffness_changed(r->world);
 
-    engine::Scene fixed = scene;
+    io::Scene fixed = scene;
     fixed.physics.kn = 3.1e5;
     fixed.physics.kt = 0.9e5;
-    engine::World copy = r->world;
+    components::World copy = r->world;
     auto other = systems::make_program(fixed, copy);
     copy.stiffness = r->world.stiffness;
     other->restore(copy);

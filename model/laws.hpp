@@ -1,0 +1,27 @@
+// laws.hpp: the parameters of the pair laws, shared by the systems that apply them
+// (pair_update and contacts use the contact law; lubrication and contacts the dashpot constants).
+#pragma once
+
+#include "model/choices.hpp"
+
+namespace model {
+
+struct ContactLaw {
+    bool contacts = true;     // springs/dashpots exist at all
+    bool friction = true;     // tangential spring exists (mu > 0)
+    double kn = 1e4, kt = 5e3;
+    double mu_static = 1, mu_dynamic = 1;
+    // Implicit springs (physics.md 8.5): a sliding contact whose slip turned against its spring
+    // sticks again at the cone's edge, as it does at a resolved step, however long the step.
+    bool restick_on_reversal = false;
+};
+
+struct LubricationLaw {
+    LubricationModel model = LubricationModel::tangential;
+    double delta = 1e-3;        // gap regularisation
+    double h_max = 0.5;         // lubrication cutoff (reduced gap)
+    double zeta_contact = 40;   // dashpot normal constant: 4 kn t_c, or 1/delta when t_c <= 0
+    double ell_contact = 0;     // dashpot tangential constant ln(1/delta) (0 unless tangential)
+};
+
+}  // namespace model
