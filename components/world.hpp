@@ -26,6 +26,13 @@ struct NeighbourBookkeeping {
     bool rebuilt_this_step = false;
 };
 
+// Which stresses a step computes: set by the step program before each step, read by the stress
+// nodes (the step's head at its state, the corrector's for stress control).
+struct StressRequest {
+    bool head = false;
+    bool corrector = false;
+};
+
 struct World {
     components::Particles particles;
     components::Pairs pairs;
@@ -41,6 +48,7 @@ struct World {
     components::Clock clock;
     components::IntegratorState integrator;
     NeighbourBookkeeping neighbours;
+    StressRequest stress_request;
     components::RateControl control;   // the rate; F_R(0) / F_H = 1 / rate (physics.md 1)
 };
 

@@ -2,6 +2,7 @@
 add_library(suspflow_model
     cell_geometry.cpp
     flow_setup.cpp
+    laws.cpp
     stiffness.cpp
     units.cpp
 )

@@ -1,5 +1,5 @@
-// laws.hpp: the parameters of the pair laws, shared by the systems that apply them
-// (pair_update and contacts use the contact law; lubrication and contacts the dashpot constants).
+// laws.hpp: the parameters of the pair laws, shared by the systems that apply them (pair_update
+// and contacts use the contact law; lubrication and contacts the dashpot constants; repulsion its own).
 #pragma once
 
 #include "model/choices.hpp"
@@ -22,6 +22,19 @@ struct LubricationLaw {
     double h_max = 0.5;         // lubrication cutoff (reduced gap)
     double zeta_contact = 40;   // dashpot normal constant: 4 kn t_c, or 1/delta when t_c <= 0
     double ell_contact = 0;     // dashpot tangential constant ln(1/delta) (0 unless tangential)
+};
+
+// The short-range exponential repulsion of physics.md 6: f_R = F_R(0) a_i a_j/(a_i + a_j)
+// exp(-g/lambda) for g > 0, held at its contact value for g <= 0.
+struct RepulsionLaw {
+    double scale = 50;      // F_R(0) / F_H = 1 / rate
+    double length = 0.02;   // lambda (a)
+    RepulsionPrefactor prefactor = RepulsionPrefactor::derjaguin;
+
+    // Magnitude for radii ai, aj and surface gap g (a).
+    double force(double ai, double aj, double g) const;
+    // Potential U(g) with f_R = -dU/dr (the force on j along +n is f_R).
+    double potential(double ai, double aj, double g) const;
 };
 
 }  // namespace model

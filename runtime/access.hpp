@@ -14,6 +14,7 @@ enum class Field {
     flow,              // the imposed flow: read by many, written by none during a step
     neighbour_state,   // the neighbour list's build record (when to rebuild)
     rate,              // the rate of the state and what holds it (World::control)
+    stress_request,    // which stresses a step computes (World::stress_request): set between steps
 };
 
 std::string_view field_name(Field f);

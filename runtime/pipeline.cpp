@@ -30,6 +30,7 @@ std::string_view field_name(Field f)
     case Field::flow: return "flow";
     case Field::neighbour_state: return "neighbour_state";
     case Field::rate: return "rate";
+    case Field::stress_request: return "stress_request";
     }
     return "?";
 }

@@ -7,26 +7,13 @@
 
 namespace systems {
 
-double RepulsionLaw::force(double ai, double aj, double g) const
-{
-    const double pre = prefactor == model::RepulsionPrefactor::derjaguin ? ai * aj / (ai + aj) : 1.0;
-    return scale * pre * (g > 0 ? std::exp(-g / length) : 1.0);
-}
-
-double RepulsionLaw::potential(double ai, double aj, double g) const
-{
-    // Integral of f over r from r to infinity (cut-off ignored); linear continuation in overlap.
-    const double pre = prefactor == model::RepulsionPrefactor::derjaguin ? ai * aj / (ai + aj) : 1.0;
-    return g > 0 ? scale * pre * length * std::exp(-g / length) : scale * pre * (length - g);
-}
-
 void Repulsion::operator()(components::World& world) const
 {
     const auto& pairs = world.pairs;
     const auto& radius = world.particles.radius;
     auto& out = world.interactions;
     const std::size_t n = pairs.size();
-    RepulsionLaw at = law;
+    model::RepulsionLaw at = law;
     at.scale = 1.0 / world.control.rate;   // F_R(0) / F_H in the units of the state's rate
     if (out.repulsion.size() != n) out.resize_repulsion(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const tbb::blocked_range<std::size_t>& range) {

@@ -4,23 +4,12 @@
 #pragma once
 
 #include "runtime/access.hpp"
-#include "model/choices.hpp"
+#include "model/laws.hpp"
 #include "components/world.hpp"
 
 #include <string_view>
 
 namespace systems {
-
-struct RepulsionLaw {
-    double scale = 50;      // F_R(0) / F_H = 1 / rate
-    double length = 0.02;   // lambda (a)
-    model::RepulsionPrefactor prefactor = model::RepulsionPrefactor::derjaguin;
-
-    // Magnitude for radii ai, aj and surface gap g (a).
-    double force(double ai, double aj, double g) const;
-    // Potential U(g) with f_R = -dU/dr (the force on j along +n is f_R).
-    double potential(double ai, double aj, double g) const;
-};
 
 struct Repulsion {
     static constexpr std::string_view name = "repulsion";
@@ -29,7 +18,7 @@ struct Repulsion {
         using F = runtime::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::rate}, {F::repulsion_load}};
     }
-    RepulsionLaw law;   // its scale is replaced by 1 / World::control.rate
+    model::RepulsionLaw law;   // its scale is replaced by 1 / World::control.rate
     void operator()(components::World& world) const;
 };
 

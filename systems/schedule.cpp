@@ -64,7 +64,7 @@ public:
         solve_ = Solve(so);
 
         stress_.volume = world.cell.volume();
-        stress_.enabled = &head_stress_;
+        stress_.when = Stress::When::step_head;
         for (const io::Stage& st : io::run_stages(scene))
             stress_control_ = stress_control_ || st.control == model::Control::stress;
         stress_.rate_split = stress_control_;
@@ -93,7 +93,7 @@ public:
     }
     void step(components::World&) override
     {
-        head_stress_ = stress_requested_ || controlling();
+        world_.stress_request = {stress_requested_ || controlling(), controlling()};
         step_.run();
         stress_requested_ = false;
     }
@@ -132,8 +132,6 @@ private:
     std::vector<std::string> warnings_;
     bool stress_requested_ = false;
     bool stress_control_ = false;   // some stage holds the stress: the rate-control nodes are wired
-    bool head_stress_ = false;      // the step's first solve is split and its stress computed
-    bool corrector_stress_ = false; // the corrector's stress is computed (for its rate)
     Pipeline init_, eval_, step_, restore_;
 
     bool controlling() const { return stress_control_ && world_.control.stress_target > 0; }
@@ -261,7 +259,7 @@ private:
     {
         const NodeId solve = eval_.add("solve", Solve::access(), [this] { solve_(world_); });
         Stress always = stress_;
-        always.enabled = nullptr;
+        always.when = Stress::When::always;
         const NodeId stress = eval_.add("stress", Stress::access(), [always, this] { always(world_); });
         eval_.after(solve, stress);
         if (stress_control_) add_rate_control(eval_, stress, 0);
@@ -315,12 +313,10 @@ private:
         } else {
             // The corrector's velocity at the rate of the predicted state (second order in the rate too).
             Stress corrector = stress_;
-            corrector.enabled = &corrector_stress_;
+            corrector.when = Stress::When::corrector;
             corrector.into = &components::World::corrector_stress;
-            const NodeId stress_corr = p.add("stress_corrector", Stress::access(), [corrector, this] {
-                corrector_stress_ = controlling();
-                corrector(world_);
-            });
+            const NodeId stress_corr =
+                p.add("stress_corrector", Stress::access(), [corrector, this] { corrector(world_); });
             p.after(solve_corr, stress_corr);
             p.after(add_rate_control(p, stress_corr, 1), move_corr);
         }

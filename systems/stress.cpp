@@ -29,7 +29,8 @@ struct Parts {
 void Stress::operator()(components::World& world) const
 {
     using namespace model::resistance;
-    if (enabled && !*enabled) return;
+    if (when == When::step_head && !world.stress_request.head) return;
+    if (when == When::corrector && !world.stress_request.corrector) return;
     const auto& pairs = world.pairs;
     const auto& inter = world.interactions;
     const auto& radius = world.particles.radius;

@@ -21,11 +21,13 @@ struct Stress {
     {
         using F = runtime::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
-                 F::linear_system, F::radius, F::flow, F::rate},
+                 F::linear_system, F::radius, F::flow, F::rate, F::stress_request},
                 {F::stress}};
     }
     double volume = 1;   // cell volume (a^3); constant for both flows
-    bool* enabled = nullptr;   // evaluate only when *enabled (output steps); null = always
+    // always; or only when World::stress_request asks for the step's head or its corrector.
+    enum class When { always, step_head, corrector };
+    When when = When::always;
     bool rate_split = false;   // also Stress::contact_of_repulsion
     components::Stress components::World::*into = &components::World::stress;   // the corrector's rate: a scratch copy
     void operator()(components::World& world) const;

@@ -12,7 +12,7 @@
 namespace {
 
 using model::RepulsionPrefactor;
-using systems::RepulsionLaw;
+using model::RepulsionLaw;
 
 const std::vector<std::array<double, 2>> radii = {{1.0, 1.0}, {1.0, 1.4}, {1.2, 1.0}, {1.4, 1.4}, {1.0, 2.5}};
 
