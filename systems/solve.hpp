@@ -57,7 +57,7 @@ public:
     {
         using F = runtime::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
-                 F::radius, F::integrator_state},
+                 F::radius, F::integrator_state, F::rate, F::clock},   // clock: named in a failure
                 {F::linear_system, F::velocity}};
     }
 

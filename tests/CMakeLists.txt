@@ -86,6 +86,10 @@ set_tests_properties(independent_implementation_reproduces_the_monodisperse_refe
 
 # The include direction of design.md 2 (components <- model <- io <- packing <- runtime <- systems, systems never each other).
 add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)
+# Every World field a system's source touches is in its declared access (the pipeline's proof
+# that side-by-side nodes never race rests on those declarations).
+add_test(NAME declared_access_covers_the_code
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_declared_access.py ${PROJECT_SOURCE_DIR})
 
 # The apps: bad input is one clear line and exit status 2, before anything runs.  Each test
 # checks the status and the message (tests/apps/expect_exit.sh); the expect_exit_* tests show
