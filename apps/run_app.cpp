@@ -9,6 +9,7 @@
 #include "io/run_lock.hpp"
 #include "io/run_output.hpp"
 #include "io/scene_parser.hpp"
+#include "io/scene_schema.hpp"
 #include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
 #include "systems/solve.hpp"
@@ -131,6 +132,8 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     cli.add_flag("--check", check,
                  "validate the scene and its configuration file (or the generator's box), print one line and exit");
     cli.add_flag("--print-schedule", print_schedule, "print the step graph (Graphviz dot) and exit");
+    bool help_scene = false;
+    cli.add_flag("--help-scene", help_scene, "print every scene key with its type, default and range, and exit");
     cli.footer("Exit status: 0 complete (or already complete), 2 bad input or usage, 3 other error, 4 numerical "
                "failure (last good checkpoint written), 73 the run folder is in use by another process, 75 "
                "interrupted by SIGINT/SIGTERM/SIGUSR1 (checkpoint written; rerun with --resume).");
@@ -147,6 +150,11 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
         // A usage slip is bad input like any other: one line, status 2.
         std::cerr << program_name << ": " << e.what() << " (see " << program_name << " --help)\n";
         return 2;
+    }
+
+    if (help_scene) {
+        std::cout << io::scene_schema_text();
+        return 0;
     }
 
     // Command-line options become overrides of the scene, applied before validation; a message

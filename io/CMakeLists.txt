@@ -9,6 +9,7 @@ add_library(suspflow_io
     run_output.cpp
     scene.cpp
     scene_parser.cpp
+    scene_schema.cpp
     stiffness_table.cpp
     toml_text_check.cpp
 )

@@ -18,6 +18,7 @@ suspflow_test_binary(model_io_runtime_tests
     model/stiffness_feedback_test.cpp
     io/configuration_test.cpp
     io/scene_parser_test.cpp
+    io/scene_schema_test.cpp
     packing/packing_test.cpp
     runtime/pipeline_test.cpp
 )
