@@ -14,6 +14,9 @@ add_library(suspflow_fuzz_parsers STATIC
     ${PROJECT_SOURCE_DIR}/io/scene_parser.cpp
     ${PROJECT_SOURCE_DIR}/io/configuration.cpp
     ${PROJECT_SOURCE_DIR}/io/toml_text_check.cpp
+    ${PROJECT_SOURCE_DIR}/io/stiffness_table.cpp
+    ${PROJECT_SOURCE_DIR}/io/scene.cpp
+    ${PROJECT_SOURCE_DIR}/model/stiffness.cpp
 )
 target_include_directories(suspflow_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(suspflow_fuzz_parsers PUBLIC suspflow_components)
