@@ -134,6 +134,9 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     cli.add_flag("--print-schedule", print_schedule, "print the step graph (Graphviz dot) and exit");
     bool help_scene = false;
     cli.add_flag("--help-scene", help_scene, "print every scene key with its type, default and range, and exit");
+    bool resolve = false;
+    cli.add_flag("--resolve", resolve,
+                 "print the scene as the run would use it (every key, overrides applied) as TOML, and exit");
     cli.footer("Exit status: 0 complete (or already complete), 2 bad input or usage, 3 other error, 4 numerical "
                "failure (last good checkpoint written), 73 the run folder is in use by another process, 75 "
                "interrupted by SIGINT/SIGTERM/SIGUSR1 (checkpoint written; rerun with --resume).");
@@ -202,6 +205,10 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     } catch (const model::Error& e) {
         std::cerr << program_name << ": " << e.what() << '\n';
         return 2;
+    }
+    if (resolve) {
+        std::cout << io::scene_to_toml(scene);
+        return 0;
     }
     if (overwrite && resume) {
         std::cerr << program_name << ": --overwrite and --resume exclude each other\n";

@@ -164,6 +164,53 @@ class Expand(unittest.TestCase):
             self.assertIn("axes.flow: 'shaer' is not a flow", r.stderr)
 
 
+class OverridesAsTheAppAppliesThem(unittest.TestCase):
+    """The campaign's own merge of [scene], group and axis keys into the base scene gives the scene
+    the app makes of the base with the same keys as --set (both printed by the app's --resolve)."""
+
+    def resolve(self, app, *args):
+        r = subprocess.run([os.path.join(ENV["SUSPFLOW_BIN"], app), "--resolve", *args],
+                           capture_output=True, text=True, env=ENV, timeout=60)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return [line for line in r.stdout.splitlines() if not line.startswith("#")]
+
+    def test_every_expanded_scene_is_the_apps_scene_of_the_base_and_the_same_keys(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            config = write(tmp, "conf.txt", "4 4 4\n0 0 0 1\n2 2 2 1\n")
+            text = f"""[campaign]
+root = "{tmp}/out"
+base = "{BASE}"
+[scene]
+run.strain = 0.5
+physics.mu = 0.5
+output.dir = "{tmp}/run"
+[axes]
+flow = ["shear", "extension"]
+rate = [0.01, 0.05]
+[[group]]
+phi = [0.5]
+size_ratio = [1.4]
+numerics.solver = ["pcg"]
+[[group]]
+particles.config = ["{config}"]
+physics.kn = [2e4]
+"""
+            c = spec.load_campaign(write(tmp, "c.toml", text))
+            self.assertEqual(len(c.runs), 8)   # 2 flows x 2 rates x 2 groups
+            common = {"run.strain": 0.5, "physics.mu": 0.5, "output.dir": f"{tmp}/run"}
+            aliases = {"phi": "particles.generator.phi", "size_ratio": "particles.generator.size_ratio",
+                       "flow": "run.flow", "rate": "run.rate"}
+            for run in c.runs:
+                with self.subTest(run=run.id):
+                    app = f"suspflow-{run.flow}"
+                    mine = self.resolve(app, write(tmp, run.id + ".toml", spec.to_toml(run.scene)))
+                    keys = dict(common)
+                    keys.update({aliases.get(k, k): v for k, v in run.values.items()})
+                    keys["numerics.threads"] = 1
+                    sets = [a for k, v in keys.items() for a in ("--set", f"{k}={spec._toml_value(v)}")]
+                    self.assertEqual(mine, self.resolve(app, BASE, *sets))
+
+
 class LocalCampaign(unittest.TestCase):
     """One campaign, run here: expand, run (one failure), rerun (skips), aggregate."""
 
