@@ -3,6 +3,7 @@
 #include "model/cell_geometry.hpp"
 #include "model/error.hpp"
 #include "model/flow_setup.hpp"
+#include "model/pair_range.hpp"
 #include "packing/packing.hpp"
 
 #include <Eigen/LU>
@@ -51,7 +52,8 @@ void setup_world(components::World& world, const io::Scene& scene, const io::Con
 
 double scene_interaction_range(const io::Scene& scene, double largest_radius)
 {
-    return (2.0 + scene.physics.lub_max_gap) * largest_radius + scene.numerics.skin;
+    // The widest pair is two of the largest spheres (tracking_range grows with both radii).
+    return model::tracking_range(largest_radius, largest_radius, scene.physics.lub_max_gap) + scene.numerics.skin;
 }
 
 double thinnest_height_over_period(double lx, double ly, double lz, double beta3)
