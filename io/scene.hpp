@@ -17,17 +17,6 @@
 
 namespace io {
 
-// The model's choices, as the scene names them.
-using model::FlowType;
-using model::Control;
-using model::LubricationModel;
-using model::Integrator;
-using model::ContactIntegrator;
-using model::RepulsionPrefactor;
-using model::AutoStiffness;
-using model::Ordering;
-using model::Solver;
-
 struct GeneratorSpec {
     int n = 2000;                      // number of particles, >= 2 (physics.md 14)
     double phi = 0.54;                 // solid volume fraction, (0, 0.74)
