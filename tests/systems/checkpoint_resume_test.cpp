@@ -214,9 +214,15 @@ struct OldRun {
     fs::path dir;
     std::unique_ptr<test_support::RunSetup> loaded, resumed;
     runtime::RunResult result;
+    std::string bytes, rewritten;   // the file, and the state as loaded written by this build
 };
 
-OldRun resume_old_run(std::uint32_t version)
+// Those builds had explicit springs without a spring bound on dt and kn "auto" by the rate rule:
+// the resumed run says so, as a user's would.
+const std::vector<std::string> before_version_five = {"numerics.contact_integrator=explicit",
+                                                      "numerics.spring_dt_bound=0", "physics.auto_stiffness=rate"};
+
+OldRun resume_old_run(std::uint32_t version, std::vector<std::string> overrides = {})
 {
     OldRun o;
     const std::string name = "checkpoint_v" + std::to_string(version);
@@ -228,15 +234,13 @@ OldRun resume_old_run(std::uint32_t version)
     std::uint32_t found = 0;
     std::memcpy(&found, bytes.data() + 8, 4);
     EXPECT_EQ(found, version);
-    // Those builds had explicit springs without a spring bound on dt and kn "auto" by the rate rule:
-    // the resumed run says so, as a user's would.
-    const io::Scene scene = io::parse_scene_file(
-        (o.dir / "scene.toml").string(),
-        {"output.dir=" + o.dir.string(), "numerics.contact_integrator=explicit", "numerics.spring_dt_bound=0",
-         "physics.auto_stiffness=rate"});
+    overrides.push_back("output.dir=" + o.dir.string());
+    const io::Scene scene = io::parse_scene_file((o.dir / "scene.toml").string(), overrides);
     o.loaded = test_support::setup_run(scene);
     io::LoopState loop;
     io::parse_checkpoint(bytes, name, io::checkpoint_scene_key(scene), o.loaded->world, loop);
+    o.rewritten = io::serialize_checkpoint(o.loaded->world, loop, io::checkpoint_scene_key(scene));
+    o.bytes = bytes;
     std::tie(o.resumed, o.result) = resume_to_end(scene);
     EXPECT_TRUE(fs::exists(o.dir / "summary.json"));
     return o;
@@ -248,7 +252,7 @@ OldRun resume_old_run(std::uint32_t version)
 // that build's did.
 TEST(CheckpointResume, AVersionOneCheckpointStillResumes)
 {
-    const OldRun o = resume_old_run(1);
+    const OldRun o = resume_old_run(1, before_version_five);
     EXPECT_EQ(o.loaded->world.clock.step, 309);
     for (const auto& warm : o.loaded->world.linear.warm_stage) EXPECT_EQ(warm.size(), 0);
     EXPECT_EQ(o.loaded->world.linear.warm_total.size(), 6 * 30);
@@ -262,7 +266,7 @@ TEST(CheckpointResume, AVersionOneCheckpointStillResumes)
 // version 4) loads as 0 and is set again by the next block-Jacobi solve.
 TEST(CheckpointResume, AVersionThreeCheckpointStillResumes)
 {
-    const OldRun o = resume_old_run(3);
+    const OldRun o = resume_old_run(3, before_version_five);
     EXPECT_EQ(o.loaded->world.clock.step, 678);
     EXPECT_GT(o.loaded->world.linear.factor_flops, 0);
     EXPECT_GT(o.loaded->world.linear.factor_entries, 0);
@@ -270,6 +274,21 @@ TEST(CheckpointResume, AVersionThreeCheckpointStillResumes)
     EXPECT_NEAR(o.result.resumed_from, 0.386829, 1e-6);
     EXPECT_GT(o.resumed->world.linear.switch_limit, 0);
     EXPECT_GT(o.resumed->world.linear.pcg_solves, o.loaded->world.linear.pcg_solves);
+    fs::remove_all(o.dir);
+}
+
+// A mixed-flow run (beta3 0.5, N 60, implicit springs, the stiffness feedback) stopped by SIGTERM
+// at strain 0.2286 in the current format: this build reads every field of it and writes the
+// same bytes back, so the layout a build writes is the one the fixture pins; the run then
+// resumes to its end.
+TEST(CheckpointResume, ACurrentFormatCheckpointLoadsAndIsWrittenBackByteForByte)
+{
+    const OldRun o = resume_old_run(6);
+    EXPECT_EQ(o.loaded->world.clock.step, 1143);
+    EXPECT_EQ(o.loaded->world.cell.kind, components::CellKind::mixed);
+    EXPECT_EQ(o.loaded->world.cell.beta3, 0.5);
+    EXPECT_TRUE(o.rewritten == o.bytes) << "the layout written differs from the fixture's";
+    EXPECT_NEAR(o.result.resumed_from, 0.2286, 1e-4);
     fs::remove_all(o.dir);
 }
 
