@@ -7,7 +7,8 @@
 // (pair forces, the numeric factor) is a pure function of it: StepProgram::restore rebuilds it.
 //
 // File layout: 48-byte header (magic "SUSPCKPT", format version, particle and pair counts,
-// payload size, FNV-1a checksum of the payload), then tagged sections.  Written to
+// payload size, FNV-1a checksum of the payload), then the scene key and the tagged sections that
+// io/checkpoint_layout.hpp describes once for writing, reading and the configuration view.  Written to
 // checkpoint.bin.tmp, flushed to disk, then the old checkpoint.bin becomes checkpoint.prev.bin
 // and the new file is renamed into place, so a crash at any moment leaves one that loads.
 #pragma once
