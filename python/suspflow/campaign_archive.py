@@ -5,6 +5,7 @@ the machine that ran it goes away, so do the results. `archive ROOT DEST` copies
 complete run, only what the analysis and the figures read, into DEST/<id>/:
 
     summary.json, scene.toml          the run's means and its resolved scene
+    configuration.txt                 the configuration it started from, where it had one
     contact_angles.tsv                g_c(theta)
     pair_distribution_lab.tsv.gz      g(r1, r2) in both frames, compressed (240 x 240 bins)
     pair_distribution_principal.tsv.gz
@@ -14,10 +15,10 @@ The time series stays behind (summary.json has its averages): about 120 kB per r
 enough to commit. DEST is itself a folder of run folders: suspflow-analyze and figures.py
 read it as they read ROOT/runs (they open name.tsv.gz where name.tsv is absent). `restore ROOT SRC`
 puts archived runs back into a freshly expanded ROOT, so that `run` skips them, but only
-runs whose archived campaign scene is the scene ROOT would run (compared key by key,
-output.dir aside, and any keys the caller names as not changing the results, e.g. a key added
-to the scenes after the runs were archived); otherwise nothing is restored and the first
-mismatch is named, with the first key that differs.
+runs whose archived scene.toml (what the run used, every key) is the scene ROOT would run
+(ROOT/scenes/<id>.toml, which the app resolved), compared key by key, output.dir aside, and any
+keys the caller names as not changing the results; otherwise nothing is restored and the first
+mismatch is named, with the keys that differ.
 """
 import gzip
 import os
@@ -26,7 +27,9 @@ import tomllib
 
 from . import campaign_root as cr
 
-PLAIN = ("scene.toml", "contact_angles.tsv")
+# configuration.txt: the run folder's copy of a configuration file the run started from.
+RUN_CONFIGURATION = "configuration.txt"
+PLAIN = ("scene.toml", "contact_angles.tsv", RUN_CONFIGURATION)
 COMPRESSED = ("pair_distribution_lab.tsv", "pair_distribution_principal.tsv")
 CAMPAIGN_SCENE = "campaign_scene.toml"
 
@@ -59,18 +62,34 @@ def _comparable_scene(path, ignore=()):
     return scene
 
 
-def first_difference(a, b, prefix=""):
-    """The first dotted key (in sorted order) whose value differs between two scene dicts."""
+def _same_configuration_file(archived, old, new):
+    """A run records the configuration it started from as its folder's copy; where the archive
+    holds that copy with the bytes of the file the new scene names, the two name the same start."""
+    copy = os.path.join(archived, RUN_CONFIGURATION)
+    old_config = old.get("particles", {}).get("config")
+    new_config = new.get("particles", {}).get("config")
+    if old_config != RUN_CONFIGURATION or not isinstance(new_config, str) or not os.path.exists(copy):
+        return
+    try:
+        with open(copy, "rb") as a, open(new_config, "rb") as b:
+            if a.read() == b.read():
+                old["particles"]["config"] = new_config
+    except OSError:
+        pass
+
+
+def differences(a, b, prefix=""):
+    """The dotted keys (in sorted order) whose values differ between two scene dicts; a key one
+    of them lacks differs."""
+    out = []
     for key in sorted(set(a) | set(b)):
         name = prefix + key
         va, vb = a.get(key), b.get(key)
         if isinstance(va, dict) and isinstance(vb, dict):
-            inner = first_difference(va, vb, name + ".")
-            if inner:
-                return inner
+            out += differences(va, vb, name + ".")
         elif va != vb:
-            return name
-    return None
+            out.append(name)
+    return out
 
 
 def archive(root, dest):
@@ -116,16 +135,18 @@ def restore(root, src, ignore=()):
     for rid in archived:
         if rid not in rows:
             continue
-        old = _comparable_scene(os.path.join(src, rid, CAMPAIGN_SCENE), ignore)
+        old = _comparable_scene(os.path.join(src, rid, "scene.toml"), ignore)
         new = _comparable_scene(cr.paths(root, rid)["scene"], ignore)
+        _same_configuration_file(os.path.join(src, rid), old, new)
         if old != new:
-            mismatched.append((rid, first_difference(old, new)))
+            mismatched.append((rid, differences(old, new)))
         else:
             todo.append(rid)
     if mismatched:
-        rid, key = mismatched[0]
+        rid, keys = mismatched[0]
+        named = f"key {keys[0]}" if len(keys) == 1 else f"keys {', '.join(keys)}"
         raise cr.RootError(f"{src}: the scenes of {len(mismatched)} archived runs differ from those of {root} "
-                           f"(first: {rid}, key {key}); nothing restored. Expand the campaign file they came "
+                           f"(first: {rid}, {named}); nothing restored. Expand the campaign file they came "
                            "from, restore into another root, or --ignore KEY where the key does not change "
                            "the results")
     restored = complete = 0

@@ -1,6 +1,6 @@
 """campaign_origins: which line of which file a resolved scene's key came from, so an error the
-app reports against a generated scene (ROOT/scenes/<id>.toml:LINE) is told against the
-campaign file or the base scene the user wrote.
+app reports against a run's --set key or a generated scene (ROOT/scenes/<id>.toml:LINE) is told
+against the campaign file or the base scene the user wrote.
 
 tomllib gives no line numbers, so the files are scanned line by line: table headers and
 `key = value` lines at the start of a line (the form of every scene and campaign file), dotted
@@ -84,3 +84,17 @@ def retold(campaign, scene_text, message):
     if not where:
         return message
     return message[:m.start()] + where + ": " + message[m.end():]
+
+
+def retold_override(campaign, sets, message):
+    """The app's message about one of a run's --set arguments ("--set key=value: ..."), with the
+    argument replaced by the line of the campaign file that set the key; unchanged otherwise."""
+    for assignment in sets:
+        prefix = f"--set {assignment}: "
+        at = message.find(prefix)
+        if at < 0:
+            continue
+        where = origin(campaign, assignment.split("=", 1)[0].strip())
+        if where:
+            return message[:at] + where + ": " + message[at + len(prefix):]
+    return message

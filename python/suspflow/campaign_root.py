@@ -100,30 +100,63 @@ def _invalid_runs(campaign, bad):
     return "\n".join(lines)
 
 
-def expand(campaign, bin_dir, force=False, jobs=None):
-    """Validate every resolved scene with the app, then write the campaign folder. Nothing is
-    written when any scene is invalid; the RootError lists every invalid run."""
-    root = campaign.root
-    for r in campaign.runs:  # informative: the runners always pass --out
-        spec._set(r.scene, "output.dir", os.path.abspath(os.path.join(root, "runs", r.id)))
-    texts = {r.id: spec.to_toml(r.scene, f"# run {r.id} of campaign {campaign.name} "
-                                          f"({campaign.path}); resolved by suspflow-campaign")
-             for r in campaign.runs}
-    _check_existing(root, texts, force)
+def resolve_scene(bin_dir, flow, scene_path, sets):
+    """(text, None) with the scene the app makes of scene_path (None: its default scene) and the
+    --set arguments, printed by its --resolve; (None, message) when the app refuses them."""
+    args = [app(bin_dir, flow)] + ([scene_path] if scene_path else []) + ["--resolve"]
+    for assignment in sets:
+        args += ["--set", assignment]
+    r = subprocess.run(args, capture_output=True, text=True, env=dict(os.environ, **APP_ENV))
+    if r.returncode == 0:
+        return r.stdout, None
+    lines = r.stderr.strip().splitlines()
+    return None, lines[-1] if lines else f"exit {r.returncode}"
 
-    # Validate in a staging folder outside ROOT so a refusal leaves no trace.
-    stage = tempfile.mkdtemp(prefix="suspflow-campaign-")
-    try:
-        for r in campaign.runs:
-            with open(os.path.join(stage, f"{r.id}.toml"), "w") as f:
-                f.write(texts[r.id])
-        with concurrent.futures.ThreadPoolExecutor(jobs or os.cpu_count() or 1) as pool:
+
+def _resolved_texts(campaign, bin_dir, pool):
+    """{id: the run's scene as the app resolves it} and [(run, message)] for those it refuses."""
+    root = campaign.root
+
+    def one(r):
+        # output.dir is informative: the runners always pass --out.
+        sets = r.sets() + [f"output.dir={spec._toml_value(os.path.abspath(os.path.join(root, 'runs', r.id)))}"]
+        text, message = resolve_scene(bin_dir, r.flow, r.base, sets)
+        if message is not None:
+            return r, None, campaign_origins.retold_override(campaign, sets, message)
+        header = f"# run {r.id} of campaign {campaign.name} ({campaign.path}); resolved by suspflow-{r.flow} --resolve\n"
+        return r, header + text, None
+
+    texts, bad = {}, []
+    for r, text, message in pool.map(one, campaign.runs):
+        if message is None:
+            texts[r.id] = text
+        else:
+            bad.append((r, message))
+    return texts, bad
+
+
+def expand(campaign, bin_dir, force=False, jobs=None):
+    """Resolve every run's scene with the app (its base scene and keys, --resolve) and validate it
+    (--check), then write the campaign folder. Nothing is written when any scene is invalid; the
+    RootError lists every invalid run."""
+    root = campaign.root
+    with concurrent.futures.ThreadPoolExecutor(jobs or os.cpu_count() or 1) as pool:
+        texts, bad = _resolved_texts(campaign, bin_dir, pool)
+        if bad:
+            raise RootError(_invalid_runs(campaign, bad))
+        _check_existing(root, texts, force)
+        # Validate in a staging folder outside ROOT so a refusal leaves no trace.
+        stage = tempfile.mkdtemp(prefix="suspflow-campaign-")
+        try:
+            for r in campaign.runs:
+                with open(os.path.join(stage, f"{r.id}.toml"), "w") as f:
+                    f.write(texts[r.id])
             checks = list(pool.map(lambda r: (r, validate_scene(bin_dir, r.flow, os.path.join(stage, f"{r.id}.toml"))),
                                    campaign.runs))
-        bad = [(r, campaign_origins.retold(campaign, texts[r.id], msg.replace(stage + os.sep, "")))
-               for r, (ok, msg) in checks if not ok]
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
+            bad = [(r, campaign_origins.retold(campaign, texts[r.id], msg.replace(stage + os.sep, "")))
+                   for r, (ok, msg) in checks if not ok]
+        finally:
+            shutil.rmtree(stage, ignore_errors=True)
     if bad:
         raise RootError(_invalid_runs(campaign, bad))
 

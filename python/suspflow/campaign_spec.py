@@ -3,8 +3,10 @@
 A campaign is a base scene, scene keys applied to every run, axes (lists, log- or
 linearly spaced ranges, integer ranges) whose Cartesian product gives the runs, and
 optional [[group]] tables, each adding or replacing axes (the runs are the union of the
-groups' products). Format and examples: docs/campaigns.md. Bad input raises
-CampaignError, whose message names the campaign file and the key.
+groups' products). Each run is its base scene and the keys set on top of it; the app
+applies them (--resolve), so a run's scene is what the app makes of them, by its own override
+rules. Format and examples: docs/campaigns.md. Bad input raises CampaignError, whose message
+names the campaign file and the key.
 """
 import itertools
 import json
@@ -33,14 +35,16 @@ class CampaignError(Exception):
 
 
 class Run:
-    """One expanded run: its id, axis values {dotted key: value} and the resolved scene dict."""
+    """One expanded run: its id, axis values {dotted key: value}, the base scene file (None: the
+    app's embedded default scene) and the scene keys set on top of it, in the order the app's
+    --set applies them ([scene], the group's scene keys, the axes). The app resolves them."""
 
-    def __init__(self, run_id, values, scene):
-        self.id, self.values, self.scene = run_id, values, scene
+    def __init__(self, run_id, values, base, keys, flow):
+        self.id, self.values, self.base, self.keys, self.flow = run_id, values, base, keys, flow
 
-    @property
-    def flow(self):
-        return self.scene["run"]["flow"]
+    def sets(self):
+        """The --set arguments: key=value, each value written as TOML."""
+        return [f"{k}={_toml_value(v)}" for k, v in self.keys]
 
 
 class Campaign:
@@ -68,38 +72,6 @@ def _flatten(table, prefix=""):
         else:
             out[key] = v
     return out
-
-
-def _set(scene, dotted, value):
-    """Set a dotted key the way the engine's --set does: the later wins between
-    particles.config and particles.generator, between mu and mu_static/mu_dynamic, and between
-    run.rate and run.stress (a rate also drops run.control)."""
-    parts = dotted.split(".")
-    node = scene
-    for p in parts[:-1]:
-        if not isinstance(node.get(p), dict):
-            node[p] = {}
-        node = node[p]
-    node[parts[-1]] = value
-    particles = scene.get("particles", {})
-    if dotted.startswith("particles.config"):
-        particles.pop("generator", None)
-    if dotted.startswith("particles.generator"):
-        particles.pop("config", None)
-    run = scene.get("run", {})
-    if dotted == "run.stress":
-        run.pop("rate", None)
-    if dotted == "run.rate":
-        run.pop("stress", None)
-        run.pop("control", None)
-    physics = scene.get("physics", {})
-    if dotted == "physics.mu":
-        physics.pop("mu_static", None)
-        physics.pop("mu_dynamic", None)
-    if dotted in ("physics.mu_static", "physics.mu_dynamic") and "mu" in physics:
-        mu = physics.pop("mu")
-        for other in ("mu_static", "mu_dynamic"):
-            physics.setdefault(other, mu)
 
 
 def _round_sig(x, digits):
@@ -217,14 +189,6 @@ def run_id(values):
     return "_".join(_id_part(k, values[k]) for k in keys)
 
 
-def _absolute_config(scene, folder):
-    """A configuration path is relative to the scene that names it; resolved scenes live
-    elsewhere, so make it absolute."""
-    config = scene.get("particles", {}).get("config")
-    if isinstance(config, str) and not os.path.isabs(config):
-        scene["particles"]["config"] = os.path.normpath(os.path.join(folder, config))
-
-
 def load_campaign(path, root_override=None):
     """Parse and expand a campaign file: a Campaign with every run's resolved scene."""
     data = _load_toml(path, "campaign")
@@ -243,11 +207,10 @@ def load_campaign(path, root_override=None):
         raise CampaignError(f"{where}: missing campaign.root (the output folder, relative to where you run)")
     name = head.get("name", os.path.splitext(os.path.basename(path))[0])
 
-    base = {}
+    base_path, base_flow = None, None
     if "base" in head:
-        base_path = os.path.join(folder, head["base"])
-        base = _load_toml(base_path, "base scene")
-        _absolute_config(base, os.path.dirname(os.path.abspath(base_path)))
+        base_path = os.path.abspath(os.path.join(folder, head["base"]))
+        base_flow = _load_toml(base_path, "base scene").get("run", {}).get("flow")
     common = _flatten(data.get("scene", {}))
     shared = read_axes(data.get("axes", {}), f"{where}: axes")
     groups = data.get("group", [{}])
@@ -271,14 +234,16 @@ def load_campaign(path, root_override=None):
         axis_keys += [k for k in axes if k not in axis_keys]
         for combo in itertools.product(*axes.values()):
             values = dict(zip(axes, combo))
-            scene = json.loads(json.dumps(base))  # deep copy
+            keys = []
             for layer in (common, g_scene, values):
                 for k, v in layer.items():
                     if k == "particles.config" and isinstance(v, str):  # relative to the campaign file
                         v = os.path.normpath(os.path.join(folder, v))
-                    _set(scene, k, v)
-            _set(scene, "numerics.threads", 1)  # one thread per run; runs fill the cores
-            if scene.get("run", {}).get("flow") not in FLOWS:
+                    keys.append((k, v))
+            keys.append(("numerics.threads", 1))  # one thread per run; runs fill the cores
+            # The flow picks the app: the last layer that names it, else the base scene.
+            flow = next((v for k, v in reversed(keys) if k == "run.flow"), base_flow)
+            if flow not in FLOWS:
                 raise CampaignError(f"{g_where}: run.flow must be shear, extension or mixed (give it in "
                                     "[scene] or as an axis); the app that runs a scene is chosen by it")
             rid = run_id(values)
@@ -286,14 +251,14 @@ def load_campaign(path, root_override=None):
                 raise CampaignError(f"{g_where}: run {rid} is produced twice (also by group {seen[rid]}); "
                                     "make the groups' axes differ")
             seen[rid] = g_index + 1
-            runs.append(Run(rid, values, scene))
+            runs.append(Run(rid, values, base_path, keys, flow))
     # Seed by seed over all groups too (a stable sort keeps the groups' order within a seed).
     runs.sort(key=lambda r: (r.values.get("particles.generator.seed") is None,
                              r.values.get("particles.generator.seed", 0)))
     return Campaign(os.path.abspath(path), root, runs, axis_keys, name)
 
 
-# ---------------------------------------------------------------- TOML output
+# ---------------------------------------------------------------- values as the app's --set reads them
 
 def _toml_value(v):
     if isinstance(v, bool):
@@ -307,20 +272,3 @@ def _toml_value(v):
     if isinstance(v, list):
         return "[" + ", ".join(_toml_value(x) for x in v) + "]"
     raise TypeError(f"cannot write {v!r} as TOML")
-
-
-def to_toml(scene, header=""):
-    """A scene dict as TOML: scalars of a table first, then its sub-tables."""
-    lines = [header] if header else []
-
-    def table(t, name):
-        scalars = [(k, v) for k, v in t.items() if not isinstance(v, dict)]
-        if name and (scalars or not any(isinstance(v, dict) for v in t.values())):
-            lines.append(f"\n[{name}]")
-        lines.extend(f"{k} = {_toml_value(v)}" for k, v in scalars)
-        for k, v in t.items():
-            if isinstance(v, dict):
-                table(v, f"{name}.{k}" if name else k)
-
-    table(scene, "")
-    return "\n".join(lines).lstrip("\n") + "\n"

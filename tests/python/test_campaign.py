@@ -118,16 +118,17 @@ class Axes(unittest.TestCase):
             self.assertEqual(len(c.runs), 9)
             self.assertEqual(len({r.id for r in c.runs}), 9)
             bad = next(r for r in c.runs if r.id == FAILING)
-            self.assertEqual(bad.scene["numerics"]["max_overlap"], 1e-6)
-            self.assertEqual(bad.scene["numerics"]["threads"], 1)
-            self.assertEqual(bad.scene["particles"]["generator"]["n"], 50)
-            self.assertNotIn("max_overlap", next(r for r in c.runs if r.id != FAILING).scene.get("numerics", {}))
+            self.assertEqual(dict(bad.keys)["numerics.max_overlap"], 1e-6)
+            self.assertEqual(bad.keys[-1], ("numerics.threads", 1))
+            self.assertEqual(dict(bad.keys)["particles.generator.n"], 50)
+            self.assertEqual((bad.flow, bad.base), ("shear", BASE))
+            self.assertIn("numerics.max_overlap=1e-06", bad.sets())
+            self.assertNotIn("numerics.max_overlap", dict(next(r for r in c.runs if r.id != FAILING).keys))
 
-    def test_toml_round_trip(self):
+    def test_values_are_written_as_toml_for_the_apps_set(self):
         import tomllib
-        scene = {"run": {"flow": "shear", "rate": 0.0437}, "particles": {"generator": {"aspect": [5, 5, 2]}},
-                 "physics": {"repulsion": True, "kn": "auto"}, "output": {"dir": 'a "b"'}}
-        self.assertEqual(tomllib.loads(spec.to_toml(scene)), scene)
+        for value in (0.0437, 3, True, "auto", 'a "b"', [5, 5, 2], 1e-6):
+            self.assertEqual(tomllib.loads("k = " + spec._toml_value(value))["k"], value)
 
 
 class Expand(unittest.TestCase):
@@ -164,9 +165,9 @@ class Expand(unittest.TestCase):
             self.assertIn("axes.flow: 'shaer' is not a flow", r.stderr)
 
 
-class OverridesAsTheAppAppliesThem(unittest.TestCase):
-    """The campaign's own merge of [scene], group and axis keys into the base scene gives the scene
-    the app makes of the base with the same keys as --set (both printed by the app's --resolve)."""
+class ScenesAreTheAppsResolution(unittest.TestCase):
+    """Every expanded scene is the scene the app makes of the base with the same keys as --set
+    (printed by its --resolve), and resolving it again changes nothing (the run reads it)."""
 
     def resolve(self, app, *args):
         r = subprocess.run([os.path.join(ENV["SUSPFLOW_BIN"], app), "--resolve", *args],
@@ -177,8 +178,9 @@ class OverridesAsTheAppAppliesThem(unittest.TestCase):
     def test_every_expanded_scene_is_the_apps_scene_of_the_base_and_the_same_keys(self):
         with tempfile.TemporaryDirectory() as tmp:
             config = write(tmp, "conf.txt", "4 4 4\n0 0 0 1\n2 2 2 1\n")
+            root = f"{tmp}/out"
             text = f"""[campaign]
-root = "{tmp}/out"
+root = "{root}"
 base = "{BASE}"
 [scene]
 run.strain = 0.5
@@ -194,21 +196,28 @@ numerics.solver = ["pcg"]
 [[group]]
 particles.config = ["{config}"]
 physics.kn = [2e4]
+physics.mu_static = [0.8]
 """
-            c = spec.load_campaign(write(tmp, "c.toml", text))
-            self.assertEqual(len(c.runs), 8)   # 2 flows x 2 rates x 2 groups
-            common = {"run.strain": 0.5, "physics.mu": 0.5, "output.dir": f"{tmp}/run"}
-            aliases = {"phi": "particles.generator.phi", "size_ratio": "particles.generator.size_ratio",
-                       "flow": "run.flow", "rate": "run.rate"}
-            for run in c.runs:
-                with self.subTest(run=run.id):
-                    app = f"suspflow-{run.flow}"
-                    mine = self.resolve(app, write(tmp, run.id + ".toml", spec.to_toml(run.scene)))
-                    keys = dict(common)
-                    keys.update({aliases.get(k, k): v for k, v in run.values.items()})
-                    keys["numerics.threads"] = 1
-                    sets = [a for k, v in keys.items() for a in ("--set", f"{k}={spec._toml_value(v)}")]
+            r = campaign("expand", write(tmp, "c.toml", text))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            rows = manifest(root)
+            self.assertEqual(len(rows), 8)   # 2 flows x 2 rates x 2 groups
+            for row in rows:
+                with self.subTest(run=row["id"]):
+                    app = f"suspflow-{row['run.flow']}"
+                    keys = {"run.strain": "0.5", "physics.mu": "0.5"}
+                    for k in ("run.flow", "run.rate", "particles.generator.phi", "particles.generator.size_ratio",
+                              "numerics.solver", "particles.config", "physics.kn", "physics.mu_static"):
+                        if row[k] != "-":
+                            keys[k] = row[k]
+                    keys["numerics.threads"] = "1"
+                    keys["output.dir"] = f'"{root}/runs/{row["id"]}"'
+                    sets = [a for k, v in keys.items() for a in ("--set", f"{k}={v}")]
+                    expanded = os.path.join(root, row["scene"])
+                    with open(expanded) as f:
+                        mine = [line for line in f.read().splitlines() if not line.startswith("#")]
                     self.assertEqual(mine, self.resolve(app, BASE, *sets))
+                    self.assertEqual(mine, self.resolve(app, expanded))
 
 
 class LocalCampaign(unittest.TestCase):
