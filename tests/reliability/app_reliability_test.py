@@ -26,8 +26,10 @@ BUILD, WHAT = sys.argv[1], sys.argv[2]
 APPS = {"shear": os.path.join(BUILD, "apps", "suspflow-shear"),
         "extension": os.path.join(BUILD, "apps", "suspflow-extension"),
         "mixed": os.path.join(BUILD, "apps", "suspflow-mixed")}
+# A coarse step (disp_max 1e-2, dt_max 1e-3; the springs are implicit): about 1000 steps per unit
+# strain in shear, so the runs are many steps long at a small cost.
 SCENE = ["--set", "particles.generator.n=100", "--set", "particles.generator.aspect=[1,1,1]",
-         "--set", "numerics.disp_max=4e-3", "--set", "output.checkpoint_interval=0.02",
+         "--set", "numerics.disp_max=1e-2", "--set", "numerics.dt_max=1e-3", "--set", "output.checkpoint_interval=0.02",
          "--set", "output.snapshot_interval=0.05", "--rate", "0.05"]
 COMPARED = ["timeseries.tsv", "snapshots.xyz", "pair_distribution_lab.tsv",
             "pair_distribution_principal.tsv", "contact_angles.tsv"]
@@ -170,8 +172,8 @@ def test_refuse(root):
 
 
 def test_determinism(root):
-    # Shear to 0.5 is 2500 steps at the default dt_max; extension crosses the remap at 1.925.
-    for flow, strain in (("shear", 0.5), ("extension", 2.0)):
+    # Shear to 1.8 is about 2400 steps; extension crosses the remap at 1.925, about 3000 steps.
+    for flow, strain in (("shear", 1.8), ("extension", 2.0)):
         outs = []
         for k, threads in enumerate((1, 2, 2)):
             out = os.path.join(root, f"{flow}_t{threads}_{k}")
@@ -186,11 +188,11 @@ def test_determinism(root):
 
 
 def test_determinism_mixed(root):
-    # A mixed flow (beta3 = 0.5, its generalised cell): 1 and 2 threads, 1500 steps.
+    # A mixed flow (beta3 = 0.5, its generalised cell): 1 and 2 threads, about 1400 steps.
     outs = []
     for threads in (1, 2):
         out = os.path.join(root, f"mixed_t{threads}")
-        r = run("mixed", out, 0.3, "--beta3", "0.5", "--threads", str(threads))
+        r = run("mixed", out, 1.2, "--beta3", "0.5", "--threads", str(threads))
         check(r.returncode == 0, f"mixed {threads} threads: completes (rc {r.returncode}) {r.stderr[-200:]}")
         outs.append(out)
     check(not same_outputs(outs[0], outs[1]), "mixed, beta3 0.5: 1 and 2 threads give the same bytes")
