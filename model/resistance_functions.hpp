@@ -38,7 +38,7 @@ struct PairCoefficients {
     Family xa, ya, yb, yc, xg, yg, yh, xm, ym;
 };
 
-inline PairCoefficients pair_coefficients(double ai, double aj)
+inline PairCoefficients compute_pair_coefficients(double ai, double aj)
 {
     const double b = aj / ai, bp = ai / aj;
     const double ai2 = ai * ai, aj2 = aj * aj, ai3 = ai2 * ai, aj3 = aj2 * aj;
@@ -55,6 +55,26 @@ inline PairCoefficients pair_coefficients(double ai, double aj)
     c.xm = {10. / 9 * ai3 * g_xm(b), xm12, xm12, 10. / 9 * aj3 * g_xm(bp)};
     c.ym = {10. / 9 * ai3 * g_ym(b), ym12, ym12, 10. / 9 * aj3 * g_ym(bp)};
     return c;
+}
+
+// The families of a pair of radii, remembered per thread for the last few pairs of radii met:
+// a suspension has one or two sizes, so nearly every call is a lookup instead of the ten pow()
+// of compute_pair_coefficients, and each value is bitwise the one it computes.
+inline PairCoefficients pair_coefficients(double ai, double aj)
+{
+    struct Entry {
+        double ai = -1, aj = -1;
+        PairCoefficients c;
+    };
+    constexpr int size = 4;   // the three pairs of two sizes, and one to spare
+    thread_local std::array<Entry, size> cache;
+    thread_local int next = 0;
+    for (const Entry& e : cache)
+        if (e.ai == ai && e.aj == aj) return e.c;
+    Entry& e = cache[next];
+    next = (next + 1) % size;
+    e = {ai, aj, compute_pair_coefficients(ai, aj)};
+    return e.c;
 }
 
 // Regularised gap functions of 4.2.

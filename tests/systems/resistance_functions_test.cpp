@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
@@ -689,6 +690,25 @@ TEST(PairFormulas, RotateWithTheConfiguration)
         EXPECT_LT((q * s * q.transpose() - sr).norm(), tol) << "trial " << trial;
         EXPECT_NEAR(rf::strain_dissipation(c, n, e, zeta, ell), rf::strain_dissipation(c, nr, er, zeta, ell), tol);
     }
+}
+
+// The remembered families are bitwise those computed, for one and two sizes (hits) and for more
+// pairs of radii than it remembers (every lookup a miss, the oldest entry replaced), interleaved.
+TEST(ResistanceFunctions, RememberedPairCoefficientsAreBitwiseTheComputedOnes)
+{
+    const auto same = [](const PairCoefficients& a, const PairCoefficients& b) {
+        return std::memcmp(&a, &b, sizeof a) == 0;
+    };
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> radius(0.5, 4.0);
+    std::vector<std::pair<double, double>> pairs = {{1, 1}, {1, 1.4}, {1.4, 1}, {1.4, 1.4}};
+    for (int k = 0; k < 12; ++k) pairs.emplace_back(radius(rng), radius(rng));
+    for (int round = 0; round < 3; ++round)
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+            const auto& [ai, aj] = pairs[(k * 7 + round) % pairs.size()];
+            EXPECT_TRUE(same(rf::pair_coefficients(ai, aj), rf::compute_pair_coefficients(ai, aj))) << ai << " " << aj;
+            EXPECT_TRUE(same(rf::pair_coefficients(1, 1), rf::compute_pair_coefficients(1, 1)));
+        }
 }
 
 }  // namespace
