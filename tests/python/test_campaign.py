@@ -389,6 +389,51 @@ class InterruptAndResume(unittest.TestCase):
             self.assertEqual(results(root), results(whole), "interrupted and resumed == uninterrupted, bitwise")
 
 
+class RestoreFromAConfiguration(unittest.TestCase):
+    """A run that started from a configuration file records its folder's copy; restore matches it
+    by the copy's bytes against the file the new scene names."""
+
+    def test_the_same_configuration_restores_and_another_is_refused_by_name(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            packing = subprocess.run([os.path.join(ENV["SUSPFLOW_BIN"], "suspflow-init"), "--n", "50", "--phi", "0.5",
+                                      "--aspect", "1:1:1", "--out", os.path.join(tmp, "conf.txt")],
+                                     capture_output=True, text=True, env=ENV)
+            self.assertEqual(packing.returncode, 0, packing.stderr)
+            shutil.copy(os.path.join(tmp, "conf.txt"), os.path.join(tmp, "other.txt"))
+            with open(os.path.join(tmp, "other.txt"), "a") as f:
+                f.write("# another file\n")
+
+            def campaign_file(name, root, config):
+                return write(tmp, name, f"""[campaign]
+root = "{root}"
+base = "{BASE}"
+[scene]
+run.strain = 0.05
+particles.config = "{config}"
+output.transient = 0.01
+output.snapshot_interval = 0
+[axes]
+flow = ["shear"]
+rate = [0.05]
+""")
+            first = os.path.join(tmp, "first")
+            self.assertEqual(campaign("expand", campaign_file("a.toml", first, "conf.txt")).returncode, 0)
+            self.assertEqual(campaign("run", first).returncode, 0)
+            archive = os.path.join(tmp, "archive")
+            self.assertEqual(campaign("archive", first, archive).returncode, 0)
+            self.assertTrue(os.path.exists(os.path.join(archive, "shear_rate0.05", "configuration.txt")))
+            same = os.path.join(tmp, "same")
+            self.assertEqual(campaign("expand", campaign_file("b.toml", same, "conf.txt")).returncode, 0)
+            r = campaign("restore", same, archive)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("1 runs restored", r.stdout)
+            other = os.path.join(tmp, "other")
+            self.assertEqual(campaign("expand", campaign_file("c.toml", other, "other.txt")).returncode, 0)
+            r = campaign("restore", other, archive)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("key particles.config); nothing restored", r.stderr)
+
+
 class TimeLeft(unittest.TestCase):
     """The progress line's estimate: each queued run costs what the complete runs at its point
     (other seeds) cost, else the mean of every complete run."""
