@@ -217,11 +217,14 @@ void pair_section(Ar& ar, W& world, const Counts& counts)
     for (std::size_t size : {q.i.size(), q.j.size(), q.distance.size(), q.gap.size(), q.tracked.size(), q.contact.size(),
                              q.sliding.size()})
         ar.require(size == n_pairs, [&] { return "a pair array of " + std::to_string(size) + " entries"; });
-    for (std::size_t k = 0; k < q.i.size() && k < q.j.size(); ++k)
-        ar.require(q.i[k] >= 0 && q.j[k] > q.i[k] && static_cast<std::uint64_t>(q.j[k]) < n, [&] {
-            return "pair " + std::to_string(k) + " joins particles " + std::to_string(q.i[k]) + " and " +
-                   std::to_string(q.j[k]);
-        });
+    // The per-pair checks loop over every pair: only a loader runs them (a checkpoint is written
+    // at every output time).
+    if constexpr (Ar::loading)
+        for (std::size_t k = 0; k < q.i.size() && k < q.j.size(); ++k)
+            ar.require(q.i[k] >= 0 && q.j[k] > q.i[k] && static_cast<std::uint64_t>(q.j[k]) < n, [&] {
+                return "pair " + std::to_string(k) + " joins particles " + std::to_string(q.i[k]) + " and " +
+                       std::to_string(q.j[k]);
+            });
     auto& pp = world.particle_pairs;
     ar.array(pp.start, n + 1);
     ar.array(pp.pair, 2 * n_pairs);
@@ -229,9 +232,10 @@ void pair_section(Ar& ar, W& world, const Counts& counts)
     ar.require(pp.start.size() == n + 1 && pp.start.front() == 0 &&
                    static_cast<std::size_t>(pp.start.back()) == pp.pair.size() && pp.pair.size() == pp.second.size(),
                [] { return std::string("the per-particle pair index is inconsistent"); });
-    for (std::int32_t k : pp.pair)
-        ar.require(k >= 0 && static_cast<std::uint64_t>(k) < n_pairs,
-                   [&] { return "per-particle index to pair " + std::to_string(k); });
+    if constexpr (Ar::loading)
+        for (std::int32_t k : pp.pair)
+            ar.require(k >= 0 && static_cast<std::uint64_t>(k) < n_pairs,
+                       [&] { return "per-particle index to pair " + std::to_string(k); });
 }
 
 template <class Ar, class W>

@@ -74,14 +74,19 @@ def app_features(bin_dir):
     return _features[bin_dir]
 
 
+def _call_app(args):
+    """(completed process, its last line: stderr's, else stdout's) of one app call."""
+    r = subprocess.run(args, capture_output=True, text=True, env=dict(os.environ, **APP_ENV))
+    lines = (r.stderr.strip() or r.stdout.strip()).splitlines()
+    return r, lines[-1] if lines else f"exit {r.returncode}"
+
+
 def validate_scene(bin_dir, flow, scene_path):
     """(ok, message) from the app's own validation; nothing is written. Without --check,
     --print-schedule parses, validates and builds the world, then exits before any output."""
     mode = ["--check"] if "check" in app_features(bin_dir) else ["--print-schedule"]
-    r = subprocess.run([app(bin_dir, flow), scene_path, "--threads", "1", *mode], capture_output=True,
-                       text=True, env=dict(os.environ, **APP_ENV))
-    lines = (r.stderr.strip() or r.stdout.strip()).splitlines()
-    return r.returncode == 0, lines[-1] if lines else f"exit {r.returncode}"
+    r, last = _call_app([app(bin_dir, flow), scene_path, "--threads", "1", *mode])
+    return r.returncode == 0, last
 
 
 # ---------------------------------------------------------------- expand
@@ -106,11 +111,8 @@ def resolve_scene(bin_dir, flow, scene_path, sets):
     args = [app(bin_dir, flow)] + ([scene_path] if scene_path else []) + ["--resolve"]
     for assignment in sets:
         args += ["--set", assignment]
-    r = subprocess.run(args, capture_output=True, text=True, env=dict(os.environ, **APP_ENV))
-    if r.returncode == 0:
-        return r.stdout, None
-    lines = r.stderr.strip().splitlines()
-    return None, lines[-1] if lines else f"exit {r.returncode}"
+    r, last = _call_app(args)
+    return (r.stdout, None) if r.returncode == 0 else (None, last)
 
 
 def _resolved_texts(campaign, bin_dir, pool):
