@@ -48,6 +48,7 @@ struct Linear {
 
     // Counters (cumulative over the run).
     std::uint64_t analyses = 0;
+    std::uint64_t analysed_version = ~std::uint64_t{0};   // the pattern of the latest analysis (none: ~0)
     std::uint64_t factorisations = 0;
     std::uint64_t solves = 0;          // solves by the direct path
     std::uint64_t pcg_solves = 0, pcg_iterations = 0, pcg_fallbacks = 0;

@@ -31,8 +31,9 @@ namespace io {
 // version 5 the contact stiffnesses in use and their feedback's window (older files hold the
 // scene's fixed kn, kt: their scene key says auto_stiffness = "rate" when kn is "auto"); version 6
 // the rate and what holds it (physics.md 8.7), and each sample's rate and eps_dot kappa (older
-// files ran at the scene's one rate).
-inline constexpr std::uint32_t checkpoint_format_version = 6;
+// files ran at the scene's one rate); version 7 the pattern of the latest symbolic analysis (older
+// files: none, so the analyses count may exceed that of the run left alone by one).
+inline constexpr std::uint32_t checkpoint_format_version = 7;
 inline constexpr std::uint32_t oldest_checkpoint_format_version = 1;
 
 // The run loop's state between two steps.

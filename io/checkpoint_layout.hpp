@@ -268,7 +268,9 @@ void integrator_section(Ar& ar, W& world)
 
 // Version 2 added the per-stage warm starts (before: empty, so the first solves start from the
 // last total velocity), version 3 the cost model's inputs (before: the next pattern is analysed
-// for them), version 4 the automatic solver's latest limit (before: 0 until the next solve).
+// for them), version 4 the automatic solver's latest limit (before: 0 until the next solve),
+// version 7 the pattern of the latest analysis (before: none, so analysing the current pattern
+// again after loading counts as a new analysis).
 template <class Ar, class W>
 void linear_section(Ar& ar, W& world)
 {
@@ -306,6 +308,10 @@ void linear_section(Ar& ar, W& world)
         ar.template value_as<std::int32_t>(l.switch_limit);
     else if constexpr (Ar::loading)
         l.switch_limit = 0;
+    if (ar.since(7))
+        ar.value(l.analysed_version);
+    else if constexpr (Ar::loading)
+        l.analysed_version = ~std::uint64_t{0};
 }
 
 // Version 5 added the stretch and the stiffness feedback (before: the scene's fixed kn, kt,

@@ -141,7 +141,9 @@ void Solve::analyse(components::World& world)
     lin.seconds_analyse += since(t0);
     if (!cm.factor || cm.common.status < CHOLMOD_OK)
         throw model::Error("solve: CHOLMOD symbolic analysis failed (status " + std::to_string(cm.common.status) + ")");
-    lin.analyses += 1;
+    // A pattern analysed before an interruption and again after it counts once, as in the run left alone.
+    if (lin.analysed_version != lin.pattern_version) lin.analyses += 1;
+    lin.analysed_version = lin.pattern_version;
     lin.factor_flops = cm.common.fl;
     lin.factor_entries = cm.common.lnz;
     analysed_version_ = lin.pattern_version;
@@ -323,11 +325,15 @@ int Solve::iteration_limit(const components::Linear& lin) const
 // factorisation runs its flops about 2x faster than the mat-vec (dense supernodal kernels; the
 // bench: 2.1x at N = 500, 3.1x at 2000); a triangular solve pair costs 4 flops per factor entry
 // at 1/1.25 of the mat-vec's speed (0.5 ms per apply in that run).  The factor path is taken at
-// what pcg did there: a factorisation every 10 solves and 7 iterations per solve.
-int Solve::switch_limit(double n, int d, double live_blocks, double factor_flops, double factor_entries)
+// what pcg did there: a factorisation every 10 solves and 7 iterations per solve.  With implicit
+// springs the matrix changes faster (dt K of a contact changes when it sticks, slides or opens):
+// pcg at N = 500, kn 1e5 and 3e5, refactorises every 4.1 and 2.9 solves and takes 5.7 and 8.0
+// iterations per solve (docs/performance.md), taken as 3 and 8.
+int Solve::switch_limit(double n, int d, double live_blocks, double factor_flops, double factor_entries,
+                        bool implicit_springs)
 {
     constexpr double factor_speedup = 2, triangular_slowdown = 1.25, vector_flops_per_dof = 20;
-    constexpr double solves_per_factor = 10, factor_iterations = 7;
+    const double solves_per_factor = implicit_springs ? 3 : 10, factor_iterations = implicit_springs ? 8 : 7;
     const double dd = static_cast<double>(d) * d;
     const double matvec = 2 * dd * (2 * live_blocks + n), vectors = vector_flops_per_dof * d * n;
     const double jacobi_iteration = matvec + 2 * dd * n + vectors;
@@ -492,7 +498,7 @@ void Solve::solve_iteratively(components::World& world, const Eigen::MatrixXd& b
         if (switch_by_cost()) {
             const int d = lin.dofs_per_particle;
             lin.switch_limit = switch_limit(static_cast<double>(b.rows() / d), d, static_cast<double>(blocks_.live_blocks()),
-                                            lin.factor_flops, lin.factor_entries);
+                                            lin.factor_flops, lin.factor_entries, options_.implicit_springs);
         }
         const auto tp = std::chrono::steady_clock::now();
         jacobi_.compute(lin);

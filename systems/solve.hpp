@@ -92,8 +92,10 @@ public:
     // The cost model of the automatic switch: the block-Jacobi iterations per solve above which
     // the factor path (a factorisation every few solves, a few iterations preconditioned by it)
     // costs less, for a pattern of n particles with `live_blocks` non-zero off-diagonal blocks
-    // whose factor has `factor_flops` and `factor_entries` (CHOLMOD's analysis).
-    static int switch_limit(double n, int dofs_per_particle, double live_blocks, double factor_flops, double factor_entries);
+    // whose factor has `factor_flops` and `factor_entries` (CHOLMOD's analysis); implicit springs
+    // make the factor go stale sooner.
+    static int switch_limit(double n, int dofs_per_particle, double live_blocks, double factor_flops, double factor_entries,
+                            bool implicit_springs = false);
 
 private:
     struct Cholmod;

@@ -278,16 +278,29 @@ TEST(CheckpointResume, AVersionThreeCheckpointStillResumes)
 }
 
 // A mixed-flow run (beta3 0.5, N 60, implicit springs, the stiffness feedback) stopped by SIGTERM
-// at strain 0.2286 in the current format: this build reads every field of it and writes the
+// at strain 0.2478 in the current format: this build reads every field of it and writes the
 // same bytes back, so the layout a build writes is the one the fixture pins; the run then
 // resumes to its end.
 TEST(CheckpointResume, ACurrentFormatCheckpointLoadsAndIsWrittenBackByteForByte)
 {
-    const OldRun o = resume_old_run(6);
-    EXPECT_EQ(o.loaded->world.clock.step, 1143);
+    const OldRun o = resume_old_run(7);
+    EXPECT_EQ(o.loaded->world.clock.step, 1239);
     EXPECT_EQ(o.loaded->world.cell.kind, components::CellKind::mixed);
     EXPECT_EQ(o.loaded->world.cell.beta3, 0.5);
+    EXPECT_GE(o.loaded->world.linear.analysed_version, 1u) << "a pattern of the run";
+    EXPECT_LE(o.loaded->world.linear.analysed_version, o.loaded->world.linear.pattern_version);
     EXPECT_TRUE(o.rewritten == o.bytes) << "the layout written differs from the fixture's";
+    EXPECT_NEAR(o.result.resumed_from, 0.2478, 1e-4);
+    fs::remove_all(o.dir);
+}
+
+// The same scene stopped at strain 0.2286 by a build of format version 6, before the pattern of
+// the latest analysis was kept: it loads as none, and the run resumes to its end.
+TEST(CheckpointResume, AVersionSixCheckpointStillResumes)
+{
+    const OldRun o = resume_old_run(6);
+    EXPECT_EQ(o.loaded->world.clock.step, 1143);
+    EXPECT_EQ(o.loaded->world.linear.analysed_version, ~std::uint64_t{0});
     EXPECT_NEAR(o.result.resumed_from, 0.2286, 1e-4);
     fs::remove_all(o.dir);
 }

@@ -261,6 +261,15 @@ TEST(SolveAutomatic, SwitchLimitIsTheBreakEvenOfTheCostModel)
     EXPECT_EQ(systems::Solve::switch_limit(500, 3, 2230, 4e7, 2e5), static_cast<int>(std::ceil((4e7 / 20 + 7 * fac) / jac)));
 }
 
+// Implicit springs: the factor path refactorises every 3 solves and takes 8 iterations per solve.
+TEST(SolveAutomatic, SwitchLimitWithImplicitSpringsCountsTheirStalerFactor)
+{
+    // By hand, the bench's pattern: 343e6 / 2 / 3 + 8 * 4652120 = 94383627; / 453120 = 208.3.
+    EXPECT_EQ(systems::Solve::switch_limit(500, 6, 2230, 343e6, 847e3, true), 209);
+    EXPECT_GT(systems::Solve::switch_limit(500, 6, 2230, 343e6, 847e3, true), systems::Solve::switch_limit(500, 6, 2230, 343e6, 847e3));
+    EXPECT_EQ(systems::Solve::switch_limit(500, 6, 2230, 1e15, 847e3, true), 5000);
+}
+
 // By cost (the default): on this N = 500 configuration at rate 0.05 a block-Jacobi solve takes
 // about 190 iterations, beyond the model's break-even, so it switches and then follows the
 // direct path like pcg.
