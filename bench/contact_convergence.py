@@ -6,7 +6,9 @@ row per run (kappa, p, Z, sliding fraction, largest overlap, steps per strain, s
 grouped by (flow, rate, kn), with the relative deviation of kappa(strain) from the finest fixed step
 of its group (largest up to the averaging window, mean inside it), marks the first step from which
 two successive halvings stay within one combined standard error, and writes contact_convergence.png (kappa against dt per kn) and
-contact_convergence.md into --out.
+contact_convergence.md into --out.  Each run's step is also given as kt·M_t·dt, the sticking spring's
+relaxation per step (kt = kn / 2, M_t = 0.70: physics.md 8.5; the mean step where dt is not fixed),
+and a second table gives the early deviation against it.
 """
 import argparse
 import json
@@ -15,6 +17,7 @@ import os
 import re
 import sys
 
+M_T = 0.70   # the largest relative tangential mobility of a contact (physics.md 8.5)
 NAME = re.compile(r"^(shear|extension)_r([0-9.e+-]+)_kn([0-9.e+-]+)_(implicit|explicit)_dt([0-9.e+-]+|auto|bound|disp)$")
 
 
@@ -62,6 +65,8 @@ def load(root):
             "p": s["pressure"]["mean"], "Z": s["contacts_per_particle"]["mean"],
             "sliding": s["sliding_fraction"]["mean"], "overlap": s["max_overlap_whole_run"],
             "steps_per_strain": s["steps"] / s["strain"],
+            "spring_steps": float(kn) / 2 * M_T * (float(dt) if dt not in ("auto", "bound", "disp")
+                                                   else s["strain"] / s["steps"]),
             "strain_per_hour": 3600.0 * s["strain"] / s["wall_seconds"],
             "window": window, "series": series(os.path.join(root, entry)),
         })
@@ -80,10 +85,10 @@ def converged_from(fixed):
 
 
 def table(runs):
-    lines = ["| flow | rate | kn | springs | dt | kappa/eta0 | p | Z | sliding | max overlap | steps/strain | "
+    lines = ["| flow | rate | kn | springs | dt | kt·M_t·dt | kappa/eta0 | p | Z | sliding | max overlap | steps/strain | "
              "strain/hour | dev. to window | dev. in window |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    verdicts = []
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    verdicts, errors = [], []
     groups = sorted({(r["flow"], r["rate"], r["kn"]) for r in runs})
     for g in groups:
         members = [r for r in runs if (r["flow"], r["rate"], r["kn"]) == g]
@@ -92,7 +97,10 @@ def table(runs):
         ref = min(fixed_all, key=lambda r: r["dt_value"]) if fixed_all else None
         for r in members:
             early, late = deviations(r, ref) if ref is not None and r is not ref else (float("nan"), float("nan"))
+            if r["integrator"] == "implicit" and r["dt_value"] is not None and r is not ref:
+                errors.append((r["spring_steps"], early, late, ref["spring_steps"]))
             lines.append(f"| {r['flow']} | {r['rate']:g} | {r['kn']:.0e} | {r['integrator']} | {r['dt']} | "
+                         f"{r['spring_steps']:.2g} | "
                          f"{r['kappa']:.1f} ± {r['kappa_sem']:.1f} | {r['p']:.1f} | {r['Z']:.2f} | {r['sliding']:.3f} | "
                          f"{r['overlap']:.4f} | {r['steps_per_strain']:.0f} | {r['strain_per_hour']:.0f} | "
                          f"{100 * early:.1f} % | {100 * late:.1f} % |")
@@ -103,7 +111,28 @@ def table(runs):
             verdicts.append(f"- {g[0]} rate {g[1]:g} kn {g[2]:.0e}: implicit converged from dt = "
                             f"{dt:g}" if dt else f"- {g[0]} rate {g[1]:g} kn {g[2]:.0e}: implicit not converged")
             verdicts[-1] += f" (finest dt {finest['dt_value']:g}: kappa {finest['kappa']:.1f} ± {finest['kappa_sem']:.1f})"
-    return "\n".join(lines), "\n".join(verdicts)
+    return "\n".join(lines), "\n".join(verdicts), step_error_table(errors)
+
+
+def step_error_table(errors, resolved_reference=3.0):
+    """The largest and median deviation of kappa(strain) from the group's finest step, up to the
+    window (where one start's trajectories still follow each other) and in it, for the fixed
+    implicit steps in ranges of kt·M_t·dt; only groups whose finest step resolves the spring
+    (kt·M_t·dt <= resolved_reference) count."""
+    edges = [0, 1, 2.5, 4.5, 6, 8, 12, 25, math.inf]
+    lines = ["| kt·M_t·dt | runs | dev. to window: largest | median | dev. in window: largest | median |",
+             "|---|---|---|---|---|---|"]
+    usable = [e for e in errors if e[3] <= resolved_reference and not math.isnan(e[1])]
+    for lo, hi in zip(edges, edges[1:]):
+        inside = [e for e in usable if lo < e[0] <= hi]
+        if not inside:
+            continue
+        early = sorted(e[1] for e in inside)
+        late = sorted(e[2] for e in inside)
+        label = f"{lo:g}–{hi:g}" if hi != math.inf else f"> {lo:g}"
+        lines.append(f"| {label} | {len(inside)} | {100 * early[-1]:.1f} % | {100 * early[len(early) // 2]:.1f} % | "
+                     f"{100 * late[-1]:.1f} % | {100 * late[len(late) // 2]:.1f} % |")
+    return "\n".join(lines)
 
 
 def figure(runs, path):
@@ -140,13 +169,15 @@ def main():
     runs = load(a.root)
     if not runs:
         sys.exit(f"contact_convergence.py: no finished runs under {a.root}")
-    text, verdicts = table(runs)
+    text, verdicts, errors = table(runs)
     print(text)
     print()
     print(verdicts)
+    print()
+    print(errors)
     if a.out:
         with open(os.path.join(a.out, "contact_convergence.md"), "w") as f:
-            f.write(text + "\n\n" + verdicts + "\n")
+            f.write(text + "\n\n" + verdicts + "\n\n" + errors + "\n")
         figure(runs, os.path.join(a.out, "contact_convergence.png"))
 
 
