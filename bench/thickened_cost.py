@@ -16,7 +16,7 @@ def final_kn(folder):
 
 root, flow = sys.argv[1], sys.argv[2]
 runs = {}
-for kind in ("default", "explicit", "unresolved"):
+for kind in ("default", "dtmax", "explicit", "unresolved"):
     folder = os.path.join(root, f"{flow}_{kind}")
     if os.path.isfile(os.path.join(folder, "summary.json")):
         with open(os.path.join(folder, "summary.json")) as f:

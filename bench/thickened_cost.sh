@@ -2,9 +2,11 @@
 # thickened_cost.sh: what the converged thickened state costs (docs/performance.md, "Cost of the
 # converged thickened state").  N = 500, phi = 0.54, rate 0.05, FLOW (default shear) from the
 # contact-free start tests/reference/conf_N500_phi054.txt to STRAIN (default 1.0), averages after
-# TRANSIENT (default 0.5), three runs, two at a time on one core each (JOBS=1: one after another,
+# TRANSIENT (default 0.5), four runs, two at a time on one core each (JOBS=1: one after another,
 # beside one other job):
-#   default     every setting at its default: implicit springs, dt_max 2e-4, kn by the feedback;
+#   default     every setting at its default: implicit springs, dt_max 2e-4 and the spring bound
+#               dt <= 4 / (kt M_t), kn by the feedback;
+#   dtmax       the same without the spring bound (dt_max alone);
 #   explicit    the same model with explicit springs at their stability bound (spring_dt_bound
 #               "auto", no dt_max): the resolved explicit run;
 #   unresolved  explicit springs at the displacement rule alone with kn 1e5, kt 5e4: the issue's
@@ -28,6 +30,7 @@ one() {
 }
 rest() {
     one default
+    one dtmax --set numerics.spring_dt_bound=0
     one unresolved --set numerics.contact_integrator=explicit --set numerics.spring_dt_bound=0 \
         --set numerics.dt_max=0 --set physics.kn=1e5 --set physics.kt=5e4
 }

@@ -46,7 +46,7 @@ double auto_kn(double rate)
 
 double auto_spring_dt_bound(ContactIntegrator integrator)
 {
-    return integrator == ContactIntegrator::explicit_springs ? 1.0 : 0.0;
+    return integrator == ContactIntegrator::explicit_springs ? 1.0 : 4.0;
 }
 
 }  // namespace model

@@ -30,8 +30,8 @@ double auto_kn(double rate);
 inline constexpr double feedback_kn_min = 1e4, feedback_kn_max = 1e7;
 
 // The largest spring rate times dt of each contact integrator by default (physics.md 8.5):
-// explicit 1 (half its stability limit); implicit 0, no bound: its accuracy does not scale with kt,
-// and dt_max sets it (the study of docs/performance.md).
+// explicit 1 (half its stability limit); implicit 4, where the step error of kappa(strain) stays
+// within 2 % (the study of docs/performance.md: it grows with kt·M_t·dt, not with dt alone).
 double auto_spring_dt_bound(ContactIntegrator integrator);
 
 }  // namespace model

@@ -26,10 +26,11 @@ BUILD, WHAT = sys.argv[1], sys.argv[2]
 APPS = {"shear": os.path.join(BUILD, "apps", "suspflow-shear"),
         "extension": os.path.join(BUILD, "apps", "suspflow-extension"),
         "mixed": os.path.join(BUILD, "apps", "suspflow-mixed")}
-# A coarse step (disp_max 1e-2, dt_max 1e-3; the springs are implicit): about 1000 steps per unit
-# strain in shear, so the runs are many steps long at a small cost.
+# A coarse step (disp_max 1e-2, dt_max 1e-3, no spring bound; the springs are implicit, so stable):
+# about 1000 steps per unit strain in shear, so the runs are many steps long at a small cost.
 SCENE = ["--set", "particles.generator.n=100", "--set", "particles.generator.aspect=[1,1,1]",
-         "--set", "numerics.disp_max=1e-2", "--set", "numerics.dt_max=1e-3", "--set", "output.checkpoint_interval=0.02",
+         "--set", "numerics.disp_max=1e-2", "--set", "numerics.dt_max=1e-3", "--set", "numerics.spring_dt_bound=0",
+         "--set", "output.checkpoint_interval=0.02",
          "--set", "output.snapshot_interval=0.05", "--rate", "0.05"]
 COMPARED = ["timeseries.tsv", "snapshots.xyz", "pair_distribution_lab.tsv",
             "pair_distribution_principal.tsv", "contact_angles.tsv"]

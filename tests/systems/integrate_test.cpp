@@ -125,25 +125,36 @@ TEST(Integrate, AdaptiveStepFollowsDispMaxAndLandsOnTheNextStop)
 
 // With explicit springs the default spring bound (physics.md 8.5) caps the same step at
 // 1 / (kt abar M_t) of an isolated contact of two spheres of radius 1, from the scene's law (kn auto
-// at rate 0.05, kt = kn / 2); implicit springs take the displacement rule alone.
-TEST(Integrate, AdaptiveStepIsCappedByTheSpringBound)
+// at rate 0.05, kt = kn / 2); implicit springs at 4 / (kt abar M_t).
+// The first adaptive step of a Small run with the default spring bound, and the step the
+// displacement rule alone would take.
+std::pair<double, double> first_step_and_displacement_rule(model::ContactIntegrator springs, io::Scene* scene = nullptr)
 {
-    EXPECT_EQ(model::auto_spring_dt_bound(model::ContactIntegrator::implicit_springs), 0.0);
-    Small s(model::FlowType::shear, std::nullopt, model::Integrator::predictor_corrector, std::nullopt,
-            model::ContactIntegrator::explicit_springs);
+    Small s(model::FlowType::shear, std::nullopt, model::Integrator::predictor_corrector, std::nullopt, springs);
     s.program->evaluate(s.world);
     const double max_u = s.world.particles.velocity_na.colwise().norm().maxCoeff();
     s.world.integrator.next_stop = 1.0;
     s.program->step(s.world);
+    if (scene) *scene = s.scene;
+    return {s.world.clock.dt, std::min(1e-3 / std::max(max_u, s.world.pairs.max_slip_speed), 1e-3)};
+}
+
+TEST(Integrate, AdaptiveStepIsCappedByTheSpringBound)
+{
+    EXPECT_EQ(model::auto_spring_dt_bound(model::ContactIntegrator::implicit_springs), 4.0);
+    io::Scene scene;
+    const auto [dt, by_displacement] = first_step_and_displacement_rule(model::ContactIntegrator::explicit_springs, &scene);
     model::ContactLaw law;
-    law.kn = io::resolved_kn(s.scene);
-    law.kt = io::resolved_kt(s.scene);
-    const auto rate = systems::spring_rate(1, 1, law, io::make_lubrication_law(s.scene.physics, law.kn), 1.0);
+    law.kn = io::resolved_kn(scene);
+    law.kt = io::resolved_kt(scene);
+    const auto rate = systems::spring_rate(1, 1, law, io::make_lubrication_law(scene.physics, law.kn), 1.0);
     EXPECT_NEAR(rate.mobility_t, 0.696, 1e-3);
-    const double by_displacement = std::min(1e-3 / std::max(max_u, s.world.pairs.max_slip_speed), 1e-3);
     const double bound = model::auto_spring_dt_bound(model::ContactIntegrator::explicit_springs);
     ASSERT_LT(bound / rate.rate, by_displacement) << "the bound must bind here to be tested";
-    EXPECT_NEAR(s.world.clock.dt, bound / rate.rate, 1e-15);
+    EXPECT_NEAR(dt, bound / rate.rate, 1e-15);
+
+    const auto [dt_implicit, by_displacement_implicit] = first_step_and_displacement_rule(model::ContactIntegrator::implicit_springs);
+    EXPECT_NEAR(dt_implicit, std::min(by_displacement_implicit, 4.0 / rate.rate), 1e-15);
 }
 
 // The order of each integrator, measured: three lubricated spheres (gaps 0.2 and 0.28, inside
