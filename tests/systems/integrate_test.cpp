@@ -123,9 +123,6 @@ TEST(Integrate, AdaptiveStepFollowsDispMaxAndLandsOnTheNextStop)
     EXPECT_NEAR(s.world.cell.shift, std::fmod(s.world.clock.time * s.world.cell.ly, s.world.cell.lx), 1e-12);
 }
 
-// With explicit springs the default spring bound (physics.md 8.5) caps the same step at
-// 1 / (kt abar M_t) of an isolated contact of two spheres of radius 1, from the scene's law (kn auto
-// at rate 0.05, kt = kn / 2); implicit springs at 4 / (kt abar M_t).
 // The first adaptive step of a Small run with the default spring bound, and the step the
 // displacement rule alone would take.
 std::pair<double, double> first_step_and_displacement_rule(model::ContactIntegrator springs, io::Scene* scene = nullptr)
@@ -139,6 +136,9 @@ std::pair<double, double> first_step_and_displacement_rule(model::ContactIntegra
     return {s.world.clock.dt, std::min(1e-3 / std::max(max_u, s.world.pairs.max_slip_speed), 1e-3)};
 }
 
+// With explicit springs the default spring bound (physics.md 8.5) caps the same step at
+// 1 / (kt abar M_t) of an isolated contact of two spheres of radius 1, from the scene's law (kn auto
+// at rate 0.05, kt = kn / 2); implicit springs at 4 / (kt abar M_t).
 TEST(Integrate, AdaptiveStepIsCappedByTheSpringBound)
 {
     EXPECT_EQ(model::auto_spring_dt_bound(model::ContactIntegrator::implicit_springs), 4.0);
