@@ -8,6 +8,7 @@
 #include "bench/bench_support.hpp"
 #include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
+#include "systems/shared/block_incomplete_cholesky.hpp"
 #include "systems/solve.hpp"
 
 #include <benchmark/benchmark.h>
@@ -101,9 +102,39 @@ void factorise(benchmark::State& state)
     }
     state.counters["jacobi_iteration_ms"] =
         1e3 * (lin.seconds_pcg + lin.seconds_solve - seconds_before) / static_cast<double>(lin.pcg_iterations - iterations_before);
+    state.counters["jacobi_iterations"] = static_cast<double>(lin.pcg_iterations - iterations_before) / 5;
     state.counters["switch_limit"] = systems::Solve::switch_limit(
         static_cast<double>(world.particles.size()), lin.dofs_per_particle, static_cast<double>(blocks.live_blocks()),
         lin.factor_flops, lin.factor_entries);
+
+    // The same for the incomplete-Cholesky preconditioner: computing and applying its factor,
+    // whole iterations from a zero start (the factor computed once, as it serves many solves).
+    systems::BlockIncompleteCholesky incomplete;
+    t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < products; ++k) incomplete.compute(lin, lin.values);
+    state.counters["ic_compute_ms"] = elapsed_ms(t0, products);
+    t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < products; ++k) incomplete.apply(xm, y);
+    state.counters["ic_apply_ms"] = elapsed_ms(t0, products);
+    options.solver = model::Solver::incomplete_cholesky;
+    systems::Solve incomplete_solve(options);
+    lin.preconditioner_values.clear();
+    lin.warm_total.resize(0);
+    lin.warm_stage = {};
+    incomplete_solve.solve(world, false);   // computes the factor
+    const auto ic_iterations_before = lin.pcg_iterations;
+    const double ic_seconds_before = lin.seconds_pcg + lin.seconds_solve;
+    for (int k = 0; k < 5; ++k) {
+        lin.warm_total.resize(0);
+        lin.warm_stage = {};
+        incomplete_solve.solve(world, false);
+    }
+    state.counters["ic_iteration_ms"] =
+        1e3 * (lin.seconds_pcg + lin.seconds_solve - ic_seconds_before) / static_cast<double>(lin.pcg_iterations - ic_iterations_before);
+    state.counters["ic_iterations"] = static_cast<double>(lin.pcg_iterations - ic_iterations_before) / 5;
+    state.counters["ic_switch_limit"] = systems::Solve::switch_limit(
+        static_cast<double>(world.particles.size()), lin.dofs_per_particle, static_cast<double>(blocks.live_blocks()),
+        lin.factor_flops, lin.factor_entries, false, true);
 }
 
 }  // namespace

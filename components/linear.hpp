@@ -42,6 +42,11 @@ struct Linear {
     // Stress control: each stage's last (total, repulsion's part) pair of solutions (n x 2).
     std::array<Eigen::MatrixXd, 2> warm_stage_rate_free;
     bool refactor_next = true;
+    // The incomplete-Cholesky preconditioner (solve.hpp): the matrix it was computed from, its
+    // pattern version and the solves it has served since (saved in checkpoints since format 8).
+    std::vector<double> preconditioner_values;   // empty: none computed
+    std::uint64_t preconditioner_version = 0;
+    int preconditioner_age = 0;
     // Implicit springs: the c of the latest assembly, R + c K and b - c K (V_aff - V_ref)
     // (physics.md 8.5); 0 when the springs are explicit.
     double spring_coefficient = 0;

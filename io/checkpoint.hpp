@@ -32,8 +32,10 @@ namespace io {
 // scene's fixed kn, kt: their scene key says auto_stiffness = "rate" when kn is "auto"); version 6
 // the rate and what holds it (physics.md 8.7), and each sample's rate and eps_dot kappa (older
 // files ran at the scene's one rate); version 7 the pattern of the latest symbolic analysis (older
-// files: none, so the analyses count may exceed that of the run left alone by one).
-inline constexpr std::uint32_t checkpoint_format_version = 7;
+// files: none, so the analyses count may exceed that of the run left alone by one); version 8 the
+// incomplete-Cholesky preconditioner's matrix and age (older files: none, so the next solve
+// computes it from the current matrix).
+inline constexpr std::uint32_t checkpoint_format_version = 8;
 inline constexpr std::uint32_t oldest_checkpoint_format_version = 1;
 
 // The run loop's state between two steps.

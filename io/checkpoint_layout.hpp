@@ -270,7 +270,8 @@ void integrator_section(Ar& ar, W& world)
 // last total velocity), version 3 the cost model's inputs (before: the next pattern is analysed
 // for them), version 4 the automatic solver's latest limit (before: 0 until the next solve),
 // version 7 the pattern of the latest analysis (before: none, so analysing the current pattern
-// again after loading counts as a new analysis).
+// again after loading counts as a new analysis), version 8 the matrix of the incomplete-Cholesky
+// preconditioner, its pattern and age (before: none, so the next solve computes one).
 template <class Ar, class W>
 void linear_section(Ar& ar, W& world)
 {
@@ -312,6 +313,15 @@ void linear_section(Ar& ar, W& world)
         ar.value(l.analysed_version);
     else if constexpr (Ar::loading)
         l.analysed_version = ~std::uint64_t{0};
+    if (ar.since(8)) {
+        ar.array(l.preconditioner_values, max_entries);
+        ar.value(l.preconditioner_version);
+        ar.template value_as<std::int32_t>(l.preconditioner_age);
+    } else if constexpr (Ar::loading) {
+        l.preconditioner_values.clear();
+        l.preconditioner_version = 0;
+        l.preconditioner_age = 0;
+    }
 }
 
 // Version 5 added the stretch and the stiffness feedback (before: the scene's fixed kn, kt,

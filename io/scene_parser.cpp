@@ -196,7 +196,8 @@ const Choices<model::ContactIntegrator> contact_integrator_names{{"implicit", mo
 const Choices<model::Ordering> ordering_names{
     {"auto", model::Ordering::automatic}, {"amd", model::Ordering::amd}, {"metis", model::Ordering::metis}, {"cholmod", model::Ordering::cholmod}};
 const Choices<model::Solver> solver_names{
-    {"direct", model::Solver::direct}, {"pcg", model::Solver::pcg}, {"block-jacobi", model::Solver::block_jacobi}, {"auto", model::Solver::automatic}};
+    {"direct", model::Solver::direct}, {"pcg", model::Solver::pcg}, {"block-jacobi", model::Solver::block_jacobi},
+    {"incomplete-cholesky", model::Solver::incomplete_cholesky}, {"auto", model::Solver::automatic}};
 
 template <class E>
 std::string one_of(const Choices<E>& choices)

@@ -17,6 +17,6 @@ enum class RepulsionPrefactor { derjaguin, unit };
 // fixed rate rule auto_kn (model/stiffness.hpp).
 enum class AutoStiffness { feedback, rate };
 enum class Ordering { automatic, amd, metis, cholmod };   // cholmod: CHOLMOD's own default choice
-enum class Solver { direct, pcg, block_jacobi, automatic };
+enum class Solver { direct, pcg, block_jacobi, incomplete_cholesky, automatic };
 
 }  // namespace model

@@ -8,6 +8,7 @@ add_library(suspflow_systems
     pair_update.cpp
     repulsion.cpp
     schedule.cpp
+    shared/block_incomplete_cholesky.cpp
     shared/block_jacobi.cpp
     shared/solution_velocities.cpp
     solve.cpp

@@ -278,6 +278,7 @@ void Solve::restore(components::World& world)
     const double analyse = lin.seconds_analyse, factorise_s = lin.seconds_factorise;
     const Eigen::MatrixXd solution = lin.solution;
     factor_current_ = false;
+    incomplete_current_ = false;   // recomputed from lin.preconditioner_values at the next solve
     built_version_ = ~std::uint64_t{0};
     analysed_version_ = ~std::uint64_t{0};
     const bool kept = keeps_factor() && !lin.factored_values.empty() &&
@@ -330,13 +331,16 @@ int Solve::iteration_limit(const components::Linear& lin) const
 // pcg at N = 500, kn 1e5 and 3e5, refactorises every 4.1 and 2.9 solves and takes 5.7 and 8.0
 // iterations per solve (docs/performance.md), taken as 3 and 8.
 int Solve::switch_limit(double n, int d, double live_blocks, double factor_flops, double factor_entries,
-                        bool implicit_springs)
+                        bool implicit_springs, bool incomplete_cholesky)
 {
     constexpr double factor_speedup = 2, triangular_slowdown = 1.25, vector_flops_per_dof = 20;
     const double solves_per_factor = implicit_springs ? 3 : 10, factor_iterations = implicit_springs ? 8 : 7;
     const double dd = static_cast<double>(d) * d;
     const double matvec = 2 * dd * (2 * live_blocks + n), vectors = vector_flops_per_dof * d * n;
-    const double jacobi_iteration = matvec + 2 * dd * n + vectors;
+    // Incomplete Cholesky: two triangular sweeps over as many blocks as the mat-vec, each with its
+    // diagonal blocks, at the mat-vec's speed.
+    const double preconditioner = incomplete_cholesky ? 2 * dd * (2 * live_blocks + 2 * n) : 2 * dd * n;
+    const double jacobi_iteration = matvec + preconditioner + vectors;
     const double factor_iteration = matvec + triangular_slowdown * 4 * factor_entries + vectors;
     const double factor_solve = factor_flops / factor_speedup / solves_per_factor + factor_iterations * factor_iteration;
     return static_cast<int>(std::clamp(std::ceil(factor_solve / jacobi_iteration), 1.0, 5000.0));
@@ -345,7 +349,9 @@ int Solve::switch_limit(double n, int d, double live_blocks, double factor_flops
 // z = M^-1 r: the stored factor (pcg) or the inverse diagonal blocks (block-Jacobi).
 void Solve::precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z)
 {
-    if (jacobi_now_)
+    if (jacobi_now_ && uses_incomplete())
+        incomplete_.apply(r, z);
+    else if (jacobi_now_)
         jacobi_.apply(r, z);
     else
         apply_factor(r, z);
@@ -468,6 +474,25 @@ int Solve::solve_pcg(components::World& world, const Eigen::MatrixXd& b, Eigen::
     return -1;
 }
 
+// The incomplete factor serves preconditioner_refresh solves of one pattern, then is computed
+// again from the current matrix: a factor some tens of steps old preconditions as well as a fresh
+// one (docs/performance.md), and computing it costs several iterations.  It is a function of the
+// matrix kept in lin.preconditioner_values, so a resumed run recomputes the same factor.
+void Solve::prepare_incomplete(components::Linear& lin)
+{
+    const bool due = lin.preconditioner_values.size() != lin.values.size() || lin.preconditioner_version != lin.pattern_version ||
+                     lin.preconditioner_age >= options_.preconditioner_refresh;
+    if (due) {
+        lin.preconditioner_values = lin.values;
+        lin.preconditioner_version = lin.pattern_version;
+        lin.preconditioner_age = 0;
+        incomplete_current_ = false;
+    }
+    if (!incomplete_current_) incomplete_.compute(lin, lin.preconditioner_values);
+    incomplete_current_ = true;
+    lin.preconditioner_age += 1;
+}
+
 // The pcg or block-Jacobi solve, warm-started from the last split solution, or from the last
 // total solution of the same stage (the last total velocity until the stage has one); a solve
 // that does not converge falls back to a factorisation.
@@ -498,10 +523,13 @@ void Solve::solve_iteratively(components::World& world, const Eigen::MatrixXd& b
         if (switch_by_cost()) {
             const int d = lin.dofs_per_particle;
             lin.switch_limit = switch_limit(static_cast<double>(b.rows() / d), d, static_cast<double>(blocks_.live_blocks()),
-                                            lin.factor_flops, lin.factor_entries, options_.implicit_springs);
+                                            lin.factor_flops, lin.factor_entries, options_.implicit_springs, uses_incomplete());
         }
         const auto tp = std::chrono::steady_clock::now();
-        jacobi_.compute(lin);
+        if (uses_incomplete())
+            prepare_incomplete(lin);
+        else
+            jacobi_.compute(lin);
         lin.seconds_solve += since(tp);   // building the preconditioner counts with applying it
     }
     const int iterations = solve_pcg(world, b, x);
@@ -549,7 +577,7 @@ void Solve::solve(components::World& world, Columns columns, int stage)
     // neighbour rebuild since); then, and for pcg, the kept factor unless it is due for renewal.
     jacobi_now_ = false;
     const bool has_factor = factor_current_ && lin.factored_version == lin.pattern_version;
-    const bool jacobi = options_.solver == model::Solver::block_jacobi ||
+    const bool jacobi = options_.solver == model::Solver::block_jacobi || options_.solver == model::Solver::incomplete_cholesky ||
                         (options_.solver == model::Solver::automatic && !has_factor);
     if (jacobi)
         solve_iteratively(world, b, x, columns, stage, true);

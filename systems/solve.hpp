@@ -7,10 +7,11 @@
 // sum when no stress is wanted.  The pcg path skips (3): conjugate gradients preconditioned by
 // the latest factor of an earlier matrix, warm-started from the last solution of the same stage
 // (predictor or corrector); it refactorises when an iteration count passes a threshold (or the
-// pattern changed).  The block-Jacobi path
-// never factorises: conjugate gradients preconditioned by the particles' diagonal blocks, with a
-// parallel mat-vec (block_jacobi.hpp), falling back to a factorisation only if it fails.  The
-// automatic path starts every pattern with block-Jacobi and, once a solve needs more than
+// pattern changed).  The block-Jacobi and incomplete-Cholesky paths
+// never factorise: conjugate gradients preconditioned by the particles' diagonal blocks or by a
+// block IC(0) factor of a recent matrix (block_incomplete_cholesky.hpp), with a parallel
+// mat-vec (block_jacobi.hpp), falling back to a factorisation only if they fail.  The
+// automatic path starts every pattern with incomplete Cholesky and, once a solve needs more than
 // switch_iterations, factorises and goes on like pcg until the next neighbour rebuild.  With
 // switch_iterations = 0 ("auto") the switch is where the factor path is expected to cost less:
 // a cost model in flops (switch_limit below) from the latest symbolic analysis (of the first
@@ -24,6 +25,7 @@
 #include "runtime/access.hpp"
 #include "model/choices.hpp"
 #include "components/world.hpp"
+#include "systems/shared/block_incomplete_cholesky.hpp"
 #include "systems/shared/block_jacobi.hpp"
 
 #include <memory>
@@ -39,7 +41,9 @@ struct SolveOptions {
     double tolerance = 1e-6;           // pcg, block_jacobi: relative residual per right-hand side
     int refactor_iterations = 8;       // pcg: refactorise after a solve that needed more
     int max_iterations = 60;           // pcg: give up and factorise beyond this
-    int block_jacobi_max_iterations = 5000;   // block_jacobi: the same
+    int block_jacobi_max_iterations = 5000;   // block_jacobi, incomplete_cholesky: the same
+    int preconditioner_refresh = 32;   // incomplete_cholesky (and auto's iterative solves): the solves one
+                                       // factor serves before it is computed again from the current matrix
     int switch_iterations = 0;         // automatic: block-Jacobi beyond this factorises and goes on with pcg;
                                        // 0: beyond switch_limit, the cost model's break-even
     bool implicit_springs = false;     // R + c K with c = dt for a step's first solve (the force where its
@@ -94,8 +98,10 @@ public:
     // costs less, for a pattern of n particles with `live_blocks` non-zero off-diagonal blocks
     // whose factor has `factor_flops` and `factor_entries` (CHOLMOD's analysis); implicit springs
     // make the factor go stale sooner.
+    // With incomplete_cholesky the iterations are those preconditioned by it (its factor has as many
+    // blocks as the mat-vec), else block-Jacobi's.
     static int switch_limit(double n, int dofs_per_particle, double live_blocks, double factor_flops, double factor_entries,
-                            bool implicit_springs = false);
+                            bool implicit_springs = false, bool incomplete_cholesky = false);
 
 private:
     struct Cholmod;
@@ -107,6 +113,8 @@ private:
     std::uint64_t analysed_version_ = ~std::uint64_t{0};
     SymmetricBlocks blocks_;          // iterative paths: the matrix as dense blocks (their mat-vec)
     DiagonalBlockInverse jacobi_;     // block-Jacobi path: the preconditioner
+    BlockIncompleteCholesky incomplete_;   // incomplete-Cholesky path: the preconditioner
+    bool incomplete_current_ = false;      // incomplete_ holds the factor of lin.preconditioner_values
 
     void build_pattern(components::World& world);
     void analyse(components::World& world);
@@ -114,7 +122,18 @@ private:
     double common_norm_ = 0;          // > 0: every column's residual target is relative to this norm
     bool blocks_current_ = false;     // blocks_ holds the values of the latest assembly
     bool keeps_factor() const { return options_.solver == model::Solver::pcg || options_.solver == model::Solver::automatic; }
-    bool uses_jacobi() const { return options_.solver == model::Solver::block_jacobi || options_.solver == model::Solver::automatic; }
+    // The iterative paths without a factor (block-Jacobi, incomplete Cholesky, auto's first solves).
+    bool uses_jacobi() const
+    {
+        return options_.solver == model::Solver::block_jacobi || options_.solver == model::Solver::incomplete_cholesky ||
+               options_.solver == model::Solver::automatic;
+    }
+    // Their preconditioner: the incomplete Cholesky factor, or the inverse diagonal blocks.
+    bool uses_incomplete() const
+    {
+        return options_.solver == model::Solver::incomplete_cholesky || options_.solver == model::Solver::automatic;
+    }
+    void prepare_incomplete(components::Linear& lin);
     bool switch_by_cost() const { return options_.solver == model::Solver::automatic && options_.switch_iterations == 0; }
     void factorise(components::World& world);
     void solve_direct(components::World& world, const Eigen::MatrixXd& b, Eigen::MatrixXd& x);

@@ -37,6 +37,7 @@ suspflow_test_binary(systems_tests
     systems/solve_test.cpp
     systems/solve_pcg_test.cpp
     systems/solve_block_jacobi_test.cpp
+    systems/solve_incomplete_cholesky_test.cpp
     systems/microstructure_test.cpp
     systems/reference_steps_test.cpp
     systems/reference_t0_test.cpp

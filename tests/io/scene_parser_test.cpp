@@ -277,7 +277,7 @@ TEST(SceneParser, EnumValueNotAllowedListsTheChoices)
     EXPECT_EQ(error_of(base + "[numerics]\nordering = \"nd\"\n"),
               "scene.toml:7: numerics.ordering = \"nd\" is not allowed; expected one of auto, amd, metis, cholmod");
     EXPECT_EQ(error_of(base + "[numerics]\nsolver = \"cg\"\n"),
-              "scene.toml:7: numerics.solver = \"cg\" is not allowed; expected one of direct, pcg, block-jacobi, auto");
+              "scene.toml:7: numerics.solver = \"cg\" is not allowed; expected one of direct, pcg, block-jacobi, incomplete-cholesky, auto");
     EXPECT_EQ(error_of(base + "[physics]\nrepulsion_prefactor = \"half\"\n"),
               "scene.toml:7: physics.repulsion_prefactor = \"half\" is not allowed; expected one of derjaguin, unit");
 }

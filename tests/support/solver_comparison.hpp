@@ -15,6 +15,24 @@
 
 namespace test_support {
 
+// The frictional N = 500 configuration the solver tests step from (read once).
+inline const io::Configuration& contacts_configuration()
+{
+    static const auto config = io::read_configuration(reference_path("conf_N500_contacts.txt"));
+    return config;
+}
+
+// The reference scene at rate 0.05 solved by `solver` to `tolerance`, with small fixed steps
+// (an older factor stays a good preconditioner).
+inline io::Scene solver_scene(model::FlowType flow, model::Solver solver, double tolerance)
+{
+    auto scene = reference_scene(flow, 0.05);
+    scene.numerics.solver = solver;
+    scene.numerics.solver_tolerance = tolerance;
+    scene.numerics.fixed_dt = 1e-5;
+    return scene;
+}
+
 // The velocities of a direct solve (fresh factor) of the world's current matrix.
 inline Eigen::Matrix3Xd direct_velocities(const components::World& world)
 {

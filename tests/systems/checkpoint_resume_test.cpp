@@ -208,6 +208,13 @@ TEST(CheckpointResume, BlockJacobiShearInterruptedAtARandomStepRepeatsTheRunBitw
     expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_block_jacobi", 0.3, model::Solver::block_jacobi);
 }
 
+// The incomplete-Cholesky solver carries the matrix its factor was computed from and the factor's
+// age: the resumed run computes the same factor and renews it at the same solve.
+TEST(CheckpointResume, IncompleteCholeskyShearInterruptedAtARandomStepRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear_incomplete_cholesky", 0.3, model::Solver::incomplete_cholesky);
+}
+
 // A run folder interrupted by an older build (tests/data/checkpoint_v<version>, N = 30, shear),
 // copied to a fresh folder: its checkpoint as loaded, and the run resumed from it to the end.
 struct OldRun {
@@ -283,14 +290,28 @@ TEST(CheckpointResume, AVersionThreeCheckpointStillResumes)
 // resumes to its end.
 TEST(CheckpointResume, ACurrentFormatCheckpointLoadsAndIsWrittenBackByteForByte)
 {
-    const OldRun o = resume_old_run(7);
-    EXPECT_EQ(o.loaded->world.clock.step, 1239);
+    const OldRun o = resume_old_run(8);
+    EXPECT_EQ(o.loaded->world.clock.step, 1605);
     EXPECT_EQ(o.loaded->world.cell.kind, components::CellKind::mixed);
     EXPECT_EQ(o.loaded->world.cell.beta3, 0.5);
     EXPECT_GE(o.loaded->world.linear.analysed_version, 1u) << "a pattern of the run";
     EXPECT_LE(o.loaded->world.linear.analysed_version, o.loaded->world.linear.pattern_version);
+    EXPECT_FALSE(o.loaded->world.linear.preconditioner_values.empty()) << "the incomplete-Cholesky factor's matrix";
+    EXPECT_GE(o.loaded->world.linear.preconditioner_age, 1);
     EXPECT_TRUE(o.rewritten == o.bytes) << "the layout written differs from the fixture's";
+    EXPECT_NEAR(o.result.resumed_from, 0.2488, 1e-4);
+    fs::remove_all(o.dir);
+}
+
+// The same scene stopped at strain 0.2478 by a build of format version 7, before the incomplete
+// Cholesky preconditioner: none loads, the next solve computes one, and the run resumes to its end.
+TEST(CheckpointResume, AVersionSevenCheckpointStillResumes)
+{
+    const OldRun o = resume_old_run(7);
+    EXPECT_EQ(o.loaded->world.clock.step, 1239);
+    EXPECT_TRUE(o.loaded->world.linear.preconditioner_values.empty());
     EXPECT_NEAR(o.result.resumed_from, 0.2478, 1e-4);
+    EXPECT_FALSE(o.resumed->world.linear.preconditioner_values.empty());
     fs::remove_all(o.dir);
 }
 

@@ -28,18 +28,10 @@ double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a 
 
 io::Scene jacobi_scene(FlowType flow, double tolerance = 1e-10)
 {
-    auto scene = test_support::reference_scene(flow, 0.05);
-    scene.numerics.solver = model::Solver::block_jacobi;
-    scene.numerics.solver_tolerance = tolerance;
-    scene.numerics.fixed_dt = 1e-5;
-    return scene;
+    return test_support::solver_scene(flow, model::Solver::block_jacobi, tolerance);
 }
 
-const io::Configuration& contacts_configuration()
-{
-    static const auto config = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
-    return config;
-}
+using test_support::contacts_configuration;
 
 // A world a few steps into a frictional run, its matrix assembled (contacts, lubrication, springs).
 std::unique_ptr<test_support::Simulation> stepped(FlowType flow, double tolerance = 1e-10, int steps = 5)
@@ -216,9 +208,9 @@ TEST(SolveBlockJacobi, ASolveThatDoesNotConvergeFallsBackToAFactorisation)
 
 namespace {
 
-// The automatic path: block-Jacobi until a solve needs more than `switch_iterations`, then the
-// factor (pcg) until the next neighbour rebuild.  At rate 0.05 on this configuration a
-// block-Jacobi solve takes about 190 iterations.
+// The automatic path: incomplete Cholesky until a solve needs more than `switch_iterations`,
+// then the factor (pcg) until the next neighbour rebuild.  At rate 0.05 on this configuration a
+// solve from a zero start takes about 90 iterations (block-Jacobi: about 190).
 io::Scene automatic_scene(FlowType flow, int switch_iterations)
 {
     auto scene = jacobi_scene(flow);
@@ -227,7 +219,7 @@ io::Scene automatic_scene(FlowType flow, int switch_iterations)
     return scene;
 }
 
-TEST(SolveAutomatic, StaysWithBlockJacobiWhileItConvergesWithinTheSwitch)
+TEST(SolveAutomatic, StaysWithIncompleteCholeskyWhileItConvergesWithinTheSwitch)
 {
     auto sim = test_support::make_simulation(automatic_scene(FlowType::shear, 5000), contacts_configuration());
     sim->world.integrator.next_stop = 1e300;
@@ -235,7 +227,8 @@ TEST(SolveAutomatic, StaysWithBlockJacobiWhileItConvergesWithinTheSwitch)
     const auto& lin = sim->world.linear;
     EXPECT_EQ(lin.factorisations, 0u);
     EXPECT_EQ(lin.analyses, 0u);
-    EXPECT_GT(lin.pcg_iterations, 100u * lin.pcg_solves);   // block-Jacobi counts
+    EXPECT_FALSE(lin.preconditioner_values.empty()) << "preconditioned by an incomplete factor";
+    EXPECT_GT(lin.pcg_iterations, 10u * lin.pcg_solves);   // iterations, not the factor path's few
 }
 
 // The cost model (solve.cpp): flops at mat-vec speed, the factorisation 2x faster, the
@@ -270,9 +263,19 @@ TEST(SolveAutomatic, SwitchLimitWithImplicitSpringsCountsTheirStalerFactor)
     EXPECT_EQ(systems::Solve::switch_limit(500, 6, 2230, 1e15, 847e3, true), 5000);
 }
 
-// By cost (the default): on this N = 500 configuration at rate 0.05 a block-Jacobi solve takes
-// about 190 iterations, beyond the model's break-even, so it switches and then follows the
-// direct path like pcg.
+// Iterations preconditioned by the incomplete factor cost two triangular sweeps more (as many
+// blocks as the mat-vec, with the diagonal blocks), so fewer of them break even.
+TEST(SolveAutomatic, SwitchLimitOfIncompleteCholeskyIterations)
+{
+    // By hand: iteration 357120 + 2*36*(2*2230 + 2*500) + 60000 = 810240 flops; 49714840 / 810240 = 61.4.
+    EXPECT_EQ(systems::Solve::switch_limit(500, 6, 2230, 343e6, 847e3, false, true), 62);
+    // With implicit springs: 94383627 / 810240 = 116.5.
+    EXPECT_EQ(systems::Solve::switch_limit(500, 6, 2230, 343e6, 847e3, true, true), 117);
+}
+
+// By cost (the default): on this N = 500 configuration at rate 0.05 an incomplete-Cholesky solve
+// takes about 90 iterations, beyond the model's break-even (about 60), so it switches and then
+// follows the direct path like pcg.
 TEST(SolveAutomatic, ByCostSwitchesWhereTheFactorIsCheaperAndFollowsTheDirectPath)
 {
     RecordProperty("position_stress_difference",

@@ -23,19 +23,12 @@ double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a 
 
 io::Scene pcg_scene(FlowType flow, double tolerance = 1e-10, int refactor = 8)
 {
-    auto scene = test_support::reference_scene(flow, 0.05);
-    scene.numerics.solver = model::Solver::pcg;
-    scene.numerics.solver_tolerance = tolerance;
+    auto scene = test_support::solver_scene(flow, model::Solver::pcg, tolerance);
     scene.numerics.refactor_iterations = refactor;
-    scene.numerics.fixed_dt = 1e-5;   // small steps: the older factor stays a good preconditioner
     return scene;
 }
 
-const io::Configuration& contacts_configuration()
-{
-    static const auto config = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
-    return config;
-}
+using test_support::contacts_configuration;
 
 TEST(SolvePcg, EqualsTheDirectSolveOfTheSameMatrixWhenPreconditionedByAnOlderFactor)
 {
