@@ -2,7 +2,8 @@
 // path it serves.  Checked against dense linear algebra: on a pair graph without cycles the
 // factor is the exact Cholesky factor; on any graph U^T U equals R on the kept blocks (what
 // defines IC(0)) and differs only where fill was dropped; the preconditioner is symmetric; a
-// matrix that is not positive definite is refused.  The solve path then equals the direct solve,
+// breakdown of a positive definite matrix is rescued by scaling the diagonal; a matrix that is
+// not positive definite is refused.  The solve path then equals the direct solve,
 // is bitwise the same on 1 and 2 threads, and takes fewer iterations than block-Jacobi.
 #include "systems/shared/block_incomplete_cholesky.hpp"
 #include "systems/solve.hpp"
@@ -11,6 +12,7 @@
 #include "tests/support/solver_comparison.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -135,6 +137,32 @@ TEST(BlockIncompleteCholesky, MatchesTheMatrixOnItsPatternAndDropsOnlyTheFill)
     // Symmetric: the preconditioner of a conjugate-gradient solve must be.
     const Eigen::MatrixXd inverse = dense_inverse(ic, a.rows());
     EXPECT_LE((inverse - inverse.transpose()).norm(), 1e-12 * inverse.norm());
+}
+
+// A positive definite matrix (smallest eigenvalue 0.035) on a ring of five with a chord whose
+// IC(0) breaks down (found by a random search): the dropped fill leaves the last pivot
+// negative.  Scaling the diagonal by 1 + 1e-3 or 1 + 1e-2 does not save it, 1 + 0.1 does.  Each
+// entry is a multiple of the identity block, so the block factor behaves as the scalar one.
+TEST(BlockIncompleteCholesky, ABreakdownIsRescuedByTheSmallestDiagonalScalingThatWorks)
+{
+    const double s[5][5] = {{1.859, -0.674, -0.682, 0.0, -0.669}, {-0.674, 1.891, 0.469, 0.0, 0.0},
+                            {-0.682, 0.469, 1.58, -0.992, 0.0},   {0.0, 0.0, -0.992, 0.843, 0.321},
+                            {-0.669, 0.0, 0.0, 0.321, 1.204}};
+    const std::vector<std::pair<int, int>> pairs{{0, 1}, {0, 2}, {0, 4}, {1, 2}, {2, 3}, {3, 4}};
+    for (const int d : {6, 3}) {
+        SCOPED_TRACE(std::to_string(d) + " dofs per particle");
+        Eigen::MatrixXd a(5 * d, 5 * d);
+        for (int i = 0; i < 5; ++i)
+            for (int j = 0; j < 5; ++j) a.block(i * d, j * d, d, d) = s[i][j] * Eigen::MatrixXd::Identity(d, d);
+        ASSERT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a).eigenvalues().minCoeff(), 0.03);
+        systems::BlockIncompleteCholesky ic;
+        const auto lin = stored(a, 5, d, pairs);
+        ic.compute(lin, lin.values);
+        EXPECT_EQ(ic.shift(), 0.1);
+        const Eigen::MatrixXd inverse = dense_inverse(ic, a.rows());
+        EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (inverse + inverse.transpose())).eigenvalues().minCoeff(), 0)
+            << "the rescued factor still preconditions (positive definite)";
+    }
 }
 
 TEST(BlockIncompleteCholesky, RefusesAMatrixThatIsNotPositiveDefinite)
