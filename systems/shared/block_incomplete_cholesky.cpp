@@ -3,7 +3,6 @@
 #include "model/error.hpp"
 
 #include <Eigen/Cholesky>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <string>
@@ -118,9 +117,7 @@ void BlockIncompleteCholesky::compute(const components::Linear& lin, const std::
                                   "the resistance matrix is not positive definite (the assembly or an input is wrong)");
 }
 
-// Forward U^T y = r, then backward U z = y, in place in z.  The sweeps are serial; the columns
-// (several right-hand sides: the split by origin, stress control's pair) are independent and
-// run side by side.
+// Forward U^T y = r, then backward U z = y, in place in z.
 template <int D>
 void BlockIncompleteCholesky::apply_blocks(const Eigen::MatrixXd& r, Eigen::MatrixXd& z) const
 {
@@ -128,7 +125,7 @@ void BlockIncompleteCholesky::apply_blocks(const Eigen::MatrixXd& r, Eigen::Matr
     using Segment = Eigen::Matrix<double, D, 1>;
     constexpr std::size_t dd = static_cast<std::size_t>(D) * D;
     z = r;
-    tbb::parallel_for(Eigen::Index{0}, z.cols(), [&](Eigen::Index column) {
+    for (Eigen::Index column = 0; column < z.cols(); ++column) {
         double* x = z.col(column).data();
         for (std::size_t i = 0; i < n_; ++i) {
             Eigen::Map<Segment> xi(x + i * D);
@@ -144,7 +141,7 @@ void BlockIncompleteCholesky::apply_blocks(const Eigen::MatrixXd& r, Eigen::Matr
                                  Eigen::Map<const Segment>(x + static_cast<std::size_t>(col_[static_cast<std::size_t>(q)]) * D);
             Eigen::Map<Segment>(x + i * D).noalias() = Eigen::Map<const Block>(diagonal_.data() + i * dd) * sum;
         }
-    });
+    }
 }
 
 void BlockIncompleteCholesky::apply(const Eigen::MatrixXd& r, Eigen::MatrixXd& z) const

@@ -4,8 +4,8 @@
 // pair graph has no cycle (a chain, a tree) the factor is exact.  Unlike the diagonal blocks of
 // block-Jacobi it couples the particles that touch, which is what stiff contacts (implicit
 // springs) and near-contact lubrication make slow to converge (docs/performance.md, "The
-// incomplete-Cholesky preconditioner").  Building and each column's sweeps run in a fixed serial
-// order: the same bits on any thread count.
+// incomplete-Cholesky preconditioner").  Building and applying run in a fixed serial order: the
+// same bits on any thread count.
 #pragma once
 
 #include "components/linear.hpp"
