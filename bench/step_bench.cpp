@@ -1,8 +1,8 @@
 // step_bench.cpp: one full predictor-corrector step at phi = 0.54, rate 0.02,
 // from a contact-free random start, both flows, 1 and 2 threads.  Counters: steps/s,
 // particle_steps/s, strain/s, and seconds per step of every system and solver phase.
-// Args: N, flow (0 shear, 1 extension), threads, solver (0 direct, 1 pcg: the scene default,
-// 2 block-Jacobi).
+// Args: N, flow (0 shear, 1 extension), threads, solver (0 direct, 1 pcg, 2 block-Jacobi,
+// 3 incomplete Cholesky: the iterations of the default "auto" before any switch).
 #include "bench/bench_support.hpp"
 #include "runtime/world_setup.hpp"
 #include "systems/schedule.hpp"
@@ -38,7 +38,10 @@ int blas_threads()
 
 model::Solver solver_of(long k)
 {
-    return k == 0 ? model::Solver::direct : k == 1 ? model::Solver::pcg : model::Solver::block_jacobi;
+    return k == 0 ? model::Solver::direct
+         : k == 1 ? model::Solver::pcg
+         : k == 2 ? model::Solver::block_jacobi
+                  : model::Solver::incomplete_cholesky;
 }
 
 void run_steps(benchmark::State& state, int n, bool shear, model::Solver solver)
@@ -88,7 +91,7 @@ void full_step(benchmark::State& state)
               solver_of(state.range(3)));
 }
 
-// Scaling with N: default settings with the pcg or the block-Jacobi solver,
+// Scaling with N: default settings with the pcg, block-Jacobi or incomplete-Cholesky solver,
 // shear, one thread, fixed step counts.
 void scaling_step(benchmark::State& state)
 {
@@ -100,14 +103,14 @@ void scaling_step(benchmark::State& state)
 
 BENCHMARK(full_step)
     ->ArgNames({"N", "ext", "threads", "solver"})
-    ->ArgsProduct({{500, 2000, 8000}, {0, 1}, {1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{500, 2000, 8000}, {0, 1}, {1, 2}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);
 
-BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{500}, {1, 2}})->Iterations(200)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{2000}, {1, 2}})->Iterations(60)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{8000}, {1, 2}})->Iterations(15)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{32000}, {1, 2}})->Iterations(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{500}, {1, 2, 3}})->Iterations(200)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{2000}, {1, 2, 3}})->Iterations(60)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{8000}, {1, 2, 3}})->Iterations(15)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(scaling_step)->ArgNames({"N", "solver"})->ArgsProduct({{32000}, {1, 2, 3}})->Iterations(4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

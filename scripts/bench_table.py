@@ -21,9 +21,9 @@ def medians(path):
 
 
 def solver_name(parts):
-    # "solver:k" (0 direct, 1 pcg, 2 block-jacobi); older files name it "pcg:k".
+    # "solver:k" (0 direct, 1 pcg, 2 block-jacobi, 3 incomplete-cholesky); older files name it "pcg:k".
     k = parts.get("solver", parts.get("pcg", "0"))
-    return {"0": "direct", "1": "pcg", "2": "block-jacobi"}[k]
+    return {"0": "direct", "1": "pcg", "2": "block-jacobi", "3": "incomplete-cholesky"}[k]
 
 
 def step_table(rows):
