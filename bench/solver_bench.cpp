@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <map>
+#include <string>
 
 namespace {
 
@@ -90,19 +91,23 @@ void factorise(benchmark::State& state)
 
     // Whole block-Jacobi iterations (mat-vec, preconditioner and vector work), each solve from a
     // zero start, and the automatic switch's break-even for this matrix.
+    auto& lin = world.linear;
+    // Five solves from zero starts with `solver`: ms per iteration and iterations per solve.
+    const auto iterations = [&](systems::Solve& solver, const std::string& prefix) {
+        const auto iterations_before = lin.pcg_iterations;
+        const double seconds_before = lin.seconds_pcg + lin.seconds_solve;
+        for (int k = 0; k < 5; ++k) {
+            lin.warm_total.resize(0);
+            lin.warm_stage = {};
+            solver.solve(world, false);
+        }
+        const auto done = static_cast<double>(lin.pcg_iterations - iterations_before);
+        state.counters[prefix + "_iteration_ms"] = 1e3 * (lin.seconds_pcg + lin.seconds_solve - seconds_before) / done;
+        state.counters[prefix + "_iterations"] = done / 5;
+    };
     options.solver = model::Solver::block_jacobi;
     systems::Solve jacobi_solve(options);
-    auto& lin = world.linear;
-    const auto iterations_before = lin.pcg_iterations;
-    const double seconds_before = lin.seconds_pcg + lin.seconds_solve;
-    for (int k = 0; k < 5; ++k) {
-        lin.warm_total.resize(0);
-        lin.warm_stage = {};
-        jacobi_solve.solve(world, false);
-    }
-    state.counters["jacobi_iteration_ms"] =
-        1e3 * (lin.seconds_pcg + lin.seconds_solve - seconds_before) / static_cast<double>(lin.pcg_iterations - iterations_before);
-    state.counters["jacobi_iterations"] = static_cast<double>(lin.pcg_iterations - iterations_before) / 5;
+    iterations(jacobi_solve, "jacobi");
     state.counters["switch_limit"] = systems::Solve::switch_limit(
         static_cast<double>(world.particles.size()), lin.dofs_per_particle, static_cast<double>(blocks.live_blocks()),
         lin.factor_flops, lin.factor_entries);
@@ -122,16 +127,7 @@ void factorise(benchmark::State& state)
     lin.warm_total.resize(0);
     lin.warm_stage = {};
     incomplete_solve.solve(world, false);   // computes the factor
-    const auto ic_iterations_before = lin.pcg_iterations;
-    const double ic_seconds_before = lin.seconds_pcg + lin.seconds_solve;
-    for (int k = 0; k < 5; ++k) {
-        lin.warm_total.resize(0);
-        lin.warm_stage = {};
-        incomplete_solve.solve(world, false);
-    }
-    state.counters["ic_iteration_ms"] =
-        1e3 * (lin.seconds_pcg + lin.seconds_solve - ic_seconds_before) / static_cast<double>(lin.pcg_iterations - ic_iterations_before);
-    state.counters["ic_iterations"] = static_cast<double>(lin.pcg_iterations - ic_iterations_before) / 5;
+    iterations(incomplete_solve, "ic");
     state.counters["ic_switch_limit"] = systems::Solve::switch_limit(
         static_cast<double>(world.particles.size()), lin.dofs_per_particle, static_cast<double>(blocks.live_blocks()),
         lin.factor_flops, lin.factor_entries, false, true);

@@ -20,7 +20,7 @@ public:
     // Factor the matrix with the pattern of `pattern` and the upper-triangle entries `values`
     // (pattern.values or a copy of them kept from an earlier solve).  A pivot block that is not
     // positive definite (IC(0) of a positive definite matrix can break down) restarts the
-    // factorisation with the diagonal blocks scaled by 1 + shift, shift = 1e-3, 1e-2, ..., 1;
+    // factorisation with R's diagonal entries scaled by 1 + shift, shift = 1e-3, 1e-2, ..., 1;
     // throws NumericalFailure if even that fails.
     void compute(const components::Linear& pattern, const std::vector<double>& values);
     // z = (U^T U)^-1 r, column by column.

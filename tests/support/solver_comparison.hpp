@@ -8,6 +8,9 @@
 #include "tests/support/report.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cstring>
 
 #include <functional>
 #include <memory>
@@ -31,6 +34,25 @@ inline io::Scene solver_scene(model::FlowType flow, model::Solver solver, double
     scene.numerics.solver_tolerance = tolerance;
     scene.numerics.fixed_dt = 1e-5;
     return scene;
+}
+
+// Runs `steps` adaptive steps of `scene` from the contacts configuration on 1 and on 2 threads and
+// expects the positions and the stress to be bitwise the same.
+inline void expect_bitwise_on_one_and_two_threads(io::Scene scene, int steps)
+{
+    systems::set_blas_threads(1);
+    scene.numerics.fixed_dt.reset();   // the adaptive step: a rounding would show in dt too
+    auto run = [&](int threads) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+        auto sim = make_simulation(scene, contacts_configuration());
+        sim->world.integrator.next_stop = 1e300;
+        for (int k = 0; k < steps; ++k) sim->program->step(sim->world);
+        sim->program->evaluate(sim->world);
+        return std::make_pair(Eigen::Matrix3Xd(sim->world.particles.position), Eigen::Matrix3d(sim->world.stress.total()));
+    };
+    const auto one = run(1), two = run(2);
+    EXPECT_EQ(std::memcmp(one.first.data(), two.first.data(), sizeof(double) * static_cast<std::size_t>(one.first.size())), 0);
+    EXPECT_EQ(std::memcmp(one.second.data(), two.second.data(), sizeof(double) * 9), 0);
 }
 
 // The velocities of a direct solve (fresh factor) of the world's current matrix.

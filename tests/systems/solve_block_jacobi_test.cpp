@@ -11,10 +11,8 @@
 #include "tests/support/report.hpp"
 
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
 #include <cmath>
-#include <cstring>
 #include <string>
 
 namespace {
@@ -140,20 +138,7 @@ TEST(SolveBlockJacobi, FrictionalTrajectoryFollowsTheDirectPath)
 
 TEST(SolveBlockJacobi, BitwiseTheSameOnOneAndTwoThreads)
 {
-    systems::set_blas_threads(1);
-    auto run = [](int threads) {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-        auto scene = jacobi_scene(FlowType::shear);
-        scene.numerics.fixed_dt.reset();   // the adaptive step: a rounding would show in dt too
-        auto sim = test_support::make_simulation(scene, contacts_configuration());
-        sim->world.integrator.next_stop = 1e300;
-        for (int k = 0; k < 20; ++k) sim->program->step(sim->world);
-        sim->program->evaluate(sim->world);
-        return std::make_pair(Eigen::Matrix3Xd(sim->world.particles.position), Eigen::Matrix3d(sim->world.stress.total()));
-    };
-    const auto one = run(1), two = run(2);
-    EXPECT_EQ(std::memcmp(one.first.data(), two.first.data(), sizeof(double) * static_cast<std::size_t>(one.first.size())), 0);
-    EXPECT_EQ(std::memcmp(one.second.data(), two.second.data(), sizeof(double) * 9), 0);
+    test_support::expect_bitwise_on_one_and_two_threads(jacobi_scene(FlowType::shear), 20);
 }
 
 // The predictor's and the corrector's velocities differ by more than either changes from one

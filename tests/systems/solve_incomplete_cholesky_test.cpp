@@ -15,9 +15,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
-#include <cstring>
 #include <random>
 #include <set>
 #include <utility>
@@ -223,20 +221,8 @@ TEST(SolveIncompleteCholesky, FrictionalTrajectoryFollowsTheDirectPath)
 
 TEST(SolveIncompleteCholesky, BitwiseTheSameOnOneAndTwoThreads)
 {
-    systems::set_blas_threads(1);
-    auto run = [](int threads) {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-        auto scene = incomplete_scene(FlowType::shear, 1e-6);
-        scene.numerics.fixed_dt.reset();
-        auto sim = test_support::make_simulation(scene, contacts_configuration());
-        sim->world.integrator.next_stop = 1e300;
-        for (int k = 0; k < 40; ++k) sim->program->step(sim->world);   // past one refresh of the factor
-        sim->program->evaluate(sim->world);
-        return std::make_pair(Eigen::Matrix3Xd(sim->world.particles.position), Eigen::Matrix3d(sim->world.stress.total()));
-    };
-    const auto one = run(1), two = run(2);
-    EXPECT_EQ(std::memcmp(one.first.data(), two.first.data(), sizeof(double) * static_cast<std::size_t>(one.first.size())), 0);
-    EXPECT_EQ(std::memcmp(one.second.data(), two.second.data(), sizeof(double) * 9), 0);
+    // 40 steps: past one refresh of the factor.
+    test_support::expect_bitwise_on_one_and_two_threads(incomplete_scene(FlowType::shear, 1e-6), 40);
 }
 
 // The factor serves preconditioner_refresh solves, then is computed from the matrix of the solve
