@@ -8,7 +8,8 @@ of its group (largest up to the averaging window, mean inside it), marks the fir
 two successive halvings stay within one combined standard error, and writes contact_convergence.png (kappa against dt per kn) and
 contact_convergence.md into --out.  Each run's step is also given as kt·M_t·dt, the sticking spring's
 relaxation per step (kt = kn / 2, M_t = 0.70: physics.md 8.5; the mean step where dt is not fixed),
-and a second table gives the early deviation against it.
+and a second table gives the early deviation against it; runs with the Euler step (integrator
+"implicit-euler") are set beside the predictor-corrector run at the same step in a third.
 """
 import argparse
 import json
@@ -18,7 +19,7 @@ import re
 import sys
 
 M_T = 0.70   # the largest relative tangential mobility of a contact (physics.md 8.5)
-NAME = re.compile(r"^(shear|extension)_r([0-9.e+-]+)_kn([0-9.e+-]+)_(implicit|explicit)_dt([0-9.e+-]+|auto|bound|disp)$")
+NAME = re.compile(r"^(shear|extension)_r([0-9.e+-]+)_kn([0-9.e+-]+)_(implicit|implicit-euler|explicit)_dt([0-9.e+-]+|auto|bound|disp)$")
 
 
 def series(folder):
@@ -88,7 +89,7 @@ def table(runs):
     lines = ["| flow | rate | kn | springs | dt | kt·M_t·dt | kappa/eta0 | p | Z | sliding | max overlap | steps/strain | "
              "strain/hour | dev. to window | dev. in window |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    verdicts, errors = [], []
+    verdicts, errors, euler = [], [], []
     groups = sorted({(r["flow"], r["rate"], r["kn"]) for r in runs})
     for g in groups:
         members = [r for r in runs if (r["flow"], r["rate"], r["kn"]) == g]
@@ -99,6 +100,10 @@ def table(runs):
             early, late = deviations(r, ref) if ref is not None and r is not ref else (float("nan"), float("nan"))
             if r["integrator"] == "implicit" and r["dt_value"] is not None and r is not ref:
                 errors.append((r["spring_steps"], early, late, ref["spring_steps"]))
+            if r["integrator"] == "implicit-euler" and r["dt_value"] is not None and ref is not None:
+                twin = [t for t in fixed_all if t["dt_value"] == r["dt_value"]]
+                twin_early = deviations(twin[0], ref)[0] if twin and twin[0] is not ref else float("nan")
+                euler.append((r, twin[0] if twin else None, early, twin_early))
             lines.append(f"| {r['flow']} | {r['rate']:g} | {r['kn']:.0e} | {r['integrator']} | {r['dt']} | "
                          f"{r['spring_steps']:.2g} | "
                          f"{r['kappa']:.1f} ± {r['kappa_sem']:.1f} | {r['p']:.1f} | {r['Z']:.2f} | {r['sliding']:.3f} | "
@@ -111,7 +116,22 @@ def table(runs):
             verdicts.append(f"- {g[0]} rate {g[1]:g} kn {g[2]:.0e}: implicit converged from dt = "
                             f"{dt:g}" if dt else f"- {g[0]} rate {g[1]:g} kn {g[2]:.0e}: implicit not converged")
             verdicts[-1] += f" (finest dt {finest['dt_value']:g}: kappa {finest['kappa']:.1f} ± {finest['kappa_sem']:.1f})"
-    return "\n".join(lines), "\n".join(verdicts), step_error_table(errors)
+    return "\n".join(lines), "\n".join(verdicts), step_error_table(errors) + "\n\n" + euler_table(euler)
+
+
+def euler_table(pairs):
+    """The Euler step against the predictor-corrector at the same fixed step: kappa, the early
+    deviation from the group's finest predictor-corrector step, and the cost."""
+    if not pairs:
+        return ""
+    lines = ["| flow | rate | kn | dt | kt·M_t·dt | kappa, predictor-corrector | kappa, Euler | "
+             "dev. to window, p-c | dev. to window, Euler |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r, twin, early, twin_early in pairs:
+        pc = f"{twin['kappa']:.1f} ± {twin['kappa_sem']:.1f}" if twin else "n/a"
+        lines.append(f"| {r['flow']} | {r['rate']:g} | {r['kn']:.0e} | {r['dt']} | {r['spring_steps']:.2g} | {pc} | "
+                     f"{r['kappa']:.1f} ± {r['kappa_sem']:.1f} | {100 * twin_early:.1f} % | {100 * early:.1f} % |")
+    return "\n".join(lines)
 
 
 def step_error_table(errors, resolved_reference=3.0):

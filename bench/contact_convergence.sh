@@ -3,7 +3,7 @@
 # (docs/performance.md, "Converged frictional thickening").  N = 500, phi = 0.54, from the
 # contact-free start tests/reference/conf_N500_phi054.txt to strain STRAIN, averaged after
 # TRANSIENT; kt = kn / 2, t_c = 1e-3.  Each line of the plan is "flow rate kn integrator dt":
-# implicit springs at fixed steps, at the adaptive default ("auto") or at the displacement rule
+# implicit springs at fixed steps (integrator "implicit-euler": with the Euler step of physics.md 8.4), at the adaptive default ("auto") or at the displacement rule
 # alone ("disp": no dt_max, no spring bound); explicit springs at their stability bound ("bound",
 # no dt_max) or at the displacement rule alone ("disp").  Runs that finished are skipped; the table and
 # figure follow (bench/contact_convergence.py).
@@ -26,10 +26,14 @@ grep -v '^#' "$PLAN" | grep . | xargs -P "$JOBS" -L 1 sh -c '
         disp) step="--set numerics.spring_dt_bound=0 --set numerics.dt_max=0" ;;
         *) step="--set numerics.fixed_dt=$dt" ;;
     esac
+    case "$integ" in   # "implicit-euler": implicit springs with the one-solve Euler step
+        *-euler) springs="${integ%-euler}"; step="$step --set numerics.integrator=euler" ;;
+        *) springs="$integ" ;;
+    esac
     kt=$(awk "BEGIN { print $kn / 2 }")
     "$BUILD/apps/suspflow-$flow" --config tests/reference/conf_N500_phi054.txt --rate "$rate" \
         --strain "$STRAIN" --threads 1 --out "$dir" --overwrite --set physics.kn="$kn" --set physics.kt="$kt" \
-        --set numerics.contact_integrator="$integ" $step --set output.transient="$TRANSIENT" \
+        --set numerics.contact_integrator="$springs" $step --set output.transient="$TRANSIENT" \
         --set output.snapshot_interval=0 --set output.microstructure=false > "$dir.log" 2>&1 \
         || echo "FAILED: $dir (see $dir.log)"
 ' sh
