@@ -96,12 +96,22 @@ bool BlockIncompleteCholesky::factor(const components::Linear& lin, const std::v
         Eigen::LLT<Block> llt(pivot);
         if (llt.info() != Eigen::Success) return false;
         const Block lower_inverse = llt.matrixL().solve(Block::Identity());
-        Eigen::Map<Block>(diagonal_.data() + i * dd) = lower_inverse.transpose();   // U_ii^-1
         for (int q = row_ptr_[i]; q < row_ptr_[i + 1]; ++q) {
             Eigen::Map<Block> uij(upper_.data() + static_cast<std::size_t>(q) * dd);
             uij = lower_inverse * uij;
             marker[static_cast<std::size_t>(col_[static_cast<std::size_t>(q)])] = -1;
         }
+        Eigen::Map<Block>(diagonal_.data() + i * dd) = lower_inverse.transpose();   // U_ii^-1, until the rows are scaled
+    }
+    // U = Delta V with Delta = diag(U_ii) and V_ii = I: U^T U = V^T P V, P_i = U_ii^T U_ii the
+    // pivot.  The apply then multiplies by one diagonal block per particle (P_i^-1) instead of two.
+    for (std::size_t i = 0; i < n_; ++i) {
+        Eigen::Map<Block> inverse(diagonal_.data() + i * dd);
+        for (int q = row_ptr_[i]; q < row_ptr_[i + 1]; ++q) {
+            Eigen::Map<Block> vij(upper_.data() + static_cast<std::size_t>(q) * dd);
+            vij = (inverse * vij).eval();
+        }
+        inverse = (inverse * inverse.transpose()).eval();   // P_i^-1
     }
     return true;
 }
@@ -117,7 +127,8 @@ void BlockIncompleteCholesky::compute(const components::Linear& lin, const std::
                                   "the resistance matrix is not positive definite (the assembly or an input is wrong)");
 }
 
-// Forward U^T y = r, then backward U z = y, in place in z.
+// Forward V^T y = r (gathering each row from the column storage), then backward V z = P^-1 y,
+// in place in z.
 template <int D>
 void BlockIncompleteCholesky::apply_blocks(const Eigen::MatrixXd& r, Eigen::MatrixXd& z) const
 {
@@ -128,18 +139,18 @@ void BlockIncompleteCholesky::apply_blocks(const Eigen::MatrixXd& r, Eigen::Matr
     for (Eigen::Index column = 0; column < z.cols(); ++column) {
         double* x = z.col(column).data();
         for (std::size_t i = 0; i < n_; ++i) {
-            Eigen::Map<Segment> xi(x + i * D);
-            xi = Eigen::Map<const Block>(diagonal_.data() + i * dd).transpose() * xi;
-            for (int q = row_ptr_[i]; q < row_ptr_[i + 1]; ++q)
-                Eigen::Map<Segment>(x + static_cast<std::size_t>(col_[static_cast<std::size_t>(q)]) * D).noalias() -=
-                    Eigen::Map<const Block>(upper_.data() + static_cast<std::size_t>(q) * dd).transpose() * xi;
+            Segment sum = Eigen::Map<const Segment>(x + i * D);
+            for (int c = column_ptr_[i]; c < column_ptr_[i + 1]; ++c)
+                sum.noalias() -= Eigen::Map<const Block>(upper_.data() + static_cast<std::size_t>(column_entry_[static_cast<std::size_t>(c)]) * dd).transpose() *
+                                 Eigen::Map<const Segment>(x + static_cast<std::size_t>(column_row_[static_cast<std::size_t>(c)]) * D);
+            Eigen::Map<Segment>(x + i * D) = sum;
         }
         for (std::size_t i = n_; i-- > 0;) {
-            Segment sum = Eigen::Map<const Segment>(x + i * D);
+            Segment sum = Eigen::Map<const Block>(diagonal_.data() + i * dd) * Eigen::Map<const Segment>(x + i * D);
             for (int q = row_ptr_[i]; q < row_ptr_[i + 1]; ++q)
                 sum.noalias() -= Eigen::Map<const Block>(upper_.data() + static_cast<std::size_t>(q) * dd) *
                                  Eigen::Map<const Segment>(x + static_cast<std::size_t>(col_[static_cast<std::size_t>(q)]) * D);
-            Eigen::Map<Segment>(x + i * D).noalias() = Eigen::Map<const Block>(diagonal_.data() + i * dd) * sum;
+            Eigen::Map<Segment>(x + i * D) = sum;
         }
     }
 }

@@ -35,7 +35,8 @@ private:
     std::size_t n_ = 0;
     double shift_ = 0;
     // Row i of U: its blocks U_ij, j > i ascending, at row_ptr_[i] .. row_ptr_[i + 1], each d x d
-    // column-major in upper_; the inverse of the diagonal block U_ii (upper triangular) in diagonal_.
+    // column-major in upper_.  Once factored, the rows are scaled to V_ij = U_ii^-1 U_ij (U = diag(U_ii) V,
+    // V with unit diagonal blocks, so U^T U = V^T P V with P_i = U_ii^T U_ii) and diagonal_ holds P_i^-1.
     std::vector<int> row_ptr_, col_;
     std::vector<double> upper_, diagonal_;
     // Column i of U: the entries (k, i), k < i, as positions in the row storage.
