@@ -121,7 +121,7 @@ def table(runs):
 
 def euler_table(pairs):
     """The Euler step against the predictor-corrector at the same fixed step: kappa, the early
-    deviation from the group's finest predictor-corrector step, and the cost."""
+    deviation from the group's finest predictor-corrector step."""
     if not pairs:
         return ""
     lines = ["| flow | rate | kn | dt | kt·M_t·dt | kappa, predictor-corrector | kappa, Euler | "
