@@ -3,9 +3,10 @@
 # (docs/performance.md, "Converged frictional thickening").  N = 500, phi = 0.54, from the
 # contact-free start tests/reference/conf_N500_phi054.txt to strain STRAIN, averaged after
 # TRANSIENT; kt = kn / 2, t_c = 1e-3.  Each line of the plan is "flow rate kn integrator dt":
-# implicit springs at fixed steps (integrator "implicit-euler": with the Euler step of physics.md 8.4), at the adaptive default ("auto") or at the displacement rule
+# implicit springs at fixed steps, at the adaptive default ("auto") or at the displacement rule
 # alone ("disp": no dt_max, no spring bound); explicit springs at their stability bound ("bound",
-# no dt_max) or at the displacement rule alone ("disp").  Runs that finished are skipped; the table and
+# no dt_max) or at the displacement rule alone ("disp"); integrator "implicit-euler": implicit
+# springs with the one-solve Euler step (physics.md 8.4).  Runs that finished are skipped; the table and
 # figure follow (bench/contact_convergence.py).
 #   PLAN=bench/contact_convergence.plan JOBS=2 OUT=runs/convergence BUILD=build bench/contact_convergence.sh
 set -eu
