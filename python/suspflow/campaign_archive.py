@@ -18,13 +18,16 @@ puts archived runs back into a freshly expanded ROOT, so that `run` skips them, 
 runs whose archived scene.toml (what the run used, every key) is the scene ROOT would run
 (ROOT/scenes/<id>.toml, which the app resolved), compared key by key, output.dir aside, and any
 keys the caller names as not changing the results; otherwise nothing is restored and the first
-mismatch is named, with the keys that differ.
+mismatch is named, with the keys that differ. SRC may also hold stopped runs kept by `keep`
+(campaign_keep: a checkpoint, no summary); restore puts them back under the same comparison,
+and `run` resumes them.
 """
 import gzip
 import os
 import shutil
 import tomllib
 
+from . import campaign_keep
 from . import campaign_root as cr
 
 # configuration.txt: the run folder's copy of a configuration file the run started from.
@@ -122,13 +125,14 @@ def archive(root, dest):
 
 
 def restore(root, src, ignore=()):
-    """Put archived runs of SRC into ROOT's run folders (runs not complete there only), their
-    scenes compared without the dotted keys in ignore; returns (restored, already complete,
-    archived runs that ROOT does not have)."""
+    """Put archived and kept runs of SRC into ROOT's run folders (runs not complete there only),
+    their scenes compared without the dotted keys in ignore; returns (restored, kept runs put
+    back to resume, already complete or further along in ROOT, runs of SRC that ROOT does not have)."""
     rows = {row["id"]: row for row in cr.read_manifest(root)}
     if not os.path.isdir(src):
         raise cr.RootError(f"{src}: no such archive folder")
-    archived = sorted(d for d in os.listdir(src) if os.path.exists(os.path.join(src, d, "summary.json")))
+    archived = sorted(d for d in os.listdir(src) if os.path.exists(os.path.join(src, d, "summary.json"))
+                      or campaign_keep.is_kept_run(os.path.join(src, d)))
     unknown = [rid for rid in archived if rid not in rows]
     mismatched = []
     todo = []
@@ -149,7 +153,7 @@ def restore(root, src, ignore=()):
                            f"(first: {rid}, {named}); nothing restored. Expand the campaign file they came "
                            "from, restore into another root, or --ignore KEY where the key does not change "
                            "the results")
-    restored = complete = 0
+    restored = resumable = complete = 0
     for rid in todo:
         state, _ = cr.state(root, rid)
         if state == "complete":
@@ -158,6 +162,12 @@ def restore(root, src, ignore=()):
         if state == "running":
             raise cr.RootError(f"{root}: run {rid} is running; stop the campaign before restoring")
         run_dir = cr.paths(root, rid)["run_dir"]
+        if campaign_keep.is_kept_run(os.path.join(src, rid)):
+            if campaign_keep.put_back(os.path.join(src, rid), run_dir):
+                resumable += 1
+            else:
+                complete += 1
+            continue
         shutil.rmtree(run_dir, ignore_errors=True)   # an unfinished attempt: the archive replaces it
         os.makedirs(run_dir)
         for name in PLAIN + COMPRESSED:
@@ -166,4 +176,4 @@ def restore(root, src, ignore=()):
                 _copy_atomically(os.path.join(src, rid, name + gz), os.path.join(run_dir, name), decompress=bool(gz))
         _copy_atomically(os.path.join(src, rid, "summary.json"), os.path.join(run_dir, "summary.json"))
         restored += 1
-    return restored, complete, unknown
+    return restored, resumable, complete, unknown

@@ -7,7 +7,8 @@
     suspflow-campaign status ROOT
     suspflow-campaign aggregate ROOT [--out DIR]
     suspflow-campaign archive ROOT DEST       (keep finished runs' results, e.g. in the repository)
-    suspflow-campaign restore ROOT SRC        (put archived results back into an expanded ROOT)
+    suspflow-campaign keep ROOT DEST          (copy stopped runs, checkpoint included, to carry them on)
+    suspflow-campaign restore ROOT SRC        (put archived results and kept runs back into an expanded ROOT)
     suspflow-campaign run-one ROOT ID          (what `run` and the Slurm tasks start)
 
 expand writes ROOT/manifest.tsv, ROOT/scenes/<id>.toml and ROOT/runs/<id>/ after every
@@ -23,6 +24,7 @@ import sys
 
 from . import campaign_aggregate  # noqa: E402
 from . import campaign_archive  # noqa: E402
+from . import campaign_keep  # noqa: E402
 from . import campaign_local  # noqa: E402
 from . import campaign_root as cr  # noqa: E402
 from . import campaign_slurm  # noqa: E402
@@ -83,9 +85,17 @@ def cmd_archive(a):
 
 
 def cmd_restore(a):
-    restored, complete, unknown = campaign_archive.restore(a.root, a.src, a.ignore)
-    print(f"campaign {a.root}: {restored} runs restored from {a.src}, {complete} already complete"
-          + (f"; {len(unknown)} archived runs are not in this campaign (first: {unknown[0]})" if unknown else ""))
+    restored, resumable, done, unknown = campaign_archive.restore(a.root, a.src, a.ignore)
+    print(f"campaign {a.root}: {restored} runs restored from {a.src}, {resumable} stopped runs put back to resume, "
+          f"{done} already complete or further along"
+          + (f"; {len(unknown)} runs of {a.src} are not in this campaign (first: {unknown[0]})" if unknown else ""))
+    return 0
+
+
+def cmd_keep(a):
+    kept, unchanged, removed = campaign_keep.keep(a.root, a.dest)
+    print(f"campaign {a.root}: {kept} stopped runs kept in {a.dest}, {unchanged} kept already as far, "
+          f"{removed} removed there as complete here")
     return 0
 
 
@@ -137,7 +147,9 @@ def parser():
 
     p = add("archive", cmd_archive, "copy the results of finished runs (no checkpoints, no logs) to DEST/<id>/")
     p.add_argument("dest", metavar="DEST")
-    p = add("restore", cmd_restore, "put archived results into the run folders of ROOT (same scenes only)")
+    p = add("keep", cmd_keep, "copy stopped runs (checkpointed, not complete, not running) to DEST/<id>/")
+    p.add_argument("dest", metavar="DEST")
+    p = add("restore", cmd_restore, "put archived results and kept runs into the run folders of ROOT (same scenes only)")
     p.add_argument("src", metavar="SRC")
     p.add_argument("--ignore", action="append", default=[], metavar="KEY",
                    help="a dotted scene key left out of the comparison (repeatable), e.g. numerics.skin")

@@ -366,6 +366,25 @@ class InterruptAndResume(unittest.TestCase):
             self.assertEqual(proc.returncode, 1)
             self.assertIn(f"interrupted: {rid}: interrupted (checkpointed; resumes)", out)
             self.assertFalse(os.path.exists(os.path.join(root, "runs", rid, "summary.json")))
+            # keep carries the stopped run, checkpoint and all, to a campaign expanded elsewhere.
+            kept = os.path.join(tmp, "kept")
+            r = campaign("keep", root, kept)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("1 stopped runs kept in", r.stdout)
+            names = set(os.listdir(os.path.join(kept, rid)))
+            self.assertIn("checkpoint.bin", names)
+            self.assertFalse(names & {"run.lock", "checkpoint.prev.bin", "summary.json"}, names)
+            self.assertIn("0 stopped runs kept in", campaign("keep", root, kept).stdout)   # already as far
+            carried = os.path.join(tmp, "carried")
+            self.assertEqual(campaign("expand", path, "--root", carried).returncode, 0)
+            r = campaign("restore", carried, kept)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("0 runs restored from", r.stdout)
+            self.assertIn("1 stopped runs put back to resume", r.stdout)
+            r = campaign("run", carried)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            with open(os.path.join(carried, "logs", f"{rid}.log")) as f:
+                self.assertRegex(f.read(), r"resuming from .*checkpoint.bin at strain 0\.[1-9]")
             r = campaign("run", root)
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
             with open(os.path.join(root, "logs", f"{rid}.log")) as f:
@@ -387,6 +406,10 @@ class InterruptAndResume(unittest.TestCase):
                         out[name] = [l for l in f if "wall_seconds" not in l]
                 return out
             self.assertEqual(results(root), results(whole), "interrupted and resumed == uninterrupted, bitwise")
+            self.assertEqual(results(carried), results(whole), "kept, restored elsewhere and resumed, bitwise")
+            # Complete here: the kept copy goes, and a restore into a finished root changes nothing.
+            self.assertIn("1 removed there as complete here", campaign("keep", root, kept).stdout)
+            self.assertFalse(os.path.exists(os.path.join(kept, rid)))
 
 
 class RestoreFromAConfiguration(unittest.TestCase):
