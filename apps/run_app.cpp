@@ -111,7 +111,7 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     std::optional<long long> seed;
     std::optional<int> threads;
     std::vector<std::string> sets;
-    bool overwrite = false, print_schedule = false, resume = false, check = false;
+    bool overwrite = false, print_schedule = false, resume = false, retune = false, check = false;
     cli.add_option("scene", scene_file, "TOML scene file (default: the embedded default scene)");
     cli.add_option("--rate", rate, "imposed rate eps_dot/eps_dot0 (> 0)");
     cli.add_option("--stress", stress,
@@ -129,6 +129,10 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     cli.add_flag("--resume", resume,
                  "continue the run in its folder from checkpoint.bin (nothing to do if summary.json exists; "
                  "starts afresh there if it has no checkpoint)");
+    cli.add_flag("--retune", retune,
+                 "with --resume: continue under the scene's [numerics] where they differ from the checkpoint's "
+                 "(run it on a copy of the run folder to compare numerical settings from one state; the run is no "
+                 "longer the one left alone)");
     cli.add_flag("--check", check,
                  "validate the scene and its configuration file (or the generator's box), print one line and exit");
     cli.add_flag("--print-schedule", print_schedule, "print the step graph (Graphviz dot) and exit");
@@ -214,6 +218,10 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
         std::cerr << program_name << ": --overwrite and --resume exclude each other\n";
         return 2;
     }
+    if (retune && !resume) {
+        std::cerr << program_name << ": --retune needs --resume\n";
+        return 2;
+    }
     const std::string summary = scene.output.dir + "/summary.json";
     if (check) {
         try {
@@ -296,6 +304,7 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
         runtime::watch_interrupts();
         runtime::RunOptions options;
         options.resume = resume;
+        options.retune = retune;
         const auto result = runtime::run(scene, world, *program, std::cerr, options);
         if (result.status == runtime::RunStatus::interrupted) return runtime::run_interrupted_status;
         std::printf("%s: kappa/eta0 = %.4g +- %.2g (strain %.3g, %ld steps, %.1f s) -> %s/summary.json\n", flow_name,

@@ -38,6 +38,19 @@ std::string without_comment_lines(const std::string& text)
     return out;
 }
 
+// The scene text without its [numerics] table (a retuned resume compares the rest).
+std::string without_numerics(const std::string& text)
+{
+    std::istringstream in(text);
+    std::string line, out;
+    bool skipping = false;
+    while (std::getline(in, line)) {
+        if (!line.empty() && line[0] == '[') skipping = line == "[numerics]";
+        if (!skipping) out += line + "\n";
+    }
+    return out;
+}
+
 // The first line where two scene texts differ, for the mismatch message.
 std::string first_difference(const std::string& a, const std::string& b)
 {
@@ -216,14 +229,18 @@ std::string with_loadable_checkpoint(const std::string& dir, Use use)
 }  // namespace
 
 void parse_checkpoint(const std::string& bytes, const std::string& source, const std::string& scene_key, components::World& world,
-                      LoopState& loop)
+                      LoopState& loop, bool numerics_may_differ)
 {
     const Verified v = verify(bytes, source);
     BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
-    const std::string stored =
+    std::string stored =
         with_run_folder_configuration(with_auto_stiffness(with_contact_integrator(without_comment_lines(r.get_string()))));
-    const std::string wanted = without_comment_lines(scene_key);
+    std::string wanted = without_comment_lines(scene_key);
+    if (numerics_may_differ) {
+        stored = without_numerics(stored);
+        wanted = without_numerics(wanted);
+    }
     if (stored != wanted)
         throw model::SceneMismatch(source + ": written for another scene (" + first_difference(stored, wanted) +
                     "); resume with the scene of that run or start a new run folder");
@@ -275,12 +292,13 @@ bool has_checkpoint(const std::string& dir)
     return fs::exists(dir + "/checkpoint.bin", ec) || fs::exists(dir + "/checkpoint.prev.bin", ec);
 }
 
-std::string load_checkpoint(const std::string& dir, const std::string& scene_key, components::World& world, LoopState& loop)
+std::string load_checkpoint(const std::string& dir, const std::string& scene_key, components::World& world, LoopState& loop,
+                            bool numerics_may_differ)
 {
     return with_loadable_checkpoint(dir, [&](const std::string& bytes, const std::string& path) {
         components::World candidate = world;
         LoopState state;
-        parse_checkpoint(bytes, path, scene_key, candidate, state);
+        parse_checkpoint(bytes, path, scene_key, candidate, state, numerics_may_differ);
         world = std::move(candidate);
         loop = std::move(state);
     });

@@ -68,8 +68,11 @@ bool has_checkpoint(const std::string& dir);
 // Loads dir/checkpoint.bin, or checkpoint.prev.bin when the newest is missing or damaged.
 // Throws model::Error naming the file and what is wrong (magic, version, sizes, checksum,
 // truncation) when neither loads, and when the checkpoint was written for another scene
-// (naming the first line that differs).  Returns the path it loaded.
-std::string load_checkpoint(const std::string& dir, const std::string& scene_key, components::World& world, LoopState& loop);
+// (naming the first line that differs).  Returns the path it loaded.  `numerics_may_differ`:
+// the [numerics] tables are left out of that comparison (a retuned resume: the state carries on
+// under other numerical settings, so the run is no longer the one left alone).
+std::string load_checkpoint(const std::string& dir, const std::string& scene_key, components::World& world, LoopState& loop,
+                            bool numerics_may_differ = false);
 
 // The box and radii of the newest loadable checkpoint in `dir` as a configuration (positions
 // are placeholders), so a resumed run builds its World without regenerating the packing.
@@ -77,6 +80,6 @@ Configuration checkpoint_configuration(const std::string& dir);
 
 // Parses one checkpoint file's bytes into world and loop (tests; `source` names it in errors).
 void parse_checkpoint(const std::string& bytes, const std::string& source, const std::string& scene_key, components::World& world,
-                      LoopState& loop);
+                      LoopState& loop, bool numerics_may_differ = false);
 
 }  // namespace io

@@ -133,10 +133,11 @@ RunResult run(const io::Scene& scene, components::World& world, StepProgram& pro
     io::LoopState loop;
     const bool resumed = options.resume && io::has_checkpoint(dir);
     if (resumed) {
-        const std::string path = io::load_checkpoint(dir, scene_key, world, loop);
+        const std::string path = io::load_checkpoint(dir, scene_key, world, loop, options.retune);
         program.restore(world);
         result.resumed_from = world.clock.time;
-        log << "resuming from " << path << " at strain " << world.clock.time << ", step " << world.clock.step << '\n';
+        log << "resuming from " << path << " at strain " << world.clock.time << ", step " << world.clock.step
+            << (options.retune ? " under the scene's numerics" : "") << '\n';
     } else {
         remove_checkpoints(dir);
     }

@@ -15,6 +15,7 @@ namespace runtime {
 
 struct RunOptions {
     bool resume = false;                        // continue from the run folder's checkpoint if it has one
+    bool retune = false;                        // resume: the scene's [numerics] may differ from the checkpoint's
     std::function<bool()> stop_requested;       // checked between steps (default: a signal arrived)
     std::function<void(components::World&)> after_step;     // tests: inject faults after each step; Python: progress, Ctrl-C
     bool terminal_progress = true;              // a terminal on stderr shows a progress line (else: the log)

@@ -413,6 +413,34 @@ TEST_F(CheckpointFormat, AnotherSceneIsRefusedNamingTheLine)
     EXPECT_NE(e.find("mu_static"), std::string::npos) << e;
 }
 
+// --retune: other numerics load (the state carries on under them); any other key stays refused.
+TEST_F(CheckpointFormat, OtherNumericsLoadOnlyWhenRetuned)
+{
+    io::Scene tuned = scene;
+    tuned.numerics.solver_tolerance = 1e-4;
+    tuned.numerics.dt_max = 1e-4;
+    const std::string tuned_key = io::checkpoint_scene_key(tuned);
+    auto fresh = test_support::setup_run(tuned);
+    io::LoopState loop;
+    try {
+        io::parse_checkpoint(bytes, "ck", tuned_key, fresh->world, loop);
+        ADD_FAILURE() << "other numerics loaded without retuning";
+    } catch (const model::SceneMismatch& e) {
+        EXPECT_NE(std::string(e.what()).find("written for another scene"), std::string::npos) << e.what();
+    }
+    io::parse_checkpoint(bytes, "ck", tuned_key, fresh->world, loop, true);
+    EXPECT_EQ(fresh->world.clock.step, 40);
+    EXPECT_TRUE(fresh->world.particles.position == setup->world.particles.position);
+
+    tuned.physics.mu_static = tuned.physics.mu_dynamic = 0.5;
+    try {
+        io::parse_checkpoint(bytes, "ck", io::checkpoint_scene_key(tuned), fresh->world, loop, true);
+        ADD_FAILURE() << "another physics loaded under --retune";
+    } catch (const model::SceneMismatch& e) {
+        EXPECT_NE(std::string(e.what()).find("mu_static"), std::string::npos) << e.what();
+    }
+}
+
 TEST_F(CheckpointFormat, ADamagedNewestFallsBackToThePreviousCheckpoint)
 {
     const std::string dir = scene.output.dir;
