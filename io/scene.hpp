@@ -69,7 +69,7 @@ struct NumericsSpec {
                                        // block_jacobi: CG preconditioned by the diagonal blocks (large N);
                                        // automatic: block_jacobi, or pcg until the next neighbour rebuild
                                        // once a block-Jacobi solve needs more than the switch
-    double solver_tolerance = 1e-6;    // pcg, block_jacobi: relative residual ||R x - b|| / ||b||, 0 < tol <= 1e-3
+    double solver_tolerance = 1e-4;    // pcg, block_jacobi: relative residual ||R x - b|| / ||b||, 0 < tol <= 1e-3
     int refactor_iterations = 8;       // pcg: refactorise after a solve needing more iterations, 1..1000
     int switch_iterations = 0;         // automatic: the block-Jacobi iterations that switch to pcg, 1..5000;
                                        // 0 = "auto": where the factor path costs less (solve.hpp)

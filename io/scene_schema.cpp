@@ -102,7 +102,7 @@ constexpr std::array<SchemaKey, 61> keys{{
      "auto (= metis) | amd | metis | cholmod (its own default choice)"},
     {"numerics.solver", "string", "\"auto\"", "one of direct, pcg, block-jacobi, incomplete-cholesky, auto",
      "auto (incomplete-cholesky, or pcg after a solve past switch_iterations)"},
-    {"numerics.solver_tolerance", "number", "1e-6", "0 < solver_tolerance <= 0.001",
+    {"numerics.solver_tolerance", "number", "1e-4", "0 < solver_tolerance <= 0.001",
      "iterative solvers: relative residual, 0 < tol <= 1e-3 (1e-10: solver-exact)"},
     {"numerics.refactor_iterations", "integer", "8", "an integer with 1 <= refactor_iterations <= 1000",
      "pcg: refactorise after a solve needing more iterations, 1..1000"},
