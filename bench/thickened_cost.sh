@@ -11,13 +11,14 @@
 #               "auto", no dt_max): the resolved explicit run;
 #   unresolved  explicit springs at the displacement rule alone with kn 1e5, kt 5e4: the issue's
 #               unresolved run (kappa decided by the step, not the model).
+# SET adds --set options to every run (SET="--set numerics.solver_tolerance=1e-6").
 # Nothing else should run (with JOBS=1, one other job).  The table follows (bench/thickened_cost.py).
 #   BUILD=build OUT=runs/thickened_cost FLOW=shear bench/thickened_cost.sh
 #   STRAIN=2 TRANSIENT=1 JOBS=1 OUT=runs/thickened_cost_2 bench/thickened_cost.sh   # the stiffer state later on
 set -eu
 cd "$(dirname "$0")/.."
 BUILD="${BUILD:-build}"; OUT="${OUT:-runs/thickened_cost}"; FLOW="${FLOW:-shear}"
-STRAIN="${STRAIN:-1.0}"; TRANSIENT="${TRANSIENT:-0.5}"; JOBS="${JOBS:-2}"
+STRAIN="${STRAIN:-1.0}"; TRANSIENT="${TRANSIENT:-0.5}"; JOBS="${JOBS:-2}"; SET="${SET:-}"
 export OPENBLAS_NUM_THREADS=1 OMP_THREAD_LIMIT=1
 mkdir -p "$OUT"
 one() {
@@ -25,7 +26,7 @@ one() {
     [ -f "$OUT/$name/summary.json" ] && return 0
     "$BUILD/apps/suspflow-$FLOW" --config tests/reference/conf_N500_phi054.txt --rate 0.05 --strain "$STRAIN" \
         --threads 1 --out "$OUT/$name" --overwrite --set output.transient="$TRANSIENT" \
-        --set output.snapshot_interval=0 --set output.microstructure=false "$@" > "$OUT/$name.log" 2>&1 \
+        --set output.snapshot_interval=0 --set output.microstructure=false $SET "$@" > "$OUT/$name.log" 2>&1 \
         || echo "FAILED: $OUT/$name (see $OUT/$name.log)"
 }
 rest() {
