@@ -111,6 +111,9 @@ add_test(NAME app_refuses_a_value_that_is_not_a_number_with_status_2
 add_test(NAME app_names_the_option_as_typed
     COMMAND ${EXPECT_EXIT} 2 "^suspflow-shear: --rate -1: run.rate = -1 is out of range; expected rate > 0$"
             $<TARGET_FILE:suspflow-shear> --rate -1 --out ${PROJECT_BINARY_DIR}/app_test_never_written)
+add_test(NAME app_refuses_retune_without_resume
+    COMMAND ${EXPECT_EXIT} 2 "^suspflow-shear: --retune needs --resume$"
+            $<TARGET_FILE:suspflow-shear> --retune --out ${PROJECT_BINARY_DIR}/app_test_never_written)
 add_test(NAME app_prints_its_version
     COMMAND ${EXPECT_EXIT} 0 "^suspflow-extension ${PROJECT_VERSION} \\(" $<TARGET_FILE:suspflow-extension> --version)
 add_test(NAME app_refuses_a_scene_of_the_other_flow
