@@ -20,7 +20,10 @@ runs whose archived scene.toml (what the run used, every key) is the scene ROOT 
 keys the caller names as not changing the results; otherwise nothing is restored and the first
 mismatch is named, with the keys that differ. SRC may also hold stopped runs kept by `keep`
 (campaign_keep: a checkpoint, no summary); restore puts them back under the same comparison,
-and `run` resumes them.
+and `run` resumes them. A stopped run that differs from ROOT's scene in ignored keys of
+[numerics] is marked (ROOT/logs/<id>.retune) and resumes with --retune, under ROOT's
+numerics; one that differs in an ignored key elsewhere is refused, since its checkpoint
+resumes only under its own physics.
 """
 import gzip
 import os
@@ -124,10 +127,31 @@ def archive(root, dest):
     return copied, kept
 
 
+def _ignored_differences(src, root, rid):
+    """The keys, among those the comparison ignored, in which a kept run's scene differs from ROOT's."""
+    old = _comparable_scene(os.path.join(src, rid, "scene.toml"))
+    new = _comparable_scene(cr.paths(root, rid)["scene"])
+    _same_configuration_file(os.path.join(src, rid), old, new)
+    return differences(old, new)
+
+
+def _mark_retune(root, rid, keys):
+    """A kept run put back under other [numerics] resumes with --retune (run-one reads the mark,
+    which names the keys); put back under the same scene it resumes plainly."""
+    mark = cr.paths(root, rid)["retune"]
+    if keys:
+        os.makedirs(os.path.dirname(mark), exist_ok=True)
+        with open(mark, "w") as f:
+            f.write("\n".join(keys) + "\n")
+    elif os.path.exists(mark):
+        os.remove(mark)
+
+
 def restore(root, src, ignore=()):
     """Put archived and kept runs of SRC into ROOT's run folders (runs not complete there only),
     their scenes compared without the dotted keys in ignore; returns (restored, kept runs put
-    back to resume, already complete or further along in ROOT, runs of SRC that ROOT does not have)."""
+    back to resume, those of them that resume under ROOT's numerics, already complete or further
+    along in ROOT, runs of SRC that ROOT does not have)."""
     rows = {row["id"]: row for row in cr.read_manifest(root)}
     if not os.path.isdir(src):
         raise cr.RootError(f"{src}: no such archive folder")
@@ -136,6 +160,7 @@ def restore(root, src, ignore=()):
     unknown = [rid for rid in archived if rid not in rows]
     mismatched = []
     todo = []
+    retune = {}   # kept runs: the ignored keys in which their scene differs from ROOT's
     for rid in archived:
         if rid not in rows:
             continue
@@ -146,6 +171,8 @@ def restore(root, src, ignore=()):
             mismatched.append((rid, differences(old, new)))
         else:
             todo.append(rid)
+            if campaign_keep.is_kept_run(os.path.join(src, rid)):
+                retune[rid] = _ignored_differences(src, root, rid)
     if mismatched:
         rid, keys = mismatched[0]
         named = f"key {keys[0]}" if len(keys) == 1 else f"keys {', '.join(keys)}"
@@ -153,7 +180,14 @@ def restore(root, src, ignore=()):
                            f"(first: {rid}, {named}); nothing restored. Expand the campaign file they came "
                            "from, restore into another root, or --ignore KEY where the key does not change "
                            "the results")
-    restored = resumable = complete = 0
+    physics = [(rid, [k for k in keys if not k.startswith("numerics.")]) for rid, keys in retune.items()]
+    physics = [(rid, keys) for rid, keys in physics if keys]
+    if physics:
+        rid, keys = physics[0]
+        raise cr.RootError(f"{src}: the stopped run {rid} differs from {root} in key {keys[0]}, and a "
+                           "checkpoint resumes only under its own scene but [numerics]; nothing restored. "
+                           "Leave --ignore to the keys of [numerics], or restore into another root")
+    restored = resumable = retuned = complete = 0
     for rid in todo:
         state, _ = cr.state(root, rid)
         if state == "complete":
@@ -165,6 +199,8 @@ def restore(root, src, ignore=()):
         if campaign_keep.is_kept_run(os.path.join(src, rid)):
             if campaign_keep.put_back(os.path.join(src, rid), run_dir):
                 resumable += 1
+                retuned += bool(retune[rid])
+                _mark_retune(root, rid, retune[rid])
             else:
                 complete += 1
             continue
@@ -176,4 +212,4 @@ def restore(root, src, ignore=()):
                 _copy_atomically(os.path.join(src, rid, name + gz), os.path.join(run_dir, name), decompress=bool(gz))
         _copy_atomically(os.path.join(src, rid, "summary.json"), os.path.join(run_dir, "summary.json"))
         restored += 1
-    return restored, resumable, complete, unknown
+    return restored, resumable, retuned, complete, unknown

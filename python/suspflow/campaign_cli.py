@@ -85,8 +85,9 @@ def cmd_archive(a):
 
 
 def cmd_restore(a):
-    restored, resumable, done, unknown = campaign_archive.restore(a.root, a.src, a.ignore)
-    print(f"campaign {a.root}: {restored} runs restored from {a.src}, {resumable} stopped runs put back to resume, "
+    restored, resumable, retuned, done, unknown = campaign_archive.restore(a.root, a.src, a.ignore)
+    print(f"campaign {a.root}: {restored} runs restored from {a.src}, {resumable} stopped runs put back to resume"
+          + (f" ({retuned} of them under this campaign's numerics, with --retune)" if retuned else "") + ", "
           f"{done} already complete or further along"
           + (f"; {len(unknown)} runs of {a.src} are not in this campaign (first: {unknown[0]})" if unknown else ""))
     return 0

@@ -30,10 +30,13 @@ def _die_with_parent():
     ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGUSR1)  # PR_SET_PDEATHSIG
 
 
-def app_command(bin_dir, scene, flow, run_dir):
+def app_command(bin_dir, scene, flow, run_dir, retune=False):
+    """retune: the run folder holds a kept run that `restore --ignore` put back under other
+    [numerics] (ROOT/logs/<id>.retune); it resumes under the campaign scene's numerics."""
     cmd = [cr.app(bin_dir, flow), scene, "--out", run_dir, "--threads", "1"]
     if "resume" in cr.app_features(bin_dir):
-        return cmd + ["--resume"]  # complete: no-op; checkpoint: resume; else start over
+        # complete: no-op; checkpoint: resume; else start over
+        return cmd + ["--resume"] + (["--retune"] if retune and "retune" in cr.app_features(bin_dir) else [])
     if os.path.isdir(run_dir) and os.listdir(run_dir):
         return cmd + ["--overwrite"]  # no --resume in this build: start the run again
     return cmd
@@ -60,7 +63,7 @@ def run_one(root, rid, bin_dir, slurm=False):
         return 0
     with open(p["scene"], "rb") as f:
         flow = tomllib.load(f)["run"]["flow"]
-    cmd = app_command(bin_dir, p["scene"], flow, p["run_dir"])
+    cmd = app_command(bin_dir, p["scene"], flow, p["run_dir"], retune=os.path.exists(p["retune"]))
     start = time.time()
     with open(p["log"], "a") as log:
         log.write(f"=== {time.strftime('%Y-%m-%d %H:%M:%S')} on {socket.gethostname()}: {' '.join(cmd)}\n")

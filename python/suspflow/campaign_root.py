@@ -65,12 +65,12 @@ _features = {}
 
 
 def app_features(bin_dir):
-    """Which of the options --check and --resume the app has (read from its --help), so the
-    tools work before and after the checkpoint/resume options land."""
+    """Which of the options --check, --resume and --retune the app has (read from its --help),
+    so the tools work with builds from before each of them."""
     if bin_dir not in _features:
         out = subprocess.run([app(bin_dir, "shear"), "--help"], capture_output=True, text=True,
                              env=dict(os.environ, **APP_ENV)).stdout
-        _features[bin_dir] = {f for f in ("check", "resume") if f"--{f}" in out}
+        _features[bin_dir] = {f for f in ("check", "resume", "retune") if f"--{f}" in out}
     return _features[bin_dir]
 
 
@@ -231,7 +231,8 @@ def read_manifest(root):
 def paths(root, rid):
     return {"scene": os.path.join(root, "scenes", f"{rid}.toml"), "run_dir": os.path.join(root, "runs", rid),
             "log": os.path.join(root, "logs", f"{rid}.log"), "status": os.path.join(root, "logs", f"{rid}.status"),
-            "lock": os.path.join(root, "logs", f"{rid}.lock")}
+            "lock": os.path.join(root, "logs", f"{rid}.lock"),
+            "retune": os.path.join(root, "logs", f"{rid}.retune")}
 
 
 def last_status(root, rid):

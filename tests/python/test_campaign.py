@@ -16,6 +16,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 import unittest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -66,6 +67,20 @@ def write(folder, name, text):
     with open(path, "w") as f:
         f.write(text)
     return path
+
+
+def stop_at_first_checkpoint(root, rid):
+    """`run` the campaign and stop it (SIGTERM) once run rid has written a checkpoint; returns
+    (the finished process, its stdout)."""
+    checkpoint = os.path.join(root, "runs", rid, "checkpoint.bin")
+    proc = subprocess.Popen([CAMPAIGN, "run", root], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=ENV)
+    deadline = time.time() + 60
+    while not os.path.exists(checkpoint) and time.time() < deadline:
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGTERM)
+    out, _ = proc.communicate(timeout=60)
+    return proc, out
 
 
 def small_campaign(folder, name, root, axes, strain=0.1, transient=0.05):
@@ -355,14 +370,7 @@ class InterruptAndResume(unittest.TestCase):
             path = small_campaign(tmp, "long.toml", root, "flow = [\"shear\"]\nrate = [0.02]\nseed = [1]\n", 1.0, 0.5)
             self.assertEqual(campaign("expand", path).returncode, 0)
             rid = "shear_rate0.02_seed1"
-            checkpoint = os.path.join(root, "runs", rid, "checkpoint.bin")
-            proc = subprocess.Popen([CAMPAIGN, "run", root], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                    text=True, env=ENV)
-            deadline = time.time() + 60
-            while not os.path.exists(checkpoint) and time.time() < deadline:
-                time.sleep(0.1)
-            proc.send_signal(signal.SIGTERM)
-            out, _ = proc.communicate(timeout=60)
+            proc, out = stop_at_first_checkpoint(root, rid)
             self.assertEqual(proc.returncode, 1)
             self.assertIn(f"interrupted: {rid}: interrupted (checkpointed; resumes)", out)
             self.assertFalse(os.path.exists(os.path.join(root, "runs", rid, "summary.json")))
@@ -410,6 +418,57 @@ class InterruptAndResume(unittest.TestCase):
             # Complete here: the kept copy goes, and a restore into a finished root changes nothing.
             self.assertIn("1 removed there as complete here", campaign("keep", root, kept).stdout)
             self.assertFalse(os.path.exists(os.path.join(kept, rid)))
+
+
+class RestoreUnderOtherNumerics(unittest.TestCase):
+    """A stopped run kept under one [numerics] and restored, with --ignore, into a campaign
+    expanded under another resumes there with --retune; an ignored key outside [numerics]
+    is refused at restore, because the checkpoint resumes only under its own physics."""
+
+    def test_a_kept_run_resumes_under_the_new_numerics_and_other_physics_is_refused(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            axes = "flow = [\"shear\"]\nrate = [0.02]\nseed = [1]\n"
+            root = os.path.join(tmp, "old")
+            path = small_campaign(tmp, "old.toml", root, axes, 1.0, 0.5)
+            self.assertEqual(campaign("expand", path).returncode, 0)
+            rid = "shear_rate0.02_seed1"
+            stop_at_first_checkpoint(root, rid)
+            kept = os.path.join(tmp, "kept")
+            self.assertEqual(campaign("keep", root, kept).returncode, 0)
+
+            def expanded(name, line):
+                text = SMALL.format(root=os.path.join(tmp, name), base=BASE, strain=1.0, transient=0.5)
+                text = text.replace("[scene]\n", f"[scene]\n{line}\n") + "[axes]\n" + axes
+                self.assertEqual(campaign("expand", write(tmp, name + ".toml", text)).returncode, 0)
+                return os.path.join(tmp, name)
+
+            tighter = expanded("tighter", "numerics.solver_tolerance = 1e-7")
+            r = campaign("restore", tighter, kept)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("key numerics.solver_tolerance); nothing restored", r.stderr)
+            r = campaign("restore", tighter, kept, "--ignore", "numerics.solver_tolerance")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("1 stopped runs put back to resume (1 of them under this campaign's numerics", r.stdout)
+            r = campaign("run", tighter)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            with open(os.path.join(tighter, "logs", f"{rid}.log")) as f:
+                log = f.read()
+            self.assertIn("--resume --retune", log)
+            self.assertRegex(log, r"resuming from .*checkpoint.bin at strain 0\.[1-9]")
+            with open(os.path.join(tighter, "runs", rid, "scene.toml"), "rb") as f:
+                self.assertEqual(tomllib.load(f)["numerics"]["solver_tolerance"], 1e-7)
+
+            # The same kept run under the same numerics resumes plainly, and leaves no mark.
+            same = expanded("same", "")
+            r = campaign("restore", same, kept, "--ignore", "numerics.solver_tolerance")
+            self.assertNotIn("under this campaign's numerics", r.stdout)
+            self.assertFalse(os.path.exists(os.path.join(same, "logs", f"{rid}.retune")))
+
+            shorter = expanded("shorter", "physics.repulsion_length = 0.03")
+            r = campaign("restore", shorter, kept, "--ignore", "physics.repulsion_length")
+            self.assertEqual(r.returncode, 2)
+            self.assertIn(f"the stopped run {rid} differs from {shorter} in key physics.repulsion_length", r.stderr)
+            self.assertFalse(os.path.exists(os.path.join(shorter, "runs", rid, "checkpoint.bin")))
 
 
 class RestoreFromAConfiguration(unittest.TestCase):
