@@ -188,6 +188,19 @@ class Point:
     def mean(self, q):
         return self.stats[q]["mean"] if q in self.stats else math.nan
 
+    def mean_error(self, q):
+        """Standard error of the point's mean of q (nan where absent): the sem over seeds, but
+        not below the runs' mean block sem / sqrt(M), since a spread from two or three seeds
+        can be small by chance; the run's block sem where there is one run."""
+        st = self.stats.get(q)
+        if st is None:
+            return math.nan
+        if st["M"] == 1:
+            return st["sem"]
+        blocks = [v[1] for v in (r.value(q) for r in self.runs) if v is not None and math.isfinite(v[1])]
+        floor = float(np.mean(blocks)) / math.sqrt(st["M"]) if blocks else 0.0
+        return max(st["sem"], floor)
+
     def error(self, q):
         """Error bar: std over runs; the run's own (block) sem when there is one run."""
         if q not in self.stats:
@@ -335,18 +348,17 @@ def ratio_with_error(top, top_error, bottom, bottom_error):
 
 
 def extension_over_shear(shear, ext):
-    """kappa_ext / kappa_shear and its standard error from the two means' sems (nan where a
-    point has one run or lacks kappa)."""
+    """kappa_ext / kappa_shear and its standard error from the two means' standard errors
+    (Point.mean_error; nan where a point lacks kappa)."""
     if shear is None or ext is None or "kappa" not in shear.stats or "kappa" not in ext.stats:
         return math.nan, math.nan
-    ks, ke = shear.stats["kappa"], ext.stats["kappa"]
-    return ratio_with_error(ke["mean"], ke["sem"], ks["mean"], ks["sem"])
+    return ratio_with_error(ext.mean("kappa"), ext.mean_error("kappa"), shear.mean("kappa"), shear.mean_error("kappa"))
 
 
 def flow_comparison_table(points):
     """Shear beside extension at each (phi, a2/a1, rate): the table the paper's section 3 reads.
     ± is the std over runs (the run's block sem when it is alone); the ratio's ± is its
-    standard error; eps_dot kappa/p and eps_dot lambda0/p are extension's (p in eta0 eps_dot)."""
+    standard error (from Point.mean_error); eps_dot kappa/p and eps_dot lambda0/p are extension's (p in eta0 eps_dot)."""
     lines = ["| phi | size_ratio | rate | runs (shear, ext) | kappa shear | kappa ext | ext/shear | Z shear | Z ext "
              "| angle shear (deg) | angle ext (deg) | eps kappa/p ext | eps lambda0/p ext |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]

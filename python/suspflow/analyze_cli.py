@@ -6,7 +6,8 @@
 Groups runs by (flow, phi, size_ratio, rate, n); per response function: mean of the per-run
 means, std over runs (ddof 1), sem = std/sqrt(M). Failed = folders with scene.toml and no
 summary.json. Prints a markdown table of kappa (with --flows: shear beside extension at each
-phi, a2/a1 and rate, with their ratio, Z, angles and extension's pressure ratios; with
+phi, a2/a1 and rate, with their ratio, whose error takes each point's sem but not below the
+runs' mean block sem / sqrt(M), Z, angles and extension's pressure ratios; with
 --claims: the figures behind each claim of the paper's section 3, scripts/suspflow_claims.py);
 bad input: one line naming the file, exit 2.
 """

@@ -20,17 +20,8 @@ NETWORK_Z = 0.1  # contacts per particle from which a point counts as thickened 
 
 
 def sem(point, q):
-    """Standard error of the point's mean of q (nan where absent): the sem over seeds, but not
-    below the runs' mean block sem / sqrt(M), since a spread from two or three seeds can be
-    small by chance; the run's block sem where there is one run."""
-    st = point.stats.get(q) if point is not None else None
-    if st is None:
-        return math.nan
-    if st["M"] == 1:
-        return point.error(q)
-    blocks = [v[1] for v in (r.value(q) for r in point.runs) if v is not None and math.isfinite(v[1])]
-    floor = float(np.mean(blocks)) / math.sqrt(st["M"]) if blocks else 0.0
-    return max(st["sem"], floor)
+    """Standard error of the point's mean of q (Point.mean_error; nan where absent)."""
+    return point.mean_error(q) if point is not None else math.nan
 
 
 def _value(point, q):

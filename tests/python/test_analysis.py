@@ -160,9 +160,12 @@ class Analyze(unittest.TestCase):
             ks = [s["kappa"]["mean"] for s in entry["runs"]]
             ke = [s["kappa"]["mean"] for s in other["runs"]]
             mean = lambda v: sum(v) / len(v)
-            sem = lambda v: math.sqrt(sum((x - mean(v)) ** 2 for x in v) / (len(v) - 1) / len(v))
+            spread = lambda v: math.sqrt(sum((x - mean(v)) ** 2 for x in v) / (len(v) - 1) / len(v))
+            # the sem over seeds, not below the runs' mean block sem / sqrt(M)
+            blocks = lambda p: mean([s["kappa"]["sem"] for s in p["runs"]]) / math.sqrt(len(p["runs"]))
+            sem_s, sem_e = max(spread(ks), blocks(entry)), max(spread(ke), blocks(other))
             expected = mean(ke) / mean(ks)
-            error = expected * math.hypot(sem(ke) / mean(ke), sem(ks) / mean(ks))
+            error = expected * math.hypot(sem_e / mean(ke), sem_s / mean(ks))
             cells = by_point[(ratio, rate)]
             self.assertEqual(cells[3], f"{len(ks)}, {len(ke)}")
             value, err = cells[6].split(" ± ")
