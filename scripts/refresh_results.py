@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """refresh_results.py: rewrite the generated tables of a results page from a run archive.
 
-    /usr/bin/python3 scripts/refresh_results.py [--check] PAGE.md RUN_DIR_OR_ROOT...
+    /usr/bin/python3 scripts/refresh_results.py [--check] PAGE.md [RUN_DIR_OR_ROOT...]
 
 Between the markers
 
@@ -10,10 +10,15 @@ Between the markers
     <!-- end generated -->
 
 it puts the current output of NAME: `count` (runs per seed), `flows` (suspflow-analyze
---flows) or `claims` (suspflow-analyze --claims, headings one level down). The prose around
-the blocks is left alone: it must be reread when the numbers move. --check changes nothing
-and exits 1 when the page differs from what the archive gives (a test keeps docs/results.md
-in step with campaigns/results/paper_study). Bad input: one line, exit 2.
+--flows), `claims` (suspflow-analyze --claims, headings one level down), or `against` (shear
+beside extension with the same point of a second archive). A block reads the archives given on
+the command line, or those it names after NAME, relative to the page's folder:
+
+    <!-- generated: against ../campaigns/results/STUDY ../campaigns/results/REFERENCE -->
+
+(`against` always names its two.) The prose around the blocks is left alone: it must be reread
+when the numbers move. --check changes nothing and exits 1 when the page differs from what the
+archives give (a test keeps docs/results.md in step with its archives). Bad input: one line, exit 2.
 """
 import argparse
 import os
@@ -24,7 +29,7 @@ sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 import suspflow_analysis as sa  # noqa: E402
 import suspflow_claims  # noqa: E402
 
-BLOCK = re.compile(r"(<!-- generated: (\w+) -->\n)(.*?)(<!-- end generated -->)", re.S)
+BLOCK = re.compile(r"(<!-- generated: (\w+)((?: [^ \n]+)*?) -->\n)(.*?)(<!-- end generated -->)", re.S)
 
 
 def count_text(points):
@@ -37,20 +42,42 @@ def count_text(points):
     return f"{total} runs archived ({per_seed})."
 
 
+# name: (the table or text of one archive's points, or of a study's and a reference's)
 GENERATORS = {
-    "count": count_text,
-    "flows": sa.flow_comparison_table,
-    "claims": lambda points: suspflow_claims.report(points).replace("\n### ", "\n#### "),
+    "count": (count_text, 1),
+    "flows": (sa.flow_comparison_table, 1),
+    "claims": (lambda points: suspflow_claims.report(points).replace("\n### ", "\n#### "), 1),
+    "against": (sa.flow_comparison_against, 2),
 }
 
 
-def refresh(text, points):
-    """The page with every generated block rewritten; ValueError names an unknown block."""
+def refresh(text, default_paths, page_dir="."):
+    """The page with every generated block rewritten; ValueError names an unknown or
+    ill-formed block."""
+    loaded = {}
+
+    def points(paths):
+        key = tuple(paths)
+        if key not in loaded:
+            loaded[key] = sa.load_points(list(paths))
+        return loaded[key]
+
     def replace(m):
-        name = m.group(2)
+        name, named = m.group(2), m.group(3).split()
         if name not in GENERATORS:
             raise ValueError(f"unknown generated block '{name}' (known: {', '.join(GENERATORS)})")
-        return m.group(1) + GENERATORS[name](points).strip("\n") + "\n" + m.group(4)
+        generate, sets = GENERATORS[name]
+        paths = [os.path.join(page_dir, x) for x in named]
+        if sets == 2:
+            if len(paths) != 2:
+                raise ValueError(f"generated block '{name}' names {len(paths)} archives; it takes two "
+                                 "(the study's and the reference's)")
+            out = generate(points(paths[:1]), points(paths[1:]))
+        else:
+            if not paths and not default_paths:
+                raise ValueError(f"generated block '{name}' names no archive, and none is given")
+            out = generate(points(paths or default_paths))
+        return m.group(1) + out.strip("\n") + "\n" + m.group(5)
     return BLOCK.sub(replace, text)
 
 
@@ -58,20 +85,20 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="refresh_results.py", description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="change nothing; exit 1 if the page is out of date")
     ap.add_argument("page", metavar="PAGE.md")
-    ap.add_argument("paths", nargs="+", metavar="RUN_DIR_OR_ROOT")
+    ap.add_argument("paths", nargs="*", metavar="RUN_DIR_OR_ROOT")
     a = ap.parse_args(argv)
     try:
         with open(a.page) as f:
             text = f.read()
         if not BLOCK.search(text):
             raise ValueError("no <!-- generated: NAME --> ... <!-- end generated --> block")
-        new = refresh(text, sa.load_points(a.paths))
+        new = refresh(text, a.paths, os.path.dirname(os.path.abspath(a.page)))
     except (OSError, ValueError, sa.AnalysisError) as e:
         print(f"refresh_results.py: {a.page}: {e}", file=sys.stderr)
         return 2
     if a.check:
         if new != text:
-            print(f"refresh_results.py: {a.page} is out of date with {' '.join(a.paths)}; run "
+            print(f"refresh_results.py: {a.page} is out of date with its archives; run "
                   f"/usr/bin/python3 scripts/refresh_results.py {a.page} {' '.join(a.paths)} and reread its prose",
                   file=sys.stderr)
             return 1

@@ -355,6 +355,34 @@ def extension_over_shear(shear, ext):
     return ratio_with_error(ext.mean("kappa"), ext.mean_error("kappa"), shear.mean("kappa"), shear.mean_error("kappa"))
 
 
+def flow_comparison_against(points, reference):
+    """Shear beside extension at each point of points, with the same point of a reference
+    archive (another model or numerics) in the last column: ± as in flow_comparison_table,
+    ratios to two decimals; eps kappa/p is extension's."""
+    ref = {(p.phi, p.size_ratio, p.rate, p.n): (s, e) for s, e in flow_pairs(reference) for p in [s or e]}
+
+    def ratio(shear, ext):
+        r, err = extension_over_shear(shear, ext)
+        return "–" if math.isnan(r) else f"{r:.2f}" + ("" if math.isnan(err) else f" ± {err:.2f}")
+
+    lines = ["| phi | a2/a1 | rate | seeds (shear, ext) | kappa shear | kappa ext | ext/shear | Z shear | Z ext "
+             "| angle shear (deg) | angle ext (deg) | eps kappa/p ext | reference: kappa shear, ext, ratio |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for shear, ext in flow_pairs(points):
+        p = shear or ext
+        rs, re_ = ref.get((p.phi, p.size_ratio, p.rate, p.n), (None, None))
+        over_p = (f"{ext.mean('kappa') / ext.mean('pressure'):.2f}"
+                  if ext is not None and "kappa" in ext.stats and "pressure" in ext.stats else "–")
+        cells = [_fmt(p.phi), _fmt(p.size_ratio), _fmt(p.rate),
+                 f"{len(shear.runs) if shear else 0}, {len(ext.runs) if ext else 0}",
+                 _pm(shear, "kappa"), _pm(ext, "kappa"), ratio(shear, ext),
+                 _pm(shear, "contacts_per_particle", ".2g"), _pm(ext, "contacts_per_particle", ".2g"),
+                 _pm(shear, "angle", ".2f"), _pm(ext, "angle", ".2f"), over_p,
+                 f"{_pm(rs, 'kappa')}, {_pm(re_, 'kappa')}, {ratio(rs, re_)}" if rs or re_ else "–"]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def flow_comparison_table(points):
     """Shear beside extension at each (phi, a2/a1, rate): the table the paper's section 3 reads.
     ± is the std over runs (the run's block sem when it is alone); the ratio's ± is its

@@ -154,6 +154,44 @@ class Claims(unittest.TestCase):
         with open(page) as f:
             self.assertEqual(f.read(), text + "<!-- generated: nonsense -->\n<!-- end generated -->\n")   # untouched
 
+    def test_a_block_names_its_own_archives_and_against_puts_a_reference_beside_the_study(self):
+        refresh = os.path.join(SCRIPTS, "refresh_results.py")
+        folder = tempfile.mkdtemp(prefix="suspflow_against_")
+        try:
+            for flow in ("shear", "extension"):   # the reference: seed 1 alone (kappa - 1, block sem 0.5)
+                write_run(os.path.join(folder, "reference"), flow, 0, 1)
+            page = os.path.join(folder, "page.md")
+            block = f"<!-- generated: against {self.tmp} reference -->\n<!-- end generated -->\n"
+            with open(page, "w") as f:
+                f.write(block + "<!-- generated: count reference -->\n<!-- end generated -->\n")
+            call = lambda *a: subprocess.run([sys.executable, refresh, *a], capture_output=True, text=True, timeout=60)
+            r = call(page)   # no archive on the command line: each block reads its own
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(page) as f:
+                text = f.read()
+            # study: kappa 40 and 52 over two seeds (std sqrt 2 and 1.3 sqrt 2, sems 1 and 1.3), so
+            # the ratio 1.30 ± 1.3 hypot(1.3/52, 1/40) = 0.046; reference: one run each, 39 and 50.7
+            # ± 0.5, ratio ± 1.3 hypot(0.5/50.7, 0.5/39) = 0.021; eps kappa/p 0.6 by construction.
+            self.assertIn("| 0.54 | 1 | 0.002 | 2, 2 | 40 ± 1.4 | 52 ± 1.8 | 1.30 ± 0.05 | 0 ± 0 | 0 ± 0 "
+                          "| -1.00 ± 0.71 | 0.00 ± 0.71 | 0.60 | 39 ± 0.5, 50.7 ± 0.5, 1.30 ± 0.02 |", text)
+            self.assertIn("| 0.54 | 1 | 0.1 | 2, 2 | 80 ± 1.4 | ", text)
+            self.assertTrue(text.rstrip().endswith("| – |\n<!-- end generated -->\n"
+                                                   "<!-- generated: count reference -->\n"
+                                                   "2 runs archived (seed 1: 2).\n<!-- end generated -->"), text)
+            self.assertEqual(call("--check", page).returncode, 0)
+            with open(page, "w") as f:
+                f.write("<!-- generated: against reference -->\n<!-- end generated -->\n")
+            r = call(page)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("generated block 'against' names 1 archives; it takes two", r.stderr)
+            with open(page, "w") as f:
+                f.write("<!-- generated: flows -->\n<!-- end generated -->\n")
+            r = call(page)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("generated block 'flows' names no archive, and none is given", r.stderr)
+        finally:
+            shutil.rmtree(folder)
+
     def test_a_corrupt_contact_table_is_named(self):
         bad = tempfile.mkdtemp(prefix="suspflow_claims_bad_")
         try:
