@@ -10,8 +10,9 @@ Between the markers
     <!-- end generated -->
 
 it puts the current output of NAME: `count` (runs per seed), `flows` (suspflow-analyze
---flows), `claims` (suspflow-analyze --claims, headings one level down), or `against` (shear
-beside extension with the same point of a second archive). A block reads the archives given on
+--flows), `claims` (suspflow-analyze --claims, headings one level down), `beta3`
+(suspflow-analyze --beta3), or `against` (shear beside extension with the same point of a
+second archive). A block reads the archives given on
 the command line, or those it names after NAME, relative to the page's folder:
 
     <!-- generated: against ../campaigns/results/STUDY ../campaigns/results/REFERENCE -->
@@ -48,6 +49,7 @@ GENERATORS = {
     "flows": (sa.flow_comparison_table, 1),
     "claims": (lambda points: suspflow_claims.report(points).replace("\n### ", "\n#### "), 1),
     "against": (sa.flow_comparison_against, 2),
+    "beta3": (sa.flow_type_table, 1),
 }
 
 

@@ -355,6 +355,35 @@ def extension_over_shear(shear, ext):
     return ratio_with_error(ext.mean("kappa"), ext.mean_error("kappa"), shear.mean("kappa"), shear.mean_error("kappa"))
 
 
+def beta3_of(flow):
+    """The vorticity parameter of a point's flow: extension 0, shear 1, 'mixed beta3=B' B."""
+    if flow == "extension":
+        return 0.0
+    if flow == "shear":
+        return 1.0
+    if isinstance(flow, str) and flow.startswith("mixed beta3="):
+        return float(flow.split("=", 1)[1])
+    return None
+
+
+def flow_type_table(points):
+    """The response functions against the flow type, beta3 from 0 (extension) to 1 (shear), per
+    (phi, a2/a1, rate, n): ± is the std over runs (the run's block sem when it is alone)."""
+    named = {0.0: "0 (extension)", 1.0: "1 (shear)"}
+    rows = sorted((p for p in points if beta3_of(p.flow) is not None),
+                  key=lambda p: tuple((x is None, x) for x in (p.phi, p.size_ratio, p.rate, p.n, beta3_of(p.flow))))
+    lines = ["| phi | a2/a1 | rate | beta3 | runs | kappa/eta0 | lambda0/eta0 | lambda3/eta0 | angle (deg) "
+             "| p/(eta0 eps_dot) | Z | sliding fraction |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for p in rows:
+        b = beta3_of(p.flow)
+        cells = [_fmt(p.phi), _fmt(p.size_ratio), _fmt(p.rate), named.get(b, _fmt(b)), str(len(p.runs)),
+                 _pm(p, "kappa"), _pm(p, "lambda0"), _pm(p, "lambda3"), _pm(p, "angle", ".2f"),
+                 _pm(p, "pressure"), _pm(p, "contacts_per_particle", ".3g"), _pm(p, "sliding_fraction", ".2g")]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def flow_comparison_against(points, reference):
     """Shear beside extension at each point of points, with the same point of a reference
     archive (another model or numerics) in the last column: ± as in flow_comparison_table,

@@ -1,14 +1,15 @@
 #!/usr/bin/python3
 """suspflow-analyze: ensemble table over seeds of suspflow run folders.
 
-    suspflow-analyze [--out table.tsv] [--json table.json] [--flows | --claims] RUN_DIR_OR_ROOT...
+    suspflow-analyze [--out table.tsv] [--json table.json] [--flows | --claims | --beta3] RUN_DIR_OR_ROOT...
 
 Groups runs by (flow, phi, size_ratio, rate, n); per response function: mean of the per-run
 means, std over runs (ddof 1), sem = std/sqrt(M). Failed = folders with scene.toml and no
 summary.json. Prints a markdown table of kappa (with --flows: shear beside extension at each
 phi, a2/a1 and rate, with their ratio, whose error takes each point's sem but not below the
 runs' mean block sem / sqrt(M), Z, angles and extension's pressure ratios; with
---claims: the figures behind each claim of the paper's section 3, scripts/suspflow_claims.py);
+--claims: the figures behind each claim of the paper's section 3, scripts/suspflow_claims.py;
+with --beta3: kappa, lambda0, lambda3, angle, p, Z and sliding against the flow type);
 bad input: one line naming the file, exit 2.
 """
 import argparse
@@ -27,6 +28,8 @@ def main(argv=None):
     shown = ap.add_mutually_exclusive_group()
     shown.add_argument("--flows", action="store_true", help="print shear beside extension per point")
     shown.add_argument("--claims", action="store_true", help="print the figures behind each claim of the paper")
+    shown.add_argument("--beta3", action="store_true",
+                       help="print the response functions against the flow type beta3 (extension 0 ... shear 1)")
     ap.add_argument("paths", nargs="+", metavar="RUN_DIR_OR_ROOT")
     args = ap.parse_args(argv)
     try:
@@ -46,7 +49,8 @@ def main(argv=None):
         print(f"suspflow-analyze: warning: {note}", file=sys.stderr)
     try:
         text = (suspflow_claims.report(points) if args.claims
-                else sa.flow_comparison_table(points) if args.flows else sa.markdown_table(points))
+                else sa.flow_comparison_table(points) if args.flows
+                else sa.flow_type_table(points) if args.beta3 else sa.markdown_table(points))
     except sa.AnalysisError as e:   # --claims reads the contact-angle tables
         print(f"suspflow-analyze: {e}", file=sys.stderr)
         return 2

@@ -319,23 +319,12 @@ def contact_anisotropy(points, out):
     return save(fig, out, "contact_anisotropy")
 
 
-def beta3_of(flow):
-    """The vorticity parameter of a point's flow: extension 0, shear 1, 'mixed beta3=B' B."""
-    if flow == "extension":
-        return 0.0
-    if flow == "shear":
-        return 1.0
-    if isinstance(flow, str) and flow.startswith("mixed beta3="):
-        return float(flow.split("=", 1)[1])
-    return None
-
-
 def response_vs_beta3(points, out):
     """kappa, lambda0, lambda3, angle and p against beta3 (0 extension ... 1 shear), one curve per
     (phi, size_ratio, rate) with three flow types or more."""
     groups = {}
     for p in points:
-        b = beta3_of(p.flow)
+        b = sa.beta3_of(p.flow)
         if b is not None and "kappa" in p.stats:
             groups.setdefault((p.phi, p.size_ratio, p.rate), []).append((b, p))
     groups = {k: sorted(v, key=lambda bp: bp[0]) for k, v in groups.items() if len({b for b, _ in v}) >= 3}

@@ -192,6 +192,24 @@ class Claims(unittest.TestCase):
         finally:
             shutil.rmtree(folder)
 
+    def test_the_flow_type_table_orders_points_by_beta3_and_names_its_ends(self):
+        points = {}
+        for flow, beta3, kappa in (("shear", None, 30.0), ("mixed", 0.5, 40.0), ("extension", None, 50.0),
+                                   ("mixed", 0.25, 45.0)):
+            for seed, offset in ((1, -1.0), (2, 1.0)):
+                summary = {"flow": flow, "rate": 0.05, "n_particles": 500, "kappa": {"mean": kappa + offset, "sem": 0.5},
+                           "lambda3": {"mean": 2.0 * offset, "sem": 0.1}, "contacts_per_particle": {"mean": 3.0, "sem": 0.0}}
+                if beta3 is not None:
+                    summary["beta3"] = beta3
+                run = sa.Run(f"r{seed}", summary, {"seed": seed, "phi": 0.54, "size_ratio": 1.0})
+                points.setdefault(run.key, sa.Point(run.key)).runs.append(run)
+        for p in points.values():
+            p.compute()
+        rows = sa.flow_type_table(list(points.values())).splitlines()[2:]
+        self.assertEqual([r.split(" | ")[3] for r in rows], ["0 (extension)", "0.25", "0.5", "1 (shear)"])
+        # kappa over two seeds at kappa -+ 1: std sqrt 2; lambda3 at -+ 2: 0 ± 2.8; no pressure: "–"
+        self.assertEqual(rows[2], "| 0.54 | 1 | 0.05 | 0.5 | 2 | 40 ± 1.4 | – | 0 ± 2.8 | – | – | 3 ± 0 | – |")
+
     def test_a_corrupt_contact_table_is_named(self):
         bad = tempfile.mkdtemp(prefix="suspflow_claims_bad_")
         try:
