@@ -213,10 +213,11 @@ set_tests_properties(summary_averages_by_hand PROPERTIES LABELS python)
 # The figures behind the paper's claims (suspflow-analyze --claims) on constructed runs.
 add_test(NAME analysis_claims COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
 set_tests_properties(analysis_claims PROPERTIES LABELS python)
-# docs/results.md shows the tables the study's archive gives (scripts/refresh_results.py).
+# docs/results.md shows the tables its studies' archives give (scripts/refresh_results.py; each
+# generated block names its archive).
 add_test(NAME results_page_matches_the_archive
     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/refresh_results.py --check
-            ${PROJECT_SOURCE_DIR}/docs/results.md ${PROJECT_SOURCE_DIR}/campaigns/results/paper_study)
+            ${PROJECT_SOURCE_DIR}/docs/results.md)
 set_tests_properties(results_page_matches_the_archive PROPERTIES LABELS python)
 
 # Campaigns (scripts/suspflow-campaign): expand, GNU parallel runs, resume, aggregate, the
