@@ -324,11 +324,17 @@ def markdown_table(points):
     return "\n".join(lines)
 
 
+def _g(x, spec):
+    """x in the format spec, but whole digits rather than an exponent below 1e6 (1170, not 1.17e+03)."""
+    text = format(x, spec)
+    return f"{x:.0f}" if "e+" in text and abs(x) < 1e6 else text
+
+
 def _pm(point, q, digits=".3g"):
     if point is None or q not in point.stats:
         return "–"
     err = point.error(q)
-    return f"{point.mean(q):{digits}}" + ("" if math.isnan(err) else f" ± {err:.2g}")
+    return _g(point.mean(q), digits) + ("" if math.isnan(err) else f" ± {_g(err, '.2g')}")
 
 
 def flow_pairs(points):

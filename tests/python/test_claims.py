@@ -209,6 +209,8 @@ class Claims(unittest.TestCase):
         self.assertEqual([r.split(" | ")[3] for r in rows], ["0 (extension)", "0.25", "0.5", "1 (shear)"])
         # kappa over two seeds at kappa -+ 1: std sqrt 2; lambda3 at -+ 2: 0 ± 2.8; no pressure: "–"
         self.assertEqual(rows[2], "| 0.54 | 1 | 0.05 | 0.5 | 2 | 40 ± 1.4 | – | 0 ± 2.8 | – | – | 3 ± 0 | – |")
+        # thousands print as whole numbers, not exponents (a thickened pressure: 1170 ± 193)
+        self.assertEqual((sa._g(1170.4, ".3g"), sa._g(193.2, ".2g"), sa._g(2.5e6, ".3g")), ("1170", "193", "2.5e+06"))
 
     def test_a_corrupt_contact_table_is_named(self):
         bad = tempfile.mkdtemp(prefix="suspflow_claims_bad_")
