@@ -17,7 +17,12 @@ the command line, or those it names after NAME, relative to the page's folder:
 
     <!-- generated: against ../campaigns/results/STUDY ../campaigns/results/REFERENCE -->
 
-(`against` always names its two.) The prose around the blocks is left alone: it must be reread
+(`against` always names its two.) `claims` also takes `network_z=Z`, the contacts per particle
+from which a point counts as above thickening (suspflow-analyze --claims --network-z Z):
+
+    <!-- generated: claims network_z=1 ../campaigns/results/STUDY -->
+
+The prose around the blocks is left alone: it must be reread
 when the numbers move. --check changes nothing and exits 1 when the page differs from what the
 archives give (a test keeps docs/results.md in step with its archives). Bad input: one line, exit 2.
 """
@@ -43,13 +48,28 @@ def count_text(points):
     return f"{total} runs archived ({per_seed})."
 
 
-# name: (the table or text of one archive's points, or of a study's and a reference's)
+def claims_text(points, network_z=suspflow_claims.NETWORK_Z):
+    return suspflow_claims.report(points, network_z).replace("\n### ", "\n#### ")
+
+
+def positive(name, text):
+    try:
+        x = float(text)
+    except ValueError:
+        x = float("nan")
+    if not 0 < x < float("inf"):
+        raise ValueError(f"{name}={text} is out of range; expected 0 < {name} < inf")
+    return x
+
+
+# name: (the table or text of one archive's points, or of a study's and a reference's;
+# how many archive sets it reads; its options, name=value in the marker, each with its parser)
 GENERATORS = {
-    "count": (count_text, 1),
-    "flows": (sa.flow_comparison_table, 1),
-    "claims": (lambda points: suspflow_claims.report(points).replace("\n### ", "\n#### "), 1),
-    "against": (sa.flow_comparison_against, 2),
-    "beta3": (sa.flow_type_table, 1),
+    "count": (count_text, 1, {}),
+    "flows": (sa.flow_comparison_table, 1, {}),
+    "claims": (claims_text, 1, {"network_z": positive}),
+    "against": (sa.flow_comparison_against, 2, {}),
+    "beta3": (sa.flow_type_table, 1, {}),
 }
 
 
@@ -68,8 +88,14 @@ def refresh(text, default_paths, page_dir="."):
         name, named = m.group(2), m.group(3).split()
         if name not in GENERATORS:
             raise ValueError(f"unknown generated block '{name}' (known: {', '.join(GENERATORS)})")
-        generate, sets = GENERATORS[name]
-        paths = [os.path.join(page_dir, x) for x in named]
+        generate, sets, known = GENERATORS[name]
+        options = {}
+        for key, value in (x.split("=", 1) for x in named if "=" in x):
+            if key not in known:
+                raise ValueError(f"generated block '{name}' has no option '{key}' "
+                                 f"(known: {', '.join(known) or 'none'})")
+            options[key] = known[key](key, value)
+        paths = [os.path.join(page_dir, x) for x in named if "=" not in x]
         if sets == 2:
             if len(paths) != 2:
                 raise ValueError(f"generated block '{name}' names {len(paths)} archives; it takes two "
@@ -78,7 +104,7 @@ def refresh(text, default_paths, page_dir="."):
         else:
             if not paths and not default_paths:
                 raise ValueError(f"generated block '{name}' names no archive, and none is given")
-            out = generate(points(paths or default_paths))
+            out = generate(points(paths or default_paths), **options)
         return m.group(1) + out.strip("\n") + "\n" + m.group(5)
     return BLOCK.sub(replace, text)
 

@@ -7,7 +7,9 @@ redone as seeds come in. Nothing here decides a claim: it prints the numbers and
 Errors: the standard error of a point's mean is the sem over seeds where a point has several
 runs (not below the runs' block sems / sqrt(M): two seeds can agree by chance), else the run's
 own block standard error (which can understate the run-to-run spread).
-"Below thickening" means no contact network in either flow: Z < NETWORK_Z contacts per particle.
+"Below thickening" means no contact network in either flow: Z < network_z contacts per particle
+(NETWORK_Z unless a caller sets it: with converged springs Z falls into two bands, and a
+threshold between them separates the frictional network from sparse lubricated contacts).
 """
 import math
 import os
@@ -16,7 +18,7 @@ import numpy as np
 
 from . import analysis as sa
 
-NETWORK_Z = 0.1  # contacts per particle from which a point counts as thickened (a network)
+NETWORK_Z = 0.1  # default contacts per particle from which a point counts as thickened (a network)
 
 
 def sem(point, q):
@@ -51,22 +53,22 @@ def weighted_mean(values, errors):
     return float(np.mean(v)), math.nan
 
 
-def thickening(ps):
+def thickening(ps, network_z=NETWORK_Z):
     """Lowest-rate kappa, the minimum over rates and its rate, highest-rate kappa, their rise
     (top / minimum) with its significance in combined errors, and the first rate with
-    Z >= NETWORK_Z; None where no point has kappa."""
+    Z >= network_z; None where no point has kappa."""
     kappas = [_value(p, "kappa") for p in ps]
     if not any(math.isfinite(k) for k, _ in kappas):
         return None
     i_min = int(np.nanargmin([k for k, _ in kappas]))
     (k_min, e_min), (k_top, e_top) = kappas[i_min], kappas[-1]
-    onset = next((p.rate for p in ps if p.mean("contacts_per_particle") >= NETWORK_Z), None)
+    onset = next((p.rate for p in ps if p.mean("contacts_per_particle") >= network_z), None)
     return {"low": kappas[0], "min": (k_min, e_min), "min_rate": ps[i_min].rate, "top": (k_top, e_top),
             "top_rate": ps[-1].rate, "rise": k_top / k_min, "z": (k_top - k_min) / math.hypot(e_min, e_top),
             "onset": onset}
 
 
-def ratio_points(shear_ps, ext_ps, below):
+def ratio_points(shear_ps, ext_ps, below, network_z=NETWORK_Z):
     """[(rate, kappa_ext / kappa_shear, its error)] where both flows are below (below=True) or
     both at or above (below=False) the network threshold."""
     ext_by_rate = {p.rate: p for p in ext_ps}
@@ -76,7 +78,7 @@ def ratio_points(shear_ps, ext_ps, below):
         if e is None or "kappa" not in s.stats or "kappa" not in e.stats:
             continue
         zs, ze = s.mean("contacts_per_particle"), e.mean("contacts_per_particle")
-        both_below, both_above = zs < NETWORK_Z and ze < NETWORK_Z, zs >= NETWORK_Z and ze >= NETWORK_Z
+        both_below, both_above = zs < network_z and ze < network_z, zs >= network_z and ze >= network_z
         if not (both_below if below else both_above):
             continue
         (ks, es), (ke, ee) = _value(s, "kappa"), _value(e, "kappa")
@@ -137,9 +139,9 @@ def _table(title, columns, rows, note=None):
     return head + ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)] + list(rows)
 
 
-def _thickening_rows(gs):
+def _thickening_rows(gs, network_z):
     for key, flow, ps in _per_flow(gs):
-        t = thickening(ps)
+        t = thickening(ps, network_z)
         if t is None:
             continue
         yield (f"| {_name(key)} | {flow} | {_pm(t['low'])} | {_pm(t['min'])} ({_f(t['min_rate'], 'g')}) | "
@@ -147,21 +149,21 @@ def _thickening_rows(gs):
                f"{_f(t['onset'], 'g') if t['onset'] is not None else 'none'} |")
 
 
-def _ratio_rows(gs):
+def _ratio_rows(gs, network_z):
     for key, flows, below, regime in _per_regime(gs):
-        rs = ratio_points(flows.get("shear", []), flows.get("extension", []), below)
+        rs = ratio_points(flows.get("shear", []), flows.get("extension", []), below, network_z)
         if rs:
             m, e = weighted_mean([r for _, r, _ in rs], [x for _, _, x in rs])
             yield (f"| {_name(key)} | {regime} | {', '.join(_f(r, 'g') for r, _, _ in rs)} | "
                    f"{', '.join(_f(x, '.3f') for _, x, _ in rs)} | {_pm((m, e), '.3f')} | {_f((m - 1) / e, '.1f')} |")
 
 
-def _order_rows(gs):
+def _order_rows(gs, network_z):
     for key, flows, below, regime in _per_regime(gs):
         cells = []
         for flow in ("shear", "extension"):
             vals = [_value(p, "order") for p in flows.get(flow, [])
-                    if "order" in p.stats and (p.mean("contacts_per_particle") < NETWORK_Z) == below]
+                    if "order" in p.stats and (p.mean("contacts_per_particle") < network_z) == below]
             cells.append(_pm(weighted_mean([v for v, _ in vals], [x for _, x in vals]), ".3f") if vals else "–")
         if cells != ["–", "–"]:
             yield f"| {_name(key)} | {regime} | {cells[0]} | {cells[1]} |"
@@ -178,11 +180,11 @@ def _angle_rows(gs):
                    f"{near} of {len(vals)} | {neg}, {len(vals) - neg} |")
 
 
-def _pressure_rows(gs):
+def _pressure_rows(gs, network_z):
     def span(xs):
         return f"{min(xs):.3g}–{max(xs):.3g}" if xs else "–"
     for key, flow, ps in _per_flow(gs):
-        pairs = [(p.mean("kappa") / p.mean("pressure"), p.mean("contacts_per_particle") >= NETWORK_Z)
+        pairs = [(p.mean("kappa") / p.mean("pressure"), p.mean("contacts_per_particle") >= network_z)
                  for p in ps if "kappa" in p.stats and "pressure" in p.stats]
         if pairs:
             values = [x for x, _ in pairs]
@@ -199,24 +201,24 @@ def _contact_rows(gs):
                        f"{_f(a['near'], '.3g')} | {_f(a['anisotropy'], '.2f')} | {_f(a['axis'], '.0f')} |")
 
 
-def report(points):
-    """Markdown: one table per claim."""
+def report(points, network_z=NETWORK_Z):
+    """Markdown: one table per claim; a point with Z >= network_z in both flows is above thickening."""
     gs = groups(points)
     out = [f"Groups: {len(gs)}; runs per point: "
-           + ", ".join(sorted({str(len(p.runs)) for p in points})) + f". Network: Z >= {NETWORK_Z}."]
+           + ", ".join(sorted({str(len(p.runs)) for p in points})) + f". Network: Z >= {network_z:g}."]
     out += _table("Thickening in both flows",
                   ["group", "flow", "kappa at lowest rate", "minimum (rate)", "kappa at highest rate",
-                   "top / minimum", "(top - min) / error", "network from rate"], _thickening_rows(gs))
+                   "top / minimum", "(top - min) / error", "network from rate"], _thickening_rows(gs, network_z))
     out += _table("Flow-type dependence: kappa_ext / kappa_shear",
-                  ["group", "regime", "rates", "ratios", "weighted mean", "(mean - 1) / error"], _ratio_rows(gs))
+                  ["group", "regime", "rates", "ratios", "weighted mean", "(mean - 1) / error"], _ratio_rows(gs, network_z))
     out += _table("Shear-induced order: the layer order parameter (systems/microstructure)",
-                  ["group", "regime", "order, shear", "order, extension"], _order_rows(gs))
+                  ["group", "regime", "order, shear", "order, extension"], _order_rows(gs, network_z))
     out += _table("Reorientation angle (deg)",
                   ["group", "flow", "weighted mean", "(mean) / error", "points within 2 errors of 0",
                    "negative, positive"], _angle_rows(gs))
     out += _table("Pressure against eps_dot kappa: eps_dot kappa / p (p in eta0 eps_dot)",
                   ["group", "flow", "below thickening: min–max", "above: min–max", "all rates: max / min"],
-                  _pressure_rows(gs))
+                  _pressure_rows(gs, network_z))
     out += _table("Contact chains to network: g_c(theta)",
                   ["group", "flow", "rate", "Z", "near contacts per particle", "anisotropy", "axis (deg)"],
                   _contact_rows(gs),

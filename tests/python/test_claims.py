@@ -192,6 +192,49 @@ class Claims(unittest.TestCase):
         finally:
             shutil.rmtree(folder)
 
+    def test_the_network_threshold_moves_points_between_the_regimes(self):
+        # Z is 0, 0, 0.5, 2 over the rates: from Z >= 1 only the top rate is above thickening
+        above = sc.ratio_points(self.group["shear"], self.group["extension"], False, network_z=1.0)
+        below = sc.ratio_points(self.group["shear"], self.group["extension"], True, network_z=1.0)
+        self.assertEqual([r for r, _, _ in above], [0.1])
+        self.assertEqual([r for r, _, _ in below], [0.002, 0.01, 0.05])
+        self.assertEqual(sc.thickening(self.group["shear"], network_z=1.0)["onset"], 0.1)
+        analyze = lambda *a: subprocess.run([sys.executable, os.path.join(SCRIPTS, "suspflow-analyze"), *a],
+                                            capture_output=True, text=True, timeout=60)
+        out = analyze("--claims", "--network-z", "1", self.tmp)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        self.assertIn("Network: Z >= 1.", out.stdout)
+        self.assertIn("| below thickening | 0.002, 0.01, 0.05 | 1.300, 1.300, 1.300 |", out.stdout)
+        self.assertIn("| above thickening | 0.1 | 1.300 |", out.stdout)
+        for bad, line in ((["--claims", "--network-z", "0"], "--network-z 0 is out of range; expected 0 < Z < inf"),
+                          (["--flows", "--network-z", "1"], "--network-z is for --claims")):
+            r = analyze(*bad, self.tmp)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn(line, r.stderr)
+        # the same through a results page's block, and a bad option named
+        refresh = os.path.join(SCRIPTS, "refresh_results.py")
+        call = lambda *a: subprocess.run([sys.executable, refresh, *a], capture_output=True, text=True, timeout=60)
+        page = os.path.join(self.tmp, "threshold.md")
+        with open(page, "w") as f:
+            f.write(f"<!-- generated: claims network_z=1 {self.tmp} -->\n<!-- end generated -->\n")
+        self.assertEqual(call(page).returncode, 0)
+        with open(page) as f:
+            text = f.read()
+        self.assertIn("Network: Z >= 1.", text)
+        self.assertIn("#### Flow-type dependence", text)
+        self.assertIn("| above thickening | 0.1 | 1.300 |", text)
+        for marker, line in (("claims network_z=0", "network_z=0 is out of range; expected 0 < network_z < inf"),
+                             ("claims depth=2", "generated block 'claims' has no option 'depth' (known: network_z)"),
+                             ("flows network_z=1", "generated block 'flows' has no option 'network_z' (known: none)")):
+            with open(page, "w") as f:
+                f.write(f"<!-- generated: {marker} {self.tmp} -->\nkept\n<!-- end generated -->\n")
+            r = call(page)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn(line, r.stderr)
+            with open(page) as f:
+                self.assertIn("\nkept\n", f.read())
+        os.remove(page)
+
     def test_the_flow_type_table_orders_points_by_beta3_and_names_its_ends(self):
         points = {}
         for flow, beta3, kappa in (("shear", None, 30.0), ("mixed", 0.5, 40.0), ("extension", None, 50.0),
