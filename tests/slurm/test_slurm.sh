@@ -59,7 +59,7 @@ munge -S "$SOCKET" -n | unmunge -S "$SOCKET" > /dev/null || fail "munged did not
 
 # One node, this machine, with its real CPU count; ports away from the defaults.
 HOST=$(hostname -s)
-CPUS=$(nproc)
+CPUS=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)   # nproc alone obeys the OpenMP limits a test run sets
 PORT=$((20000 + ($$ % 5000) * 2))
 cat > "$WORK/slurm.conf" <<EOF
 ClusterName=suspflowtest
