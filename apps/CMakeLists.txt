@@ -1,8 +1,8 @@
 add_executable(suspflow-init suspflow_init.cpp)
-target_link_libraries(suspflow-init PRIVATE suspflow_runtime CLI11::CLI11)
+target_link_libraries(suspflow-init PRIVATE suspflow_packing CLI11::CLI11)
 
 add_library(suspflow_run_app STATIC run_app.cpp)
-target_link_libraries(suspflow_run_app PUBLIC suspflow_systems CLI11::CLI11)
+target_link_libraries(suspflow_run_app PUBLIC suspflow_simulation CLI11::CLI11)
 # --version names the release and the build it came from.
 target_compile_definitions(suspflow_run_app PRIVATE SUSPFLOW_VERSION="${PROJECT_VERSION}"
     SUSPFLOW_BUILD="${CMAKE_BUILD_TYPE} build, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")

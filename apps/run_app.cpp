@@ -1,22 +1,19 @@
 #include "apps/run_app.hpp"
 
-#include "io/checkpoint.hpp"
-#include "io/configuration.hpp"
-#include "model/error.hpp"
-#include "runtime/interrupt.hpp"
-#include "runtime/run.hpp"
-#include "io/run_configuration.hpp"
-#include "io/run_lock.hpp"
-#include "io/run_output.hpp"
-#include "io/scene_parser.hpp"
-#include "io/scene_schema.hpp"
-#include "runtime/world_setup.hpp"
-#include "systems/schedule.hpp"
-#include "systems/solve.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/io/configuration.hpp"
+#include "engine/model/error.hpp"
+#include "engine/runtime/interrupt.hpp"
+#include "engine/simulation/run.hpp"
+#include "engine/io/run_configuration.hpp"
+#include "engine/io/run_lock.hpp"
+#include "engine/io/run_output.hpp"
+#include "engine/io/scene_parser.hpp"
+#include "engine/io/scene_schema.hpp"
+#include "engine/simulation/simulation.hpp"
+#include "engine/simulation/world_setup.hpp"
 
 #include <CLI/CLI.hpp>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
 
 #include <unistd.h>
 
@@ -24,6 +21,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -205,7 +203,7 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     }
 
     try {
-        if (const auto note = runtime::thicken_thin_generator_box(scene)) std::cerr << program_name << ": " << *note << '\n';
+        if (const auto note = simulation::thicken_thin_generator_box(scene)) std::cerr << program_name << ": " << *note << '\n';
     } catch (const model::Error& e) {
         std::cerr << program_name << ": " << e.what() << '\n';
         return 2;
@@ -225,7 +223,7 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     const std::string summary = scene.output.dir + "/summary.json";
     if (check) {
         try {
-            runtime::check_scene_configuration(scene);
+            simulation::check_scene_configuration(scene);
             // The folder as a run would find it: occupied needs --resume or --overwrite.
             if (!resume) io::refuse_occupied_run_folder(scene.output.dir, scene.output.overwrite);
         } catch (const model::Error& e) {
@@ -251,7 +249,7 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     // a run resumed from a checkpoint takes its particles from there instead.
     if (!(resume && io::has_checkpoint(scene.output.dir))) {
         try {
-            runtime::check_scene_configuration(scene);
+            simulation::check_scene_configuration(scene);
         } catch (const model::Error& e) {
             std::cerr << program_name << ": " << e.what() << '\n';
             return 2;
@@ -275,38 +273,29 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     }
 
     try {
-        const int n_threads = scene.numerics.threads > 0 ? scene.numerics.threads : tbb::info::default_concurrency();
-        tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n_threads));
-        systems::set_blas_threads(1);   // TBB owns the cores
-
-        io::Configuration config_data;
-        try {
-            // A resumed run takes its particles from the checkpoint: no packing to regenerate.
-            config_data = resume && io::has_checkpoint(scene.output.dir)
-                               ? io::checkpoint_configuration(scene.output.dir)
-                               : runtime::scene_configuration(scene);   // a bad configuration is bad input
+        io::Configuration configuration;
+        try {   // a bad configuration is bad input, found before the folder is written
+            configuration = simulation::starting_configuration(
+                scene, resume ? simulation::Start::checkpoint : simulation::Start::scene);
         } catch (const model::Error& e) {
             std::cerr << program_name << ": " << e.what() << '\n';
             return 2;
         }
-        components::World world;
-        runtime::setup_world(world, scene, config_data);
-        auto program = systems::make_program(scene, world);
+        const auto sim = std::make_unique<simulation::Simulation>(scene, configuration);
         if (print_schedule) {
-            std::cout << program->schedule_dot();
+            std::cout << sim->program().schedule_dot();
             return 0;
         }
-        io::prepare_run_folder(scene.output.dir, scene.output.overwrite || resume);
-        io::keep_configuration_in_run_folder(scene, scene.output.dir, resume);
+        const components::World& world = sim->world();
         std::cerr << program_name << ": " << flow_name << ", N = " << world.particles.size() << ", "
                   << held_text(scene) << ", strain " << scene.strain << ", kn " << io::resolved_kn(scene) << ", "
-                  << n_threads << " threads -> " << scene.output.dir << '\n';
+                  << sim->threads() << " threads -> " << scene.output.dir << '\n';
         runtime::watch_interrupts();
-        runtime::RunOptions options;
+        simulation::RunOptions options;
         options.resume = resume;
         options.retune = retune;
-        const auto result = runtime::run(scene, world, *program, std::cerr, options);
-        if (result.status == runtime::RunStatus::interrupted) return runtime::run_interrupted_status;
+        const auto result = sim->run(std::cerr, options);
+        if (result.status == simulation::RunStatus::interrupted) return runtime::run_interrupted_status;
         std::printf("%s: kappa/eta0 = %.4g +- %.2g (strain %.3g, %ld steps, %.1f s) -> %s/summary.json\n", flow_name,
                     result.kappa_mean, result.kappa_sem, world.clock.time, result.steps, result.wall_seconds,
                     scene.output.dir.c_str());

@@ -1,7 +1,7 @@
 // run_app.hpp: the shared main of suspflow-shear and suspflow-extension: CLI -> Scene -> Run.
 #pragma once
 
-#include "io/scene.hpp"
+#include "engine/io/scene.hpp"
 
 namespace apps {
 

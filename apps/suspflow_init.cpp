@@ -1,11 +1,11 @@
 // suspflow_init.cpp: the suspflow-init command: writes a random overlap-free configuration
-// (packing/packing.hpp, physics.md 12) to a file in the format of io/configuration.hpp.
+// (engine/packing/packing.hpp, physics.md 12) to a file in the format of engine/io/configuration.hpp.
 // Errors go to stderr as one "suspflow-init: <message>" line, exit status 2.
-#include "model/cell_geometry.hpp"
-#include "io/configuration.hpp"
-#include "model/error.hpp"
-#include "packing/packing.hpp"
-#include "io/scene.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/io/configuration.hpp"
+#include "engine/model/error.hpp"
+#include "engine/packing/packing.hpp"
+#include "engine/io/scene.hpp"
 
 #include <CLI/CLI.hpp>
 #include <oneapi/tbb/global_control.h>

@@ -2,7 +2,7 @@
 // generator seed 11; 5:5:2 box below N = 1000, 5:5:1 above), built once per size.
 #pragma once
 
-#include "packing/packing.hpp"
+#include "engine/packing/packing.hpp"
 
 #include <map>
 

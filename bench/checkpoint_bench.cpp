@@ -5,10 +5,8 @@
 // (tmp + fsync + rename), parse, and restore; counters: checkpoint_MB, bytes/particle,
 // step_s (one full step for scale).
 #include "bench/bench_support.hpp"
-#include "io/checkpoint.hpp"
-#include "runtime/world_setup.hpp"
-#include "systems/schedule.hpp"
-#include "systems/solve.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/simulation/simulation.hpp"
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -21,10 +19,10 @@
 namespace {
 
 struct Prepared {
-    io::Scene scene;
-    components::World world;
-    std::unique_ptr<runtime::StepProgram> program;
+    std::unique_ptr<simulation::Simulation> sim;
     double step_seconds = 0;
+    const io::Scene& scene() const { return sim->scene(); }
+    components::World& world() const { return sim->world(); }
 };
 
 Prepared& prepared(int n)
@@ -33,14 +31,16 @@ Prepared& prepared(int n)
     auto& p = cache[n];
     if (p) return *p;
     p = std::make_unique<Prepared>();
-    p->scene.rate = 0.02;
-    runtime::setup_world(p->world, p->scene, bench_support::packing(n));
-    p->program = systems::make_program(p->scene, p->world);
-    p->program->initialise(p->world);
-    p->world.integrator.next_stop = 1e300;
-    for (int k = 0; k < 19; ++k) p->program->step(p->world);
+    io::Scene scene;
+    scene.rate = 0.02;
+    p->sim = std::make_unique<simulation::Simulation>(scene, bench_support::packing(n));
+    components::World& world = p->world();
+    runtime::StepProgram& program = p->sim->program();
+    program.initialise(world);
+    world.integrator.next_stop = 1e300;
+    for (int k = 0; k < 19; ++k) program.step(world);
     const auto t0 = std::chrono::steady_clock::now();
-    p->program->step(p->world);
+    program.step(world);
     p->step_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return *p;
 }
@@ -48,7 +48,7 @@ Prepared& prepared(int n)
 void counters(benchmark::State& state, const Prepared& p, std::size_t bytes)
 {
     state.counters["checkpoint_MB"] = static_cast<double>(bytes) / 1e6;
-    state.counters["bytes/particle"] = static_cast<double>(bytes) / static_cast<double>(p.world.particles.size());
+    state.counters["bytes/particle"] = static_cast<double>(bytes) / static_cast<double>(p.world().particles.size());
     state.counters["step_s"] = p.step_seconds;
 }
 
@@ -58,7 +58,7 @@ void serialise(benchmark::State& state)
     auto& p = prepared(static_cast<int>(state.range(0)));
     io::LoopState loop;
     std::string bytes;   // reused, as in the run loop
-    for (auto _ : state) io::serialize_checkpoint(p.world, loop, "scene", bytes);
+    for (auto _ : state) io::serialize_checkpoint(p.world(), loop, "scene", bytes);
     counters(state, p, bytes.size());
 }
 
@@ -66,7 +66,7 @@ void write(benchmark::State& state)
 {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     auto& p = prepared(static_cast<int>(state.range(0)));
-    const std::string bytes = io::serialize_checkpoint(p.world, io::LoopState{}, "scene");
+    const std::string bytes = io::serialize_checkpoint(p.world(), io::LoopState{}, "scene");
     const auto dir = std::filesystem::temp_directory_path() / "suspflow_checkpoint_bench";
     std::filesystem::create_directories(dir);
     for (auto _ : state) io::write_checkpoint(dir.string(), bytes);
@@ -78,14 +78,12 @@ void parse_and_restore(benchmark::State& state)
 {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     auto& p = prepared(static_cast<int>(state.range(0)));
-    const std::string bytes = io::serialize_checkpoint(p.world, io::LoopState{}, "scene");
-    components::World world;
-    runtime::setup_world(world, p.scene, bench_support::packing(static_cast<int>(state.range(0))));
-    auto program = systems::make_program(p.scene, world);
+    const std::string bytes = io::serialize_checkpoint(p.world(), io::LoopState{}, "scene");
+    simulation::Simulation target(p.scene(), bench_support::packing(static_cast<int>(state.range(0))));
     for (auto _ : state) {
         io::LoopState loop;
-        io::parse_checkpoint(bytes, "bench", "scene", world, loop);
-        program->restore(world);
+        io::parse_checkpoint(bytes, "bench", "scene", target.world(), loop);
+        target.program().restore(target.world());
     }
     counters(state, p, bytes.size());
 }

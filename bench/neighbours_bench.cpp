@@ -3,8 +3,8 @@
 // Arguments: N, threads, flow (0 shear, 1 extension); names carry "/N/" for the smoke filter.
 #include "systems/neighbours.hpp"
 
-#include "model/cell_geometry.hpp"
-#include "model/flow_setup.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/model/flow_setup.hpp"
 
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>

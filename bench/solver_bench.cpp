@@ -6,8 +6,7 @@
 // block-Jacobi preconditioner of the iterative paths as counters (the inputs and calibration of
 // the automatic solver's cost model, solve.hpp).  Args: N, ordering.
 #include "bench/bench_support.hpp"
-#include "runtime/world_setup.hpp"
-#include "systems/schedule.hpp"
+#include "engine/simulation/simulation.hpp"
 #include "systems/shared/block_incomplete_cholesky.hpp"
 #include "systems/solve.hpp"
 
@@ -30,19 +29,17 @@ components::World stepped_world(int n)
 {
     io::Scene scene;
     scene.rate = 0.02;
-    components::World world;
-    runtime::setup_world(world, scene, bench_support::packing(n));
-    auto program = systems::make_program(scene, world);
-    program->initialise(world);
+    simulation::Simulation sim(scene, bench_support::packing(n));
+    components::World& world = sim.world();
+    sim.program().initialise(world);
     world.integrator.next_stop = 1e300;
-    for (int k = 0; k < 20; ++k) program->step(world);
+    for (int k = 0; k < 20; ++k) sim.program().step(world);
     return world;
 }
 
 void factorise(benchmark::State& state)
 {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
-    systems::set_blas_threads(1);
     static std::map<int, components::World> worlds;
     const int n = static_cast<int>(state.range(0));
     if (!worlds.count(n)) worlds.emplace(n, stepped_world(n));

@@ -4,8 +4,7 @@
 // Args: N, flow (0 shear, 1 extension), threads, solver (0 direct, 1 pcg, 2 block-Jacobi,
 // 3 incomplete Cholesky: the iterations of the default "auto" before any switch).
 #include "bench/bench_support.hpp"
-#include "runtime/world_setup.hpp"
-#include "systems/schedule.hpp"
+#include "engine/simulation/simulation.hpp"
 #include "systems/solve.hpp"
 
 #include <benchmark/benchmark.h>
@@ -46,15 +45,14 @@ model::Solver solver_of(long k)
 
 void run_steps(benchmark::State& state, int n, bool shear, model::Solver solver)
 {
-    systems::set_blas_threads(blas_threads());
     state.counters["blas_threads"] = blas_threads();
     io::Scene scene;
     scene.flow = shear ? model::FlowType::shear : model::FlowType::extension;
     scene.rate = 0.02;
     scene.numerics.solver = solver;
-    components::World world;
-    runtime::setup_world(world, scene, bench_support::packing(n));
-    auto program = systems::make_program(scene, world);
+    simulation::Simulation sim(scene, bench_support::packing(n), blas_threads());
+    components::World& world = sim.world();
+    runtime::StepProgram* program = &sim.program();
     program->initialise(world);
     world.integrator.next_stop = 1e300;
     for (int k = 0; k < 3; ++k) program->step(world);   // warm up: first analysis, allocations

@@ -3,7 +3,7 @@
 pybind11_add_module(suspflow_core MODULE core.cpp)
 set_target_properties(suspflow_core PROPERTIES OUTPUT_NAME _core
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/suspflow)
-target_link_libraries(suspflow_core PRIVATE suspflow_systems)
+target_link_libraries(suspflow_core PRIVATE suspflow_simulation)
 
 file(GLOB package_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/suspflow/*.py)
 set(package_stamp ${PROJECT_BINARY_DIR}/python/package.stamp)

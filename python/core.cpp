@@ -3,26 +3,23 @@
 // same outputs), step() advances the state without outputs, and the arrays are read-only numpy
 // views of the engine's memory.  The GIL is released while the engine steps; Ctrl-C stops a run
 // at the end of the step with a checkpoint, as SIGINT stops the apps.
-#include "io/checkpoint.hpp"
-#include "io/configuration.hpp"
-#include "model/error.hpp"
-#include "runtime/run.hpp"
-#include "io/run_configuration.hpp"
-#include "io/run_lock.hpp"
-#include "io/run_output.hpp"
-#include "io/scene_parser.hpp"
-#include "runtime/state_checks.hpp"
-#include "model/units.hpp"
-#include "runtime/world_setup.hpp"
-#include "systems/schedule.hpp"
-#include "systems/solve.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/io/configuration.hpp"
+#include "engine/model/error.hpp"
+#include "engine/simulation/run.hpp"
+#include "engine/io/run_configuration.hpp"
+#include "engine/io/run_lock.hpp"
+#include "engine/io/run_output.hpp"
+#include "engine/io/scene_parser.hpp"
+#include "engine/simulation/state_checks.hpp"
+#include "engine/model/units.hpp"
+#include "engine/simulation/simulation.hpp"
+#include "engine/simulation/world_setup.hpp"
 
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
 
 #include <cmath>
 #include <filesystem>
@@ -64,46 +61,46 @@ public:
     Simulation(const std::string& text, const std::string& source, const std::string& path,
                const std::vector<std::string>& overrides)
     {
-        scene_ = path.empty() ? io::parse_scene_text(text, source, overrides)
-                              : io::parse_scene_file(path, overrides);
-        if (const auto note = runtime::thicken_thin_generator_box(scene_)) notes_.push_back(*note);
-        runtime::check_scene_configuration(scene_);
-        configuration_ = runtime::scene_configuration(scene_);
-        build();
+        io::Scene scene = path.empty() ? io::parse_scene_text(text, source, overrides)
+                                       : io::parse_scene_file(path, overrides);
+        if (const auto note = simulation::thicken_thin_generator_box(scene)) notes_.push_back(*note);
+        simulation::check_scene_configuration(scene);
+        sim_ = std::make_unique<simulation::Simulation>(std::move(scene));
     }
 
-    const io::Scene& scene() const { return scene_; }
-    components::World& world() { return world_; }
+    const io::Scene& scene() const { return sim_->scene(); }
+    components::World& world() { return sim_->world(); }
 
     // The apps' run: the scene's folder, its outputs, a checkpoint at Ctrl-C.  Returns the
     // run's status ("complete", "interrupted") and its kappa.
     py::dict run(double strain, bool resume, const std::function<void(double)>& progress, bool verbose)
     {
         if (stepped_) throw model::Error("run(): step() has moved this simulation; make a new Simulation to run the scene");
-        if (strain > 0 && strain != scene_.strain) {   // as --strain would set it
-            if (!scene_.stages.empty()) throw model::Error("run(strain=...): a sequence lasts its stages' strains");
-            if (scene_.output.transient && *scene_.output.transient >= strain)
+        io::Scene& scene = sim_->scene();   // until a resume rebuilds the simulation
+        if (strain > 0 && strain != scene.strain) {   // as --strain would set it
+            if (!scene.stages.empty()) throw model::Error("run(strain=...): a sequence lasts its stages' strains");
+            if (scene.output.transient && *scene.output.transient >= strain)
                 throw model::Error("run(strain=" + std::to_string(strain) + "): output.transient = " +
-                                    std::to_string(*scene_.output.transient) + " is out of range; expected 0 <= transient < strain");
-            scene_.strain = strain;
+                                    std::to_string(*scene.output.transient) + " is out of range; expected 0 <= transient < strain");
+            scene.strain = strain;
         } else if (!(strain >= 0) || std::isinf(strain)) {
             throw model::Error("run(strain=" + std::to_string(strain) + "): expected strain > 0");
         }
-        const std::string summary = scene_.output.dir + "/summary.json";
+        const std::string summary = scene.output.dir + "/summary.json";
         py::dict out;
         if (resume && std::filesystem::exists(summary)) {
             out["status"] = "complete already";
             return out;
         }
-        io::RunFolderLock lock(scene_.output.dir);
-        if (resume && io::has_checkpoint(scene_.output.dir)) {   // the particles come from the checkpoint
-            configuration_ = io::checkpoint_configuration(scene_.output.dir);
-            build();
+        io::RunFolderLock lock(scene.output.dir);
+        if (resume && io::has_checkpoint(scene.output.dir)) {   // the particles come from the checkpoint
+            io::Scene kept = scene;
+            sim_.reset();
+            sim_ = std::make_unique<simulation::Simulation>(std::move(kept), simulation::Start::checkpoint);
         }
-        io::prepare_run_folder(scene_.output.dir, scene_.output.overwrite || resume);
-        io::keep_configuration_in_run_folder(scene_, scene_.output.dir, resume);
+        const std::string dir = sim_->scene().output.dir;
         bool interrupted = false;
-        runtime::RunOptions options;
+        simulation::RunOptions options;
         options.resume = resume;
         options.terminal_progress = verbose;
         options.stop_requested = [&] { return interrupted; };
@@ -116,15 +113,15 @@ public:
             if (progress && world.integrator.landed_on_stop) progress(world.clock.time);
         };
         std::ostringstream quiet;
-        runtime::RunResult result;
+        simulation::RunResult result;
         {
             py::gil_scoped_release released;
-            result = runtime::run(scene_, world_, *program_, verbose ? static_cast<std::ostream&>(std::cerr) : quiet, options);
+            result = sim_->run(verbose ? static_cast<std::ostream&>(std::cerr) : quiet, options);
         }
         ran_ = true;
-        if (result.status == runtime::RunStatus::interrupted) {
-            const std::string message = "interrupted at strain " + std::to_string(world_.clock.time) +
-                                        ": checkpoint written to " + scene_.output.dir +
+        if (result.status == simulation::RunStatus::interrupted) {
+            const std::string message = "interrupted at strain " + std::to_string(sim_->world().clock.time) +
+                                        ": checkpoint written to " + dir +
                                         "/checkpoint.bin; run(resume=True) continues";
             PyErr_SetString(PyExc_KeyboardInterrupt, message.c_str());
             throw py::error_already_set();
@@ -142,16 +139,18 @@ public:
     {
         if (ran_) throw model::Error("step(): run() has finished this simulation's run; make a new Simulation");
         py::gil_scoped_release released;
+        auto& program = sim_->program();
+        auto& world = sim_->world();
         if (!initialised_) {
-            program_->initialise(world_);
-            program_->evaluate(world_);
+            program.initialise(world);
+            program.evaluate(world);
             initialised_ = true;
         }
         for (long k = 0; k < n; ++k) {
-            world_.integrator.next_stop = std::numeric_limits<double>::infinity();
-            program_->request_stress(true);
-            program_->step(world_);
-            runtime::check_state(world_, scene_);
+            world.integrator.next_stop = std::numeric_limits<double>::infinity();
+            program.request_stress(true);
+            program.step(world);
+            simulation::check_state(world, sim_->scene());
         }
         stepped_ = true;
     }
@@ -159,24 +158,9 @@ public:
     const std::vector<std::string>& notes() const { return notes_; }
 
 private:
-    io::Scene scene_;
-    io::Configuration configuration_;
-    components::World world_;
-    std::unique_ptr<runtime::StepProgram> program_;
-    std::unique_ptr<tbb::global_control> threads_;
+    std::unique_ptr<simulation::Simulation> sim_;
     std::vector<std::string> notes_;
     bool initialised_ = false, stepped_ = false, ran_ = false;
-
-    void build()
-    {
-        const int n = scene_.numerics.threads > 0 ? scene_.numerics.threads : tbb::info::default_concurrency();
-        threads_ = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                         static_cast<std::size_t>(n));
-        systems::set_blas_threads(1);   // TBB owns the cores, as in the apps
-        world_ = components::World{};
-        runtime::setup_world(world_, scene_, configuration_);
-        program_ = systems::make_program(scene_, world_);
-    }
 };
 
 }  // namespace

@@ -16,4 +16,4 @@ add_library(suspflow_systems
     stress.cpp
 )
 target_include_directories(suspflow_systems PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(suspflow_systems PUBLIC suspflow_runtime PRIVATE CHOLMOD::CHOLMOD)
+target_link_libraries(suspflow_systems PUBLIC suspflow_runtime suspflow_model PRIVATE CHOLMOD::CHOLMOD)

@@ -1,7 +1,7 @@
 #include "systems/contacts.hpp"
 
 #include "systems/shared/contact_stiffness.hpp"
-#include "model/resistance_functions.hpp"
+#include "engine/model/resistance_functions.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -7,9 +7,9 @@
 // load, spring forces and stiffnesses.
 #pragma once
 
-#include "runtime/access.hpp"
+#include "engine/runtime/access.hpp"
 #include "components/world.hpp"
-#include "model/laws.hpp"
+#include "engine/model/laws.hpp"
 
 #include <string_view>
 

@@ -1,6 +1,6 @@
 #include "systems/deform.hpp"
 
-#include "model/cell_geometry.hpp"
+#include "engine/model/cell_geometry.hpp"
 
 namespace systems {
 

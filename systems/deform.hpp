@@ -4,7 +4,7 @@
 // Reads the flow and the pending dt; writes cell and clock.
 #pragma once
 
-#include "runtime/access.hpp"
+#include "engine/runtime/access.hpp"
 #include "components/world.hpp"
 
 #include <string_view>

@@ -1,6 +1,6 @@
 #include "systems/integrate.hpp"
 
-#include "model/cell_geometry.hpp"
+#include "engine/model/cell_geometry.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -6,8 +6,8 @@
 // remap when due, wrap.   EulerMove (8.4): X + U dt, remap, wrap.
 #pragma once
 
-#include "runtime/access.hpp"
-#include "model/choices.hpp"
+#include "engine/runtime/access.hpp"
+#include "engine/model/choices.hpp"
 #include "components/world.hpp"
 
 #include <optional>

@@ -1,6 +1,6 @@
 #include "systems/lubrication.hpp"
 
-#include "model/resistance_functions.hpp"
+#include "engine/model/resistance_functions.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

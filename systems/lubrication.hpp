@@ -4,9 +4,9 @@
 // Reads pair geometry/state and radii; writes the resistance blocks and the strain load.
 #pragma once
 
-#include "runtime/access.hpp"
-#include "model/choices.hpp"
-#include "model/laws.hpp"
+#include "engine/runtime/access.hpp"
+#include "engine/model/choices.hpp"
+#include "engine/model/laws.hpp"
 #include "components/world.hpp"
 
 #include <string_view>

@@ -1,7 +1,7 @@
 #include "systems/microstructure.hpp"
 
-#include "model/cell_geometry.hpp"
-#include "runtime/parallel.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/runtime/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>

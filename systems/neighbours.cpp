@@ -1,7 +1,7 @@
 #include "systems/neighbours.hpp"
 
-#include "model/cell_geometry.hpp"
-#include "model/error.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/model/error.hpp"
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -58,18 +58,10 @@ struct ReducedLattice {
 
 ReducedLattice reduce(const Cell& cell)
 {
-    Eigen::Vector3d u = cell.basis.col(0), v = cell.basis.col(1);
-    const Eigen::Vector3d w = cell.basis.col(2);
-    if (v.squaredNorm() < u.squaredNorm()) std::swap(u, v);
-    for (int iteration = 0; iteration < 200; ++iteration) {
-        v -= std::round(u.dot(v) / u.squaredNorm()) * u;
-        if (v.squaredNorm() >= u.squaredNorm()) break;
-        std::swap(u, v);
-    }
+    const Eigen::Matrix3d reduced = model::gauss_reduced_basis(cell.basis);
+    const Eigen::Vector3d u = reduced.col(0), v = reduced.col(1), w = reduced.col(2);
     ReducedLattice lattice;
-    lattice.basis.col(0) = u;
-    lattice.basis.col(1) = v;
-    lattice.basis.col(2) = w;
+    lattice.basis = reduced;
     lattice.inverse = lattice.basis.inverse();
     const double volume = std::abs(lattice.basis.determinant());
     lattice.height = Eigen::Vector3d(volume / v.cross(w).norm(), volume / w.cross(u).norm(),

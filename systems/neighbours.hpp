@@ -3,9 +3,9 @@
 // Reads position, radius, cell; writes pair_list, pair_geometry, pair_state (history carried by (i, j)).
 #pragma once
 
-#include "runtime/access.hpp"
+#include "engine/runtime/access.hpp"
 #include "components/world.hpp"
-#include "model/pair_range.hpp"   // model::tracking_range(ai, aj, h_max), r_c of physics.md 4.2
+#include "engine/model/pair_range.hpp"   // model::tracking_range(ai, aj, h_max), r_c of physics.md 4.2
 
 #include <Eigen/Core>
 #include <cstdint>

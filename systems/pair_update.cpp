@@ -1,7 +1,7 @@
 #include "systems/pair_update.hpp"
 
-#include "model/cell_geometry.hpp"
-#include "model/pair_range.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/model/pair_range.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -5,9 +5,9 @@
 // Reads positions, radii, cell, velocities, integrator state; writes pair geometry and state.
 #pragma once
 
-#include "runtime/access.hpp"
+#include "engine/runtime/access.hpp"
 #include "components/world.hpp"
-#include "model/laws.hpp"
+#include "engine/model/laws.hpp"
 
 #include <string_view>
 

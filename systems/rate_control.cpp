@@ -1,6 +1,6 @@
 #include "systems/rate_control.hpp"
 
-#include "model/units.hpp"
+#include "engine/model/units.hpp"
 #include "systems/shared/solution_velocities.hpp"
 
 #include <algorithm>

@@ -9,7 +9,7 @@
 // Reads the split solution and the stress of this solve; writes the rate, velocities, solution, stress.
 #pragma once
 
-#include "runtime/access.hpp"
+#include "engine/runtime/access.hpp"
 #include "components/world.hpp"
 
 #include <string_view>

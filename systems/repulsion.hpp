@@ -3,8 +3,8 @@
 // Reads pair geometry/state, radii and the rate; writes the repulsive force magnitudes.
 #pragma once
 
-#include "runtime/access.hpp"
-#include "model/laws.hpp"
+#include "engine/runtime/access.hpp"
+#include "engine/model/laws.hpp"
 #include "components/world.hpp"
 
 #include <string_view>

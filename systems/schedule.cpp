@@ -1,7 +1,7 @@
 #include "systems/schedule.hpp"
 
-#include "runtime/pipeline.hpp"
-#include "model/stiffness.hpp"
+#include "engine/runtime/pipeline.hpp"
+#include "engine/model/stiffness.hpp"
 #include "systems/contacts.hpp"
 #include "systems/deform.hpp"
 #include "systems/integrate.hpp"
@@ -27,55 +27,53 @@ using NodeId = Pipeline::NodeId;
 
 class Program final : public runtime::StepProgram {
 public:
-    Program(const io::Scene& scene, components::World& world, bool serial) : world_(world)
+    Program(const ScheduleOptions& o, components::World& world, bool serial) : world_(world)
     {
-        const auto& ph = scene.physics;
-        physics_ = ph;
-        world.stiffness = io::initial_stiffness(scene);
-        law_.contacts = ph.contacts;
-        law_.friction = ph.contacts && ph.mu_static > 0;
-        law_.mu_static = ph.mu_static;
-        law_.mu_dynamic = ph.mu_dynamic;
+        lubrication_choice_ = o.lubrication;
+        world.stiffness = o.initial_stiffness;
+        law_.contacts = o.contacts;
+        law_.friction = o.contacts && o.mu_static > 0;
+        law_.mu_static = o.mu_static;
+        law_.mu_dynamic = o.mu_dynamic;
 
-        neighbours_.skin = scene.numerics.skin;
-        neighbours_.lub_max_gap = ph.lub_max_gap;
-        const bool euler = scene.numerics.integrator == model::Integrator::euler;
-        implicit_ = ph.contacts && scene.numerics.contact_integrator == model::ContactIntegrator::implicit_springs;
+        neighbours_.skin = o.skin;
+        neighbours_.lub_max_gap = o.lubrication.h_max;
+        const bool euler = o.integrator == model::Integrator::euler;
+        implicit_ = o.contacts && o.contact_integrator == model::ContactIntegrator::implicit_springs;
         law_.restick_on_reversal = implicit_;
         contacts_.implicit_springs = implicit_;
         corrector_contacts_.implicit_springs = implicit_;
         corrector_contacts_.corrector = true;
         take_stiffness(world.stiffness);
-        repulsion_.law.length = ph.repulsion_length;
-        repulsion_.law.prefactor = ph.repulsion_prefactor;
-        with_repulsion_ = ph.repulsion;
-        with_contacts_ = ph.contacts;
+        repulsion_.law.length = o.repulsion_length;
+        repulsion_.law.prefactor = o.repulsion_prefactor;
+        with_repulsion_ = o.repulsion;
+        with_contacts_ = o.contacts;
 
         SolveOptions so;
-        so.drag = ph.drag;
+        so.drag = o.drag;
         // With squeeze-only lubrication and no friction no torque couples to anything.
-        so.rotations = !scene.numerics.elide || ph.lubrication == model::LubricationModel::tangential || law_.friction;
-        so.ordering = scene.numerics.ordering;
-        so.solver = scene.numerics.solver;
-        so.tolerance = scene.numerics.solver_tolerance;
-        so.refactor_iterations = scene.numerics.refactor_iterations;
-        so.switch_iterations = scene.numerics.switch_iterations;
+        so.rotations = !o.elide || o.lubrication.model == model::LubricationModel::tangential || law_.friction;
+        so.ordering = o.ordering;
+        so.solver = o.solver;
+        so.tolerance = o.solver_tolerance;
+        so.refactor_iterations = o.refactor_iterations;
+        so.switch_iterations = o.switch_iterations;
         so.implicit_springs = implicit_;
         solve_ = Solve(so);
 
         stress_.volume = world.cell.volume();
         stress_.when = Stress::When::step_head;
-        for (const io::Stage& st : io::run_stages(scene))
-            stress_control_ = stress_control_ || st.control == model::Control::stress;
+        stress_control_ = o.stress_control;
         stress_.rate_split = stress_control_;
-        control_.disp_max = scene.numerics.disp_max;
-        control_.dt_min = scene.numerics.dt_min;
-        control_.dt_max = scene.numerics.dt_max;
-        control_.fixed_dt = scene.numerics.fixed_dt;
+        control_.disp_max = o.disp_max;
+        control_.dt_min = o.dt_min;
+        control_.dt_max = o.dt_max;
+        control_.fixed_dt = o.fixed_dt;
         euler_ = euler;
         drag_ = so.drag;
-        spring_dt_bound_ = io::resolved_spring_dt_bound(scene);
-        if (ph.contacts) bound_springs(scene, world);
+        spring_dt_bound_ = o.spring_dt_bound;
+        if (o.contacts) bound_springs(o, world);
 
         for (Pipeline* p : {&init_, &eval_, &step_, &restore_}) p->set_serial(serial);
         build_init();
@@ -109,7 +107,7 @@ public:
     void stiffness_changed(components::World& world) override
     {
         take_stiffness(world.stiffness);
-        if (physics_.contacts) bound_springs_by(world);
+        if (with_contacts_) bound_springs_by(world);
         restore_.run();
     }
     std::vector<std::string> warnings() const override { return warnings_; }
@@ -118,7 +116,7 @@ public:
 
 private:
     components::World& world_;
-    io::PhysicsSpec physics_;
+    model::LubricationChoice lubrication_choice_;
     model::ContactLaw law_;
     Neighbours neighbours_;
     Lubrication lubrication_;
@@ -154,7 +152,7 @@ private:
     {
         law_.kn = k.kn;
         law_.kt = k.kt;
-        lubrication_.law = io::make_lubrication_law(physics_, k.kn);
+        lubrication_.law = model::lubrication_law(lubrication_choice_, k.kn);
         contacts_.law = corrector_contacts_.law = law_;
         contacts_.dashpot = corrector_contacts_.dashpot = lubrication_.law;
     }
@@ -182,14 +180,14 @@ private:
 
     // The bound, and with explicit springs one warning when a fixed or minimum step passes the
     // stability limit.
-    void bound_springs(const io::Scene& scene, const components::World& world)
+    void bound_springs(const ScheduleOptions& o, const components::World& world)
     {
         const SpringRate worst = bound_springs_by(world);
         if (!(worst.rate > 0)) return;
         if (implicit_) return;
-        const double forced = scene.numerics.fixed_dt ? *scene.numerics.fixed_dt : scene.numerics.dt_min;
+        const double forced = o.fixed_dt ? *o.fixed_dt : o.dt_min;
         if (forced * worst.rate <= 2.0) return;
-        const char* key = scene.numerics.fixed_dt ? "numerics.fixed_dt" : "numerics.dt_min";
+        const char* key = o.fixed_dt ? "numerics.fixed_dt" : "numerics.dt_min";
         char line[512];
         std::snprintf(line, sizeof line,
                       "warning: explicit springs are unresolved: %s = %.3g gives kt*M_t*dt = %.3g and "
@@ -344,9 +342,9 @@ private:
 
 }  // namespace
 
-std::unique_ptr<runtime::StepProgram> make_program(const io::Scene& scene, components::World& world, bool serial)
+std::unique_ptr<runtime::StepProgram> make_program(const ScheduleOptions& options, components::World& world, bool serial)
 {
-    return std::make_unique<Program>(scene, world, serial);
+    return std::make_unique<Program>(options, world, serial);
 }
 
 }  // namespace systems

@@ -1,17 +1,48 @@
 // schedule.hpp: the one file that knows every system; it wires the step graph of a scene
-// (design.md 6): the systems the scene needs, and the edges of the data dependencies.
+// (design.md 6): the systems the options need, and the edges of the data dependencies.
+// The options are the scene's choices as the systems take them; engine/simulation translates
+// a scene into them, so that no system reads the scene itself.
 #pragma once
 
-#include "runtime/program.hpp"
-#include "io/scene.hpp"
+#include "engine/model/choices.hpp"
+#include "engine/model/laws.hpp"
+#include "engine/runtime/program.hpp"
+#include "components/stiffness.hpp"
 #include "components/world.hpp"
 
 #include <memory>
+#include <optional>
 
 namespace systems {
 
-// Builds the program for `scene` over `world` (which must already hold particles, cell, flow).
-std::unique_ptr<runtime::StepProgram> make_program(const io::Scene& scene, components::World& world,
+struct ScheduleOptions {
+    // Physics (physics.md 5-8).
+    model::LubricationChoice lubrication;
+    double drag = 1.0;
+    bool repulsion = true;
+    double repulsion_length = 0.02;
+    model::RepulsionPrefactor repulsion_prefactor = model::RepulsionPrefactor::derjaguin;
+    bool contacts = true;
+    double mu_static = 1.0, mu_dynamic = 1.0;
+    components::ContactStiffness initial_stiffness;   // the stiffnesses the run starts from
+    bool stress_control = false;                      // some stage holds the stress: rate control is wired
+    // Numerics (physics.md 8-9, 14).
+    model::Integrator integrator = model::Integrator::predictor_corrector;
+    model::ContactIntegrator contact_integrator = model::ContactIntegrator::implicit_springs;
+    double spring_dt_bound = 4.0;                     // dt <= bound / Lambda, 0 = none
+    double disp_max = 1e-3, dt_min = 0.0, dt_max = 2e-4;
+    std::optional<double> fixed_dt;
+    double skin = 0.2;
+    model::Ordering ordering = model::Ordering::automatic;
+    model::Solver solver = model::Solver::automatic;
+    double solver_tolerance = 1e-4;
+    int refactor_iterations = 8;
+    int switch_iterations = 0;
+    bool elide = true;
+};
+
+// Builds the program for `options` over `world` (which must already hold particles, cell, flow).
+std::unique_ptr<runtime::StepProgram> make_program(const ScheduleOptions& options, components::World& world,
                                                   bool serial = false);
 
 }  // namespace systems

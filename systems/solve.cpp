@@ -1,6 +1,6 @@
 #include "systems/solve.hpp"
 
-#include "model/error.hpp"
+#include "engine/model/error.hpp"
 #include "systems/shared/contact_stiffness.hpp"
 #include "systems/shared/solution_velocities.hpp"
 

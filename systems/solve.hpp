@@ -22,8 +22,8 @@
 // Reads pair list and geometry, resistance, loads, radii, the step; writes the linear system and the velocities.
 #pragma once
 
-#include "runtime/access.hpp"
-#include "model/choices.hpp"
+#include "engine/runtime/access.hpp"
+#include "engine/model/choices.hpp"
 #include "components/world.hpp"
 #include "systems/shared/block_incomplete_cholesky.hpp"
 #include "systems/shared/block_jacobi.hpp"

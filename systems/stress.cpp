@@ -1,9 +1,9 @@
 #include "systems/stress.hpp"
 
-#include "runtime/parallel.hpp"
-#include "model/units.hpp"
+#include "engine/runtime/parallel.hpp"
+#include "engine/model/units.hpp"
 #include "systems/shared/contact_stiffness.hpp"
-#include "model/resistance_functions.hpp"
+#include "engine/model/resistance_functions.hpp"
 
 #include <algorithm>
 

@@ -8,7 +8,7 @@
 // Reads pair geometry/state, resistance, loads, the split solution; writes the stress.
 #pragma once
 
-#include "runtime/access.hpp"
+#include "engine/runtime/access.hpp"
 #include "components/world.hpp"
 
 #include <string_view>

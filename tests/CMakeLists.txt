@@ -3,7 +3,7 @@ include(GoogleTest)
 # One gtest binary per layer keeps link time low; tests mirror the source tree.
 function(suspflow_test_binary name)
     add_executable(${name} ${ARGN})
-    target_link_libraries(${name} PRIVATE suspflow_systems GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+    target_link_libraries(${name} PRIVATE suspflow_simulation GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
     target_compile_definitions(${name} PRIVATE
         SUSPFLOW_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/reference"
         SUSPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -11,16 +11,19 @@ function(suspflow_test_binary name)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-suspflow_test_binary(model_io_runtime_tests
-    model/cell_geometry_test.cpp
-    model/mixed_cell_test.cpp
-    model/response_functions_test.cpp
-    model/stiffness_feedback_test.cpp
-    io/configuration_test.cpp
-    io/scene_parser_test.cpp
-    io/scene_schema_test.cpp
-    packing/packing_test.cpp
-    runtime/pipeline_test.cpp
+suspflow_test_binary(engine_tests
+    engine/model/cell_geometry_test.cpp
+    engine/model/mixed_cell_test.cpp
+    engine/model/resistance_functions_test.cpp
+    engine/model/response_functions_test.cpp
+    engine/model/stiffness_feedback_test.cpp
+    engine/io/configuration_test.cpp
+    engine/io/scene_parser_test.cpp
+    engine/io/scene_schema_test.cpp
+    engine/packing/packing_test.cpp
+    engine/runtime/pipeline_test.cpp
+    engine/simulation/smoke_run_test.cpp
+    engine/simulation/stiffness_feedback_run_test.cpp
 )
 
 suspflow_test_binary(systems_tests
@@ -42,17 +45,14 @@ suspflow_test_binary(systems_tests
     systems/reference_steps_test.cpp
     systems/reference_t0_test.cpp
     systems/cluster_known_answer_test.cpp
-    systems/smoke_run_test.cpp
-    systems/stiffness_feedback_run_test.cpp
     systems/stress_control_test.cpp
     systems/repulsion_law_test.cpp
-    systems/resistance_functions_test.cpp
 )
 
 # Checkpoints, exact resume and loud, safe failures.
 suspflow_test_binary(reliability_tests
-    systems/checkpoint_resume_test.cpp
-    systems/run_faults_test.cpp
+    engine/simulation/checkpoint_resume_test.cpp
+    engine/simulation/run_faults_test.cpp
 )
 
 # Stability at the extremes: short runs at the edges of the parameter space,

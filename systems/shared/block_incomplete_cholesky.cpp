@@ -1,6 +1,6 @@
 #include "systems/shared/block_incomplete_cholesky.hpp"
 
-#include "model/error.hpp"
+#include "engine/model/error.hpp"
 
 #include <Eigen/Cholesky>
 

@@ -1,6 +1,6 @@
 #include "systems/shared/block_jacobi.hpp"
 
-#include "model/error.hpp"
+#include "engine/model/error.hpp"
 
 #include <Eigen/Cholesky>
 #include <tbb/blocked_range.h>

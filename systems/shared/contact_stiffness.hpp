@@ -8,7 +8,7 @@
 // K (V_aff - V_ref)), solve (R + c K) and stress (the force the solve used).
 #pragma once
 
-#include "model/resistance_functions.hpp"
+#include "engine/model/resistance_functions.hpp"
 
 namespace systems::stiffness {
 

@@ -11,12 +11,13 @@ set(suspflow_fuzz_options -O1 -fno-omit-frame-pointer -fno-sanitize-recover=all)
 # The two parsers compiled again with coverage and the sanitizers; toml++ header-only, so
 # that its parser is instrumented too (the installed shared library is not).
 add_library(suspflow_fuzz_parsers STATIC
-    ${PROJECT_SOURCE_DIR}/io/scene_parser.cpp
-    ${PROJECT_SOURCE_DIR}/io/configuration.cpp
-    ${PROJECT_SOURCE_DIR}/io/toml_text_check.cpp
-    ${PROJECT_SOURCE_DIR}/io/stiffness_table.cpp
-    ${PROJECT_SOURCE_DIR}/io/scene.cpp
-    ${PROJECT_SOURCE_DIR}/model/stiffness.cpp
+    ${PROJECT_SOURCE_DIR}/engine/io/scene_parser.cpp
+    ${PROJECT_SOURCE_DIR}/engine/io/configuration.cpp
+    ${PROJECT_SOURCE_DIR}/engine/io/toml_text_check.cpp
+    ${PROJECT_SOURCE_DIR}/engine/io/stiffness_table.cpp
+    ${PROJECT_SOURCE_DIR}/engine/io/scene.cpp
+    ${PROJECT_SOURCE_DIR}/engine/model/laws.cpp
+    ${PROJECT_SOURCE_DIR}/engine/model/stiffness.cpp
 )
 target_include_directories(suspflow_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(suspflow_fuzz_parsers PUBLIC suspflow_components)

@@ -1,8 +1,8 @@
 // fuzz_configuration.cpp: libFuzzer target for the configuration reader
 // (io/configuration.*), built by scripts/fuzz.sh.  model::Error is the expected
 // rejection; any other exception, a sanitizer report, a crash or a hang is a bug.
-#include "io/configuration.hpp"
-#include "model/error.hpp"
+#include "engine/io/configuration.hpp"
+#include "engine/model/error.hpp"
 
 #include <cmath>
 #include <cstddef>

@@ -2,8 +2,8 @@
 // scripts/fuzz.sh.  The bytes are tried as a whole scene, as one --set override of the
 // default scene, and split at NUL bytes into a scene plus overrides.  model::Error is the
 // expected rejection; any other exception, a sanitizer report, a crash or a hang is a bug.
-#include "model/error.hpp"
-#include "io/scene_parser.hpp"
+#include "engine/model/error.hpp"
+#include "engine/io/scene_parser.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """test_declared_access.py: every World field a system's source touches is in its declared access.
 
-The pipeline proves from the declarations (runtime/access.hpp) that systems running side by
+The pipeline proves from the declarations (engine/runtime/access.hpp) that systems running side by
 side never race; that proof is only as good as the declarations. This check reads each system's
 source (its .cpp, its header and the systems/shared/ files they include), collects every
 `world.<member>[.<field>]` it touches, directly or through a reference bound to one

@@ -3,7 +3,7 @@
 // of the cell-list searches.
 #pragma once
 
-#include "io/configuration.hpp"
+#include "engine/io/configuration.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,11 +2,11 @@
 // file of tests/reference and a scene, and to compare tensors with a relative tolerance.
 #pragma once
 
-#include "io/configuration.hpp"
-#include "io/scene.hpp"
+#include "engine/io/configuration.hpp"
+#include "engine/io/scene.hpp"
 #include "components/world.hpp"
-#include "runtime/world_setup.hpp"
-#include "systems/schedule.hpp"
+#include "engine/simulation/world_setup.hpp"
+#include "engine/simulation/program.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -71,8 +71,8 @@ struct Simulation {
 inline std::unique_ptr<Simulation> make_simulation(const io::Scene& scene, const io::Configuration& config)
 {
     auto sim = std::make_unique<Simulation>();
-    runtime::setup_world(sim->world, scene, config);
-    sim->program = systems::make_program(scene, sim->world);
+    simulation::setup_world(sim->world, scene, config);
+    sim->program = simulation::make_program(scene, sim->world);
     sim->program->initialise(sim->world);
     return sim;
 }

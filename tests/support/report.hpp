@@ -1,7 +1,7 @@
 // report.hpp: small helpers for tests that record measured figures (gtest RecordProperty).
 #pragma once
 
-#include "io/scene.hpp"
+#include "engine/io/scene.hpp"
 
 #include <cstdio>
 #include <string>

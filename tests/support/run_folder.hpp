@@ -2,11 +2,11 @@
 // run folder, a World and program for it, and reading files back.
 #pragma once
 
-#include "runtime/run.hpp"
-#include "io/scene.hpp"
+#include "engine/simulation/run.hpp"
+#include "engine/io/scene.hpp"
 #include "components/world.hpp"
-#include "runtime/world_setup.hpp"
-#include "systems/schedule.hpp"
+#include "engine/simulation/world_setup.hpp"
+#include "engine/simulation/program.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -50,8 +50,8 @@ struct RunSetup {
 inline std::unique_ptr<RunSetup> setup_run(const io::Scene& scene)
 {
     auto r = std::make_unique<RunSetup>();
-    runtime::setup_world(r->world, scene, runtime::scene_configuration(scene));
-    r->program = systems::make_program(scene, r->world);
+    simulation::setup_world(r->world, scene, simulation::scene_configuration(scene));
+    r->program = simulation::make_program(scene, r->world);
     return r;
 }
 

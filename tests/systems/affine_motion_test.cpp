@@ -3,8 +3,8 @@
 // 1 and 2 TBB threads, in simple shear and in planar extension (style.md 5).
 #include "systems/neighbours.hpp"
 
-#include "model/cell_geometry.hpp"
-#include "model/flow_setup.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/model/flow_setup.hpp"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

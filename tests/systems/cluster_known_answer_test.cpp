@@ -3,7 +3,7 @@
 // independent implementation from physics.md alone: the resistance matrix entry by entry, the
 // right-hand sides by origin, their solutions and the stress split.  The code's own pair blocks
 // appear on neither side.
-#include "model/units.hpp"
+#include "engine/model/units.hpp"
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
 

@@ -5,7 +5,7 @@
 // its tangential spring force at the Coulomb limit kt abar |xi| = mu kn abar^2 (-h) (5.2) while
 // a sticking one is below it. The stress system's counts and the sample's Z = 2 C / N and
 // sliding fraction S / C must be these.
-#include "io/run_output.hpp"
+#include "engine/io/run_output.hpp"
 #include "tests/support/reference_world.hpp"
 
 #include <gtest/gtest.h>

@@ -5,12 +5,12 @@
 // the tangent plane while the normal turns; no tangential spring without friction; the life
 // cycle (created at h <= 0 with xi = 0, removed at h > 0); spring forces and torques in the
 // contact load; the closed form of the dashpot's affine part (5.3).
-#include "model/cell_geometry.hpp"
+#include "engine/model/cell_geometry.hpp"
 #include "systems/contacts.hpp"
 #include "systems/integrate.hpp"
 #include "systems/lubrication.hpp"
 #include "systems/pair_update.hpp"
-#include "model/resistance_functions.hpp"
+#include "engine/model/resistance_functions.hpp"
 #include "tests/support/reference_world.hpp"
 
 #include "tests/support/report.hpp"

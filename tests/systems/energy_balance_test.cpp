@@ -9,8 +9,8 @@
 // resistance matrix (a stresslet term of the wrong family breaks it), not the coefficients
 // themselves: those are checked against the independent dense system of
 // cluster_known_answer_test.cpp and the bidisperse reference files.
-#include "model/units.hpp"
-#include "model/resistance_functions.hpp"
+#include "engine/model/units.hpp"
+#include "engine/model/resistance_functions.hpp"
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
 

@@ -8,7 +8,7 @@
 //   1000 with no oscillation, where the explicit springs at the same step do not;
 // - one implicit step from a thickened state equals the explicit one to O(dt^2);
 // - a sliding contact whose slip reverses in one long step sticks again (the implicit law).
-#include "model/cell_geometry.hpp"
+#include "engine/model/cell_geometry.hpp"
 #include "systems/contacts.hpp"
 #include "systems/integrate.hpp"
 #include "systems/lubrication.hpp"

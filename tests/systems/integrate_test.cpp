@@ -1,12 +1,12 @@
 // Time integration bookkeeping (physics.md 8): the step that reaches the Kraynik-Reinelt
 // period lands on it exactly and remaps; clock, strain and cell stay consistent; the
 // adaptive dt follows disp_max and the spring bound; output stops are reached exactly; Euler runs.
-#include "model/cell_geometry.hpp"
-#include "packing/packing.hpp"
-#include "runtime/world_setup.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/packing/packing.hpp"
+#include "engine/simulation/world_setup.hpp"
 #include "systems/contacts.hpp"
 #include "systems/lubrication.hpp"
-#include "systems/schedule.hpp"
+#include "engine/simulation/program.hpp"
 #include "tests/support/reference_world.hpp"
 
 #include <gtest/gtest.h>
@@ -40,8 +40,8 @@ struct Small {
         g.phi = 0.3;
         g.aspect = {1, 1, 1};
         g.seed = 5;
-        runtime::setup_world(world, scene, packing::generate_packing(g, 2.9));
-        program = systems::make_program(scene, world);
+        simulation::setup_world(world, scene, packing::generate_packing(g, 2.9));
+        program = simulation::make_program(scene, world);
         program->initialise(world);
         world.integrator.next_stop = 1e300;
     }

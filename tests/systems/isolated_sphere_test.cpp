@@ -4,8 +4,8 @@
 // non-interacting spheres give the Newtonian stress 2 eta0 D (kappa = 2 eta0,
 // lambda0 = lambda3 = p = phi = 0, eta = eta0, eta_E = 4 eta0, Trouton ratio 4) and move
 // affinely under the predictor-corrector.
-#include "model/cell_geometry.hpp"
-#include "model/units.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/model/units.hpp"
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
 

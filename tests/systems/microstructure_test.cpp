@@ -4,8 +4,8 @@
 // a simple cubic lattice gives peaks exactly at the lattice distances; g_c(theta) of
 // constructed pairs lands in the bins of their angles with the stated normalisation; the
 // layer order is 1 on lattice planes and small for random points.
-#include "model/cell_geometry.hpp"
-#include "model/flow_setup.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/model/flow_setup.hpp"
 #include "systems/microstructure.hpp"
 #include "tests/support/report.hpp"
 

@@ -3,9 +3,9 @@
 // history carried across a rebuild, the rebuild trigger, and the Verlet guarantee over a run.
 #include "systems/neighbours.hpp"
 
-#include "model/cell_geometry.hpp"
-#include "model/error.hpp"
-#include "model/flow_setup.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/model/error.hpp"
+#include "engine/model/flow_setup.hpp"
 
 #include <gtest/gtest.h>
 

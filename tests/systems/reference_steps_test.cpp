@@ -3,7 +3,7 @@
 // conf_N500_contacts.txt (steps_known_answers_friction.json) and the bidisperse
 // conf_N400_bidisperse14.txt (steps_known_answers_friction_bidisperse.json, from
 // tests/reference/independent, written from physics.md alone).
-#include "model/units.hpp"
+#include "engine/model/units.hpp"
 #include "tests/support/reference_world.hpp"
 
 #include <gtest/gtest.h>

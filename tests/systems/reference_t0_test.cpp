@@ -3,7 +3,7 @@
 // functions, for both flows and every rate listed in tests/reference/t0_known_answers*.json,
 // within the files' tolerance.  The bidisperse answers come from tests/reference/independent,
 // written from physics.md alone.
-#include "model/units.hpp"
+#include "engine/model/units.hpp"
 #include "tests/support/reference_world.hpp"
 
 #include <gtest/gtest.h>

@@ -4,8 +4,8 @@
 // trajectory; only the number of rebuilds changes. Checked in both flows from a packing
 // dense enough for contacts, at skins from 0.1 to 0.8 against 0.4 (measured: bitwise equal,
 // 17, 9, 5 and 3 rebuilds in 300 steps).
-#include "model/cell_geometry.hpp"
-#include "packing/packing.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/packing/packing.hpp"
 #include "tests/support/reference_world.hpp"
 #include "tests/support/report.hpp"
 
@@ -63,7 +63,7 @@ TEST(Skin, ChangesTheRebuildsButNotTheTrajectory)
         g.phi = 0.52;
         g.aspect = {1, 1, 1};
         g.seed = 5;
-        const auto config = packing::generate_packing(g, runtime::scene_interaction_range(widest, 1.0));
+        const auto config = packing::generate_packing(g, simulation::scene_interaction_range(widest, 1.0));
 
         const SkinRun base = run_with_skin(flow, 0.4, config);
         EXPECT_GT(base.most_contacts, 0) << "no contact formed: the test would not exercise the contact history";

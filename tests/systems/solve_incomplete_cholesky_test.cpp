@@ -7,7 +7,7 @@
 // is bitwise the same on 1 and 2 threads, and takes fewer iterations than block-Jacobi.
 #include "systems/shared/block_incomplete_cholesky.hpp"
 #include "systems/solve.hpp"
-#include "model/error.hpp"
+#include "engine/model/error.hpp"
 #include "tests/support/reference_world.hpp"
 #include "tests/support/solver_comparison.hpp"
 

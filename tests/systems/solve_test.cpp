@@ -5,8 +5,8 @@
 // Stokes drag; the symbolic analysis runs once per neighbour rebuild and the numerical
 // factorisation once per solve; the 3-dof path (squeeze-only lubrication, no friction) gives
 // the velocities and stresses of the full 6-dof path with zero rotations.
-#include "packing/packing.hpp"
-#include "model/resistance_functions.hpp"
+#include "engine/packing/packing.hpp"
+#include "engine/model/resistance_functions.hpp"
 #include "systems/solve.hpp"
 #include "systems/stress.hpp"
 #include "tests/support/reference_world.hpp"
@@ -37,7 +37,7 @@ int count(const std::vector<std::uint8_t>& flags)
     return n;
 }
 
-// A random overlap-free packing in a cubic periodic box (packing/packing.hpp).
+// A random overlap-free packing in a cubic periodic box (engine/packing/packing.hpp).
 io::Configuration random_packing(int n, double phi, double size_ratio, std::uint64_t seed, const io::Scene& scene)
 {
     io::GeneratorSpec g;
@@ -46,7 +46,7 @@ io::Configuration random_packing(int n, double phi, double size_ratio, std::uint
     g.size_ratio = size_ratio;
     g.aspect = {1, 1, 1};
     g.seed = seed;
-    return packing::generate_packing(g, runtime::scene_interaction_range(scene, size_ratio));
+    return packing::generate_packing(g, simulation::scene_interaction_range(scene, size_ratio));
 }
 
 // R (6N x 6N) and b (6N x 3: strain, contact, repulsion) assembled densely and directly from

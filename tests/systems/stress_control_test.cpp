@@ -2,8 +2,8 @@
 // state, imposed on that state by a plain rate-controlled solve with freshly computed forces,
 // gives the stress asked for; a stress-controlled run holds the target at every output row in
 // each flow; one and two threads give the same bytes.
-#include "model/cell_geometry.hpp"
-#include "model/units.hpp"
+#include "engine/model/cell_geometry.hpp"
+#include "engine/model/units.hpp"
 #include "systems/rate_control.hpp"
 #include "tests/support/run_folder.hpp"
 
@@ -45,7 +45,7 @@ TEST(StressControl, TheRateThatTheSplitPredictsGivesTheTargetWhenImposedOnTheSta
     io::Scene scene = stress_scene(FlowType::shear, 0.08, 0.15, "stress_control_predicts");
     auto r = test_support::setup_run(scene);
     std::ostringstream log;
-    runtime::run(scene, r->world, *r->program, log);
+    simulation::run(scene, r->world, *r->program, log);
     auto& world = r->world;
     ASSERT_GT(world.stress.contacts, 0) << "the state should have contacts, whose dashpots resist the repulsion-driven motion";
     EXPECT_NEAR(dissipative_stress_now(world) / 0.08, 1.0, 1e-10);
@@ -80,7 +80,7 @@ TEST(StressControl, EveryOutputRowHoldsTheTargetInEachFlow)
         io::Scene scene = stress_scene(c.flow, target, 0.1, c.name, c.beta3);
         auto r = test_support::setup_run(scene);
         std::ostringstream log;
-        runtime::run(scene, r->world, *r->program, log);
+        simulation::run(scene, r->world, *r->program, log);
         const auto rows = test_support::read_series(scene.output.dir + "/timeseries.tsv");
         ASSERT_EQ(rows.size(), 11u) << c.name;
         double lo = 1e300, hi = 0;
@@ -106,7 +106,7 @@ TEST(StressControl, OneAndTwoThreadsGiveTheSameTimeSeries)
         scene.numerics.solver = model::Solver::automatic;
         auto r = test_support::setup_run(scene);
         std::ostringstream log;
-        runtime::run(scene, r->world, *r->program, log);
+        simulation::run(scene, r->world, *r->program, log);
         series[threads - 1] = test_support::read_file(scene.output.dir + "/timeseries.tsv");
         std::filesystem::remove_all(scene.output.dir);
     }

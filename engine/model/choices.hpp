@@ -1,0 +1,22 @@
+// choices.hpp: the choices a scene makes among the model's laws and numerical methods
+// (physics.md 14).  The scene (engine/io/scene.hpp) holds them; the systems act on them.
+#pragma once
+
+namespace model {
+
+enum class FlowType { shear, extension, mixed };   // mixed: 0 <= beta3 < 1 (physics.md 2, 3.4)
+// What a run holds fixed (physics.md 8.7): the rate, or the dissipative stress eps_dot kappa.
+enum class Control { rate, stress };
+enum class LubricationModel { none, normal, tangential };
+enum class Integrator { predictor_corrector, euler };
+// How the contact springs enter a step (physics.md 8.5): their stiffness folded into the solve,
+// or forces of the step's start state only (stable while kt M_t dt < 2).
+enum class ContactIntegrator { implicit_springs, explicit_springs };
+enum class RepulsionPrefactor { derjaguin, unit };
+// What kn = "auto" means (physics.md 8.6): a feedback on overlap and stretch targets, or the
+// fixed rate rule auto_kn (engine/model/stiffness.hpp).
+enum class AutoStiffness { feedback, rate };
+enum class Ordering { automatic, amd, metis, cholmod };   // cholmod: CHOLMOD's own default choice
+enum class Solver { direct, pcg, block_jacobi, incomplete_cholesky, automatic };
+
+}  // namespace model

@@ -1,0 +1,32 @@
+#include "engine/model/laws.hpp"
+
+#include <cmath>
+
+namespace model {
+
+double RepulsionLaw::force(double ai, double aj, double g) const
+{
+    const double pre = prefactor == RepulsionPrefactor::derjaguin ? ai * aj / (ai + aj) : 1.0;
+    return scale * pre * (g > 0 ? std::exp(-g / length) : 1.0);
+}
+
+double RepulsionLaw::potential(double ai, double aj, double g) const
+{
+    // Integral of f over r from r to infinity (cut-off ignored); linear continuation in overlap.
+    const double pre = prefactor == RepulsionPrefactor::derjaguin ? ai * aj / (ai + aj) : 1.0;
+    return g > 0 ? scale * pre * length * std::exp(-g / length) : scale * pre * (length - g);
+}
+
+LubricationLaw lubrication_law(const LubricationChoice& choice, double kn)
+{
+    LubricationLaw law;
+    law.model = choice.model;
+    law.delta = choice.delta;
+    law.h_max = choice.h_max;
+    const double tc = choice.contact_relaxation_time;
+    law.zeta_contact = tc > 0 ? 4.0 * kn * tc : 1.0 / law.delta;
+    law.ell_contact = law.model == LubricationModel::tangential ? std::log(1.0 / law.delta) : 0.0;
+    return law;
+}
+
+}  // namespace model

@@ -1,0 +1,52 @@
+// laws.hpp: the parameters of the pair laws, shared by the systems that apply them (pair_update
+// and contacts use the contact law; lubrication and contacts the dashpot constants; repulsion its own).
+#pragma once
+
+#include "engine/model/choices.hpp"
+
+namespace model {
+
+struct ContactLaw {
+    bool contacts = true;     // springs/dashpots exist at all
+    bool friction = true;     // tangential spring exists (mu > 0)
+    double kn = 1e4, kt = 5e3;
+    double mu_static = 1, mu_dynamic = 1;
+    // Implicit springs (physics.md 8.5): a sliding contact whose slip turned against its spring
+    // sticks again at the cone's edge, as it does at a resolved step, however long the step.
+    bool restick_on_reversal = false;
+};
+
+struct LubricationLaw {
+    LubricationModel model = LubricationModel::tangential;
+    double delta = 1e-3;        // gap regularisation
+    double h_max = 0.5;         // lubrication cutoff (reduced gap)
+    double zeta_contact = 40;   // dashpot normal constant: 4 kn t_c, or 1/delta when t_c <= 0
+    double ell_contact = 0;     // dashpot tangential constant ln(1/delta) (0 unless tangential)
+};
+
+// What a scene chooses of lubrication and the contact dashpot (physics.md 5, 7.1); the law
+// follows from it and the normal stiffness in use.
+struct LubricationChoice {
+    LubricationModel model = LubricationModel::tangential;
+    double delta = 1e-3;
+    double h_max = 0.5;
+    double contact_relaxation_time = 1e-3;   // t_c; <= 0 selects zeta_c = 1/delta
+};
+
+// The law of `choice` at normal stiffness kn: the dashpot's zeta_c = 4 kn t_c.
+LubricationLaw lubrication_law(const LubricationChoice& choice, double kn);
+
+// The short-range exponential repulsion of physics.md 6: f_R = F_R(0) a_i a_j/(a_i + a_j)
+// exp(-g/lambda) for g > 0, held at its contact value for g <= 0.
+struct RepulsionLaw {
+    double scale = 50;      // F_R(0) / F_H = 1 / rate
+    double length = 0.02;   // lambda (a)
+    RepulsionPrefactor prefactor = RepulsionPrefactor::derjaguin;
+
+    // Magnitude for radii ai, aj and surface gap g (a).
+    double force(double ai, double aj, double g) const;
+    // Potential U(g) with f_R = -dU/dr (the force on j along +n is f_R).
+    double potential(double ai, double aj, double g) const;
+};
+
+}  // namespace model
