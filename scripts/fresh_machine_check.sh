@@ -34,7 +34,7 @@ git bundle create "$bundle" HEAD >/dev/null 2>&1
 rm -rf "$root/root/suspflow"
 chroot "$root" /bin/sh -c 'export DEBIAN_FRONTEND=noninteractive; command -v git >/dev/null ||
     { apt-get update -qq && apt-get install -y -qq --no-install-recommends git ca-certificates >/dev/null; }'
-chroot "$root" git clone -q /tmp/suspflow.bundle /root/suspflow
+chroot "$root" git -c advice.detachedHead=false clone -q /tmp/suspflow.bundle /root/suspflow
 echo "fresh_machine_check: ./scripts/quickstart.sh"
 chroot "$root" /bin/sh -c 'cd /root/suspflow && ./scripts/quickstart.sh' >"$root.quickstart.log" 2>&1 ||
     { tail -20 "$root.quickstart.log"; echo "fresh_machine_check: quickstart failed ($root.quickstart.log)" >&2; exit 1; }

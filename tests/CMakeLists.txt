@@ -178,6 +178,9 @@ add_test(NAME app_shear_prints_its_schedule
 # Workflow tools (scripts/suspflow-analyze, scripts/figures.py) on synthetic run folders.
 add_test(NAME analysis_and_figures COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
 set_tests_properties(analysis_and_figures PROPERTIES LABELS python ENVIRONMENT MPLBACKEND=Agg)
+# The half-window test of a point's averaging window on series whose halves are known.
+add_test(NAME half_window_stationarity COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_stationarity.py)
+set_tests_properties(half_window_stationarity PROPERTIES LABELS python)
 # The paper-table bands pass the recorded single-seed table and fail each injected fault.
 add_test(NAME paper_table_bands_catch_their_faults
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_table_check.py)

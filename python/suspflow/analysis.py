@@ -285,9 +285,23 @@ def _fmt(x):
     return str(x)
 
 
+def _half_window_cells(point):
+    """kappa's half-window test (stationarity.py) as TSV cells: first, its error, second, its
+    error, steady (1, 0, or - where it cannot be judged)."""
+    from . import stationarity
+    t = stationarity.half_window(point)
+    steady = "-" if t["steady"] is None else str(int(t["steady"]))
+    return [_fmt(t.get(k, math.nan)) for k in ("first", "first_error", "second", "second_error")] + [steady]
+
+
+HALF_WINDOW_COLUMNS = ["kappa_first_half", "kappa_first_half_error", "kappa_second_half",
+                       "kappa_second_half_error", "kappa_steady"]
+
+
 def write_tsv(points, path):
     qs = present_quantities(points)
-    header = KEY_FIELDS + ["runs", "failed"] + [f"{q}_{s}" for q in qs for s in ("mean", "std", "sem")]
+    header = KEY_FIELDS + ["runs", "failed"] + [f"{q}_{s}" for q in qs for s in ("mean", "std", "sem")] \
+        + HALF_WINDOW_COLUMNS
     with open(path, "w") as f:
         f.write("\t".join(header) + "\n")
         for p in points:
@@ -295,6 +309,7 @@ def write_tsv(points, path):
             for q in qs:
                 st = p.stats.get(q, {})
                 row += [_fmt(st.get(s, math.nan)) for s in ("mean", "std", "sem")]
+            row += _half_window_cells(p)
             f.write("\t".join(row) + "\n")
 
 
@@ -310,17 +325,21 @@ def to_json(points):
                  run_folders=[r.folder for r in p.runs], failed_folders=[r.folder for r in p.failed],
                  seeds=[r.seed for r in p.runs])
         d["quantities"] = {q: {k: _json_number(v) for k, v in st.items()} for q, st in p.stats.items()}
+        from . import stationarity
+        d["kappa_half_window"] = {k: _json_number(v) for k, v in stationarity.half_window(p).items()}
         out.append(d)
     return out
 
 
 def markdown_table(points):
-    lines = ["| flow | phi | size_ratio | rate | N | kappa/eta0 (mean ± error) | M | failed |",
-             "|---|---|---|---|---|---|---|---|"]
+    from . import stationarity
+    lines = ["| flow | phi | size_ratio | rate | N | kappa/eta0 (mean ± error) | M | failed | window |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for p in points:
         st, err = p.stats.get("kappa"), p.error("kappa")
         kappa = "n/a" if st is None else f"{st['mean']:.4g} ± " + ("n/a" if math.isnan(err) else f"{err:.2g}")
-        lines.append(f"| {' | '.join(_fmt(x) for x in p.key)} | {kappa} | {len(p.runs)} | {len(p.failed)} |")
+        window = stationarity.verdict(stationarity.half_window(p))
+        lines.append(f"| {' | '.join(_fmt(x) for x in p.key)} | {kappa} | {len(p.runs)} | {len(p.failed)} | {window} |")
     return "\n".join(lines)
 
 

@@ -9,10 +9,11 @@ complete run, only what the analysis and the figures read, into DEST/<id>/:
     contact_angles.tsv                g_c(theta)
     pair_distribution_lab.tsv.gz      g(r1, r2) in both frames, compressed (240 x 240 bins)
     pair_distribution_principal.tsv.gz
+    timeseries.tsv.gz                 every output row, compressed: what the half-window test
+                                      (stationarity.py) and a look at the transient need
     campaign_scene.toml               ROOT/scenes/<id>.toml, what `run` started
 
-The time series stays behind (summary.json has its averages): about 120 kB per run, small
-enough to commit. DEST is itself a folder of run folders: suspflow-analyze and figures.py
+Checkpoints and logs stay behind. DEST is itself a folder of run folders: suspflow-analyze and figures.py
 read it as they read ROOT/runs (they open name.tsv.gz where name.tsv is absent). `restore ROOT SRC`
 puts archived runs back into a freshly expanded ROOT, so that `run` skips them, but only
 runs whose archived scene.toml (what the run used, every key) is the scene ROOT would run
@@ -36,7 +37,7 @@ from . import campaign_root as cr
 # configuration.txt: the run folder's copy of a configuration file the run started from.
 RUN_CONFIGURATION = "configuration.txt"
 PLAIN = ("scene.toml", "contact_angles.tsv", RUN_CONFIGURATION)
-COMPRESSED = ("pair_distribution_lab.tsv", "pair_distribution_principal.tsv")
+COMPRESSED = ("pair_distribution_lab.tsv", "pair_distribution_principal.tsv", "timeseries.tsv")
 CAMPAIGN_SCENE = "campaign_scene.toml"
 
 

@@ -314,6 +314,7 @@ class LocalCampaign(unittest.TestCase):
         files = set(os.listdir(os.path.join(dest, run)))
         self.assertLessEqual({"summary.json", "scene.toml", "campaign_scene.toml"}, files)
         self.assertFalse({"checkpoint.bin", "timeseries.tsv", "pair_distribution_lab.tsv"} & files)
+        self.assertIn("timeseries.tsv.gz", files)   # compressed, for the half-window test
         self.assertIn("0 finished runs archived in", campaign("archive", self.root, dest).stdout)   # nothing new
         # The archive is a folder of run folders: the analysis reads it as it reads the runs.
         analyse = lambda *folders: subprocess.run([os.path.join(SCRIPTS, "suspflow-analyze"), *folders],
@@ -328,7 +329,7 @@ class LocalCampaign(unittest.TestCase):
         self.assertIn("8 runs restored", r.stdout)
         self.assertIn("9 runs: 8 complete, 1 pending", campaign("status", fresh).stdout)
         for rid in self.mtimes:
-            for name in ("summary.json", "pair_distribution_lab.tsv", "contact_angles.tsv"):
+            for name in ("summary.json", "pair_distribution_lab.tsv", "contact_angles.tsv", "timeseries.tsv"):
                 a, b = (os.path.join(top, "runs", rid, name) for top in (self.root, fresh))
                 if os.path.exists(a):
                     with open(a, "rb") as fa, open(b, "rb") as fb:
