@@ -22,6 +22,7 @@ void Contacts::operator()(components::World& world) const
     if (out.spring_normal.size() != n) out.resize_contact(n);
     if (implicit_springs && out.stiffness_normal.size() != n) out.resize_stiffness(n);
     const auto& start = world.integrator;
+    const double cohesion = law.cohesion / world.control.rate;   // F_c / F_H at the state's rate
 
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t p = range.begin(); p != range.end(); ++p) {
@@ -43,7 +44,8 @@ void Contacts::operator()(components::World& world) const
             // Springs: f_n = kn abar^2 (-h) along -n on i; f_t = kt abar xi on i.
             const double fn = law.kn * abar * abar * (-pairs.gap[p]);
             const Vec3 ft = law.friction ? Vec3(law.kt * abar * pairs.xi.col(c)) : Vec3::Zero();
-            const Vec3 force_i = -fn * nrm + ft;
+            Vec3 force_i = -fn * nrm + ft;
+            if (cohesion > 0) force_i += cohesion * nrm;   // pulls i towards j, j towards i
             Eigen::Matrix<double, 12, 1> load;
             load.segment<3>(0) = force_i;
             load.segment<3>(3) = ai * nrm.cross(ft);

@@ -1,5 +1,5 @@
-// contacts.hpp: contact forces (physics.md 5.2-5.4): normal and tangential springs with their
-// torques, and the affine part of the dashpot (-R_d applied to the pair's affine motion),
+// contacts.hpp: contact forces (physics.md 5.2-5.4, 5.7): normal and tangential springs with their
+// torques, the cohesive force, and the affine part of the dashpot (-R_d applied to the pair's affine motion),
 // collected as the contact right-hand side of the solve.  With implicit springs (physics.md 8.5)
 // also each contact's stiffness and K (V_aff - V_ref): V_ref = 0 for the forces that start a step,
 // the predictor's total velocities for the corrector's forces (`corrector`).
@@ -20,7 +20,8 @@ struct Contacts {
     static runtime::Access access()
     {
         using F = runtime::Field;
-        return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::integrator_state, F::flow}, {F::contact_load}};
+        return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::integrator_state, F::flow, F::rate},
+                {F::contact_load}};
     }
     model::ContactLaw law;
     model::LubricationLaw dashpot;   // zeta_contact, ell_contact

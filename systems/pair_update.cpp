@@ -36,6 +36,10 @@ void PairUpdate::operator()(components::World& world) const
     const auto& cell = world.cell;
     const double dt = start.dt_pending;
     const std::size_t n_pairs = pairs.size();
+    const double critical_force = law.critical_load / world.control.rate;   // F_CL / F_H at the state's rate
+    const double bound = law.tangential_bound / world.control.rate;          // F_t,max / F_H
+    const bool critical = law.friction_law == model::FrictionLaw::critical_load ||
+                          law.friction_law == model::FrictionLaw::critical_load_infinite_mu;
 
     const double max_slip = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, n_pairs, 256), 0.0,
@@ -100,29 +104,36 @@ void PairUpdate::operator()(components::World& world) const
                 pairs.tracked[p] = tracked;
 
                 // 4. Spring: new contacts start at zero; continuing ones are projected on the
-                //    new tangent plane, then the Coulomb law rescales a sliding spring.
+                //    new tangent plane, then the Coulomb law rescales a sliding spring.  Under the
+                //    critical-load law a contact at or below F_CL is frictionless: no spring, and
+                //    counted with the sliding ones (no tangential stiffness in the solve).
                 std::uint8_t sliding = 0;
+                const double fn = law.kn * abar * abar * (-h);
                 if (!contact || !law.friction) {
                     xi.setZero();
+                } else if (critical && fn <= critical_force) {
+                    xi.setZero();
+                    sliding = 1;
                 } else if (!was_contact) {
                     xi.setZero();
                 } else if (stage == PairStage::refresh) {
                     sliding = pairs.sliding[p];
                 } else {
                     xi -= xi.dot(n) * n;
-                    const double fn = law.kn * abar * abar * (-h);
                     const double ft = law.kt * abar * xi.norm();
                     const bool was_sliding = start.sliding_start[p] != 0;
-                    const double limit = (was_sliding ? law.mu_dynamic : law.mu_static) * fn;
+                    const double limit =
+                        law.tangential_limit(was_sliding ? law.mu_dynamic : law.mu_static, fn, critical_force, bound);
+                    const double sliding_limit = law.tangential_limit(law.mu_dynamic, fn, critical_force, bound);
                     if (ft > limit && law.restick_on_reversal && was_sliding && (xi - base).dot(base) < 0) {
                         // The slip turned against the sliding spring: it sticks at the cone's edge and
                         // the next solve, with the spring's stiffness, decides whether it holds.
                         xi = base - base.dot(n) * n;
                         const double f0 = law.kt * abar * xi.norm();
-                        if (f0 > law.mu_dynamic * fn) xi *= law.mu_dynamic * fn / f0;
+                        if (f0 > sliding_limit) xi *= sliding_limit / f0;
                     } else if (ft > limit) {
                         sliding = 1;
-                        xi *= (ft > 0 ? law.mu_dynamic * fn / ft : 0.0);
+                        xi *= (ft > 0 ? sliding_limit / ft : 0.0);
                     }
                 }
                 pairs.contact[p] = contact;

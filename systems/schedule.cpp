@@ -32,9 +32,17 @@ public:
         lubrication_choice_ = o.lubrication;
         world.stiffness = o.initial_stiffness;
         law_.contacts = o.contacts;
-        law_.friction = o.contacts && o.mu_static > 0;
+        law_.friction = o.contacts &&
+                        (o.mu_static > 0 || o.friction_law == model::FrictionLaw::critical_load_infinite_mu ||
+                         o.friction_law == model::FrictionLaw::bounded);
         law_.mu_static = o.mu_static;
         law_.mu_dynamic = o.mu_dynamic;
+        law_.friction_law = o.friction_law;
+        const bool critical = o.friction_law == model::FrictionLaw::critical_load ||
+                              o.friction_law == model::FrictionLaw::critical_load_infinite_mu;
+        law_.critical_load = critical ? o.critical_load : 0.0;
+        law_.tangential_bound = o.friction_law == model::FrictionLaw::bounded ? o.max_tangential_force : 0.0;
+        law_.cohesion = o.cohesion;
 
         neighbours_.skin = o.skin;
         neighbours_.lub_max_gap = o.lubrication.h_max;

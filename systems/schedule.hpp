@@ -24,6 +24,10 @@ struct ScheduleOptions {
     model::RepulsionPrefactor repulsion_prefactor = model::RepulsionPrefactor::derjaguin;
     bool contacts = true;
     double mu_static = 1.0, mu_dynamic = 1.0;
+    model::FrictionLaw friction_law = model::FrictionLaw::coulomb;
+    double critical_load = 1.0;                       // F_CL in the rate's force unit (critical-load laws)
+    double max_tangential_force = 1.0;                // F_t,max in the rate's force unit (bounded law)
+    double cohesion = 0.0;                            // F_c in the rate's force unit (contacts only)
     components::ContactStiffness initial_stiffness;   // the stiffnesses the run starts from
     bool stress_control = false;                      // some stage holds the stress: rate control is wired
     // Numerics (physics.md 8-9, 14).

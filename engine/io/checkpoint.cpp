@@ -87,6 +87,15 @@ std::string with_contact_integrator(const std::string& key)
     return with_lines_after(key, "integrator = ", "contact_integrator = \"explicit\"\nspring_dt_bound = 0.0");
 }
 
+// The scene of a checkpoint from a build without physics.friction: the Coulomb law, the only one
+// that build had.
+std::string with_friction_law(const std::string& key)
+{
+    if (key.find("\nfriction = ") != std::string::npos) return key;
+    return with_lines_after(key, "mu_dynamic = ",
+                            "friction = \"coulomb\"\ncritical_load = 1.0\nmax_tangential_force = 1.0\ncohesion = 0.0");
+}
+
 // The scene of a checkpoint from a build without the stiffness feedback: kn = "auto" was the
 // rate rule there, so the key reads auto_stiffness = "rate" (a resume passes that setting).
 std::string with_auto_stiffness(const std::string& key)
@@ -235,7 +244,8 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
     std::string stored =
-        with_run_folder_configuration(with_auto_stiffness(with_contact_integrator(without_comment_lines(r.get_string()))));
+        with_run_folder_configuration(
+            with_friction_law(with_auto_stiffness(with_contact_integrator(without_comment_lines(r.get_string())))));
     std::string wanted = without_comment_lines(scene_key);
     if (numerics_may_differ) {
         stored = without_numerics(stored);

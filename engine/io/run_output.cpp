@@ -319,9 +319,17 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
         j << "  \"phi\": " << solid / world.cell.volume() << ",\n  \"size_ratio\": " << a_max / a_min
           << ",\n  \"large_volume_fraction\": " << (solid > 0 ? large / solid : 0.0) << ",\n";
     }
+    // The rate's force unit F_0 (physics.md 1, 5.5): the repulsion's, or without it the critical load's.
+    const auto& ph = scene_.physics;
+    std::ostringstream critical;
+    critical << "F_CL/" << ph.critical_load;
+    const bool repulsive_unit = ph.repulsion || (ph.friction != model::FrictionLaw::critical_load &&
+                                                 ph.friction != model::FrictionLaw::critical_load_infinite_mu);
+    const std::string force_unit = repulsive_unit ? "F_R(0)" : ph.critical_load == 1.0 ? "F_CL" : critical.str();
     j << "  \"units\": \"kappa, lambda0, lambda3" << (shear ? ", eta" : extension ? ", eta_E" : "") << " in eta0; pressure"
       << (shear ? ", N1, N2" : "") << " in eta0 eps_dot; angle in degrees; overlap, stretch in a; kn, kt in F_H"
-      << "; rate in eps_dot0; stress (eps_dot kappa) in F_R(0)/a^2\",\n";
+      << "; rate in eps_dot0" << (repulsive_unit ? "" : " = " + force_unit + "/(12 pi eta0 a^2)")
+      << "; stress (eps_dot kappa) in " << force_unit << "/a^2\",\n";
     write_averages(j, window, samples_, scene_.flow, "  ");
     j << "  \"kn_final\": " << world.stiffness.kn << ",\n  \"kt_final\": " << world.stiffness.kt
       << ",\n  \"stiffness_adjustments\": " << world.stiffness.adjustments << ",\n";

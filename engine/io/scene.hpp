@@ -42,6 +42,10 @@ struct PhysicsSpec {
     bool contacts = true;              // normal springs and dashpots
     double mu_static = 1.0;            // >= 0; 0 switches friction off
     double mu_dynamic = 1.0;           // >= 0, <= mu_static
+    model::FrictionLaw friction = model::FrictionLaw::coulomb;   // physics.md 5.2, 5.4
+    double critical_load = 1.0;        // F_CL in the rate's force unit F_0 (physics.md 1, 5.5), > 0
+    double max_tangential_force = 1.0; // bounded: F_t,max in the rate's force unit F_0 (physics.md 5.6), > 0
+    double cohesion = 0.0;             // F_c, adhesive normal force at contact, in F_0 (physics.md 5.7), >= 0
     std::optional<double> kn;          // F_H; unset = automatic from the rate (auto_kn)
     std::optional<double> kt;          // F_H; unset = kn / 2
     std::optional<std::string> stiffness_table;  // kn, kt above came from this file's row of the rate

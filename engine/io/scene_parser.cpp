@@ -187,6 +187,10 @@ const Choices<model::LubricationModel> lubrication_names{{"none", model::Lubrica
                                                   {"tangential", model::LubricationModel::tangential}};
 const Choices<model::RepulsionPrefactor> prefactor_names{{"derjaguin", model::RepulsionPrefactor::derjaguin},
                                                   {"unit", model::RepulsionPrefactor::unit}};
+const Choices<model::FrictionLaw> friction_names{{"coulomb", model::FrictionLaw::coulomb},
+                                             {"critical-load", model::FrictionLaw::critical_load},
+                                             {"critical-load-infinite-mu", model::FrictionLaw::critical_load_infinite_mu},
+                                             {"bounded", model::FrictionLaw::bounded}};
 const Choices<model::AutoStiffness> auto_stiffness_names{{"feedback", model::AutoStiffness::feedback},
                                                    {"rate", model::AutoStiffness::rate}};
 const Choices<model::Integrator> integrator_names{{"predictor-corrector", model::Integrator::predictor_corrector},
@@ -656,7 +660,8 @@ void read_physics(const Context& ctx, Scene& s)
     const Section p(ctx, ctx.root.get_as<toml::table>("physics"), "physics");
     auto& ph = s.physics;
     p.allow({"lubrication", "lub_regularisation", "lub_max_gap", "drag", "repulsion", "repulsion_length",
-             "repulsion_prefactor", "contacts", "mu", "mu_static", "mu_dynamic", "kn", "kt",
+             "repulsion_prefactor", "contacts", "mu", "mu_static", "mu_dynamic", "friction", "critical_load",
+             "max_tangential_force", "cohesion", "kn", "kt",
              "stiffness_table", "auto_stiffness", "overlap_target", "stretch_target", "stiffness_window",
              "contact_relaxation_time"});
     set_if(p.choice("lubrication", lubrication_names), ph.lubrication);
@@ -681,6 +686,15 @@ void read_physics(const Context& ctx, Scene& s)
         if (ph.mu_dynamic > ph.mu_static)
             p.out_of_range("mu_dynamic", "mu_dynamic <= mu_static (" + short_number(ph.mu_static) + ")");
     }
+    set_if(p.choice("friction", friction_names), ph.friction);
+    set_if(p.number("critical_load", gt(0)), ph.critical_load);
+    set_if(p.number("max_tangential_force", gt(0)), ph.max_tangential_force);
+    set_if(p.number("cohesion", ge(0)), ph.cohesion);
+    // The cohesive force is a fixed force in F_0 units, so it scales as 1/rate in the solve's units;
+    // the rate control of physics.md 8.7 rescales only what the repulsion drives.
+    if (ph.cohesion > 0 && (s.control == model::Control::stress || !s.stages.empty()))
+        p.fail("cohesion", "physics.cohesion > 0 needs run.control = \"rate\" and no [[run.stage]]: stress "
+                           "control does not rescale the cohesive force with the rate");
 
     if (const auto* kn = p.node("kn")) {
         const std::string expected = "\"auto\" or a number > 0";
@@ -985,6 +999,10 @@ std::string scene_to_toml(const Scene& s)
     o << "contacts = " << boolean(p.contacts) << "\n";
     o << "mu_static = " << number17(p.mu_static) << "\n";
     o << "mu_dynamic = " << number17(p.mu_dynamic) << "\n";
+    o << "friction = " << str(name_of(friction_names, p.friction)) << "\n";
+    o << "critical_load = " << number17(p.critical_load) << "\n";
+    o << "max_tangential_force = " << number17(p.max_tangential_force) << "\n";
+    o << "cohesion = " << number17(p.cohesion) << "\n";
     if (p.stiffness_table) o << "# kn, kt from the stiffness table " << *p.stiffness_table << "\n";
     o << "kn = " << (p.kn ? number17(*p.kn) : str("auto")) << "\n";
     if (p.kt) o << "kt = " << number17(*p.kt) << "\n";

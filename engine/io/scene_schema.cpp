@@ -7,7 +7,7 @@ namespace io {
 
 namespace {
 
-constexpr std::array<SchemaKey, 61> keys{{
+constexpr std::array<SchemaKey, 65> keys{{
     {"run.flow", "string", "", "one of shear, extension, mixed",
      "shear | extension | mixed (required; mixed also needs beta3, 0 <= beta3 < 1)"},
     {"run.rate", "number", "", "rate > 0",
@@ -64,6 +64,14 @@ constexpr std::array<SchemaKey, 61> keys{{
      "mu_static >= 0 and mu_dynamic <= mu_static instead"},
     {"physics.mu_dynamic", "number", "", "mu_dynamic >= 0",
      "(mu_dynamic defaults to mu_static)"},
+    {"physics.friction", "string", "\"coulomb\"", "one of coulomb, critical-load, critical-load-infinite-mu, bounded",
+     "coulomb | critical-load | critical-load-infinite-mu | bounded (physics.md 5.5, 5.6)"},
+    {"physics.critical_load", "number", "1.0", "critical_load > 0",
+     "F_CL in the rate's force unit (physics.md 5.5), > 0"},
+    {"physics.max_tangential_force", "number", "1.0", "max_tangential_force > 0",
+     "bounded: F_t,max in the rate's force unit (physics.md 5.6), > 0"},
+    {"physics.cohesion", "number", "0.0", "cohesion >= 0",
+     "F_c, adhesive normal force at contact, in the rate's force unit (physics.md 5.7), >= 0"},
     {"physics.kn", "number or \"auto\"", "\"auto\"", "\"auto\" or a number > 0",
      "\"auto\" (physics.md 8.6) or a number > 0"},
     {"physics.kt", "number", "", "kt > 0",

@@ -13,6 +13,10 @@ enum class Integrator { predictor_corrector, euler };
 // or forces of the step's start state only (stable while kt M_t dt < 2).
 enum class ContactIntegrator { implicit_springs, explicit_springs };
 enum class RepulsionPrefactor { derjaguin, unit };
+// The tangential law of a contact (physics.md 5.2, 5.5, 5.6): Coulomb with mu f_n; the critical-load
+// model, frictionless while f_n <= F_CL and Coulomb with mu (f_n - F_CL) above, or with no limit;
+// or a bound F_t,max on the tangential force whatever f_n.
+enum class FrictionLaw { coulomb, critical_load, critical_load_infinite_mu, bounded };
 // What kn = "auto" means (physics.md 8.6): a feedback on overlap and stretch targets, or the
 // fixed rate rule auto_kn (engine/model/stiffness.hpp).
 enum class AutoStiffness { feedback, rate };

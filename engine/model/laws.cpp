@@ -1,6 +1,7 @@
 #include "engine/model/laws.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace model {
 
@@ -15,6 +16,15 @@ double RepulsionLaw::potential(double ai, double aj, double g) const
     // Integral of f over r from r to infinity (cut-off ignored); linear continuation in overlap.
     const double pre = prefactor == RepulsionPrefactor::derjaguin ? ai * aj / (ai + aj) : 1.0;
     return g > 0 ? scale * pre * length * std::exp(-g / length) : scale * pre * (length - g);
+}
+
+double ContactLaw::tangential_limit(double mu, double fn, double critical_force, double bound) const
+{
+    if (friction_law == FrictionLaw::coulomb) return mu * fn;
+    if (friction_law == FrictionLaw::bounded) return bound;
+    if (fn <= critical_force) return 0.0;
+    if (friction_law == FrictionLaw::critical_load_infinite_mu) return std::numeric_limits<double>::infinity();
+    return mu * (fn - critical_force);
 }
 
 LubricationLaw lubrication_law(const LubricationChoice& choice, double kn)

@@ -11,9 +11,19 @@ struct ContactLaw {
     bool friction = true;     // tangential spring exists (mu > 0)
     double kn = 1e4, kt = 5e3;
     double mu_static = 1, mu_dynamic = 1;
+    FrictionLaw friction_law = FrictionLaw::coulomb;
+    double critical_load = 0;   // F_CL in the force unit of the rate, F_0 (F_CL / F_H = critical_load / rate)
+    double tangential_bound = 0;   // bounded: F_t,max in F_0 (F_t,max / F_H = tangential_bound / rate)
+    double cohesion = 0;           // F_c, the adhesive normal force of a contact, in F_0 (physics.md 5.7)
     // Implicit springs (physics.md 8.5): a sliding contact whose slip turned against its spring
     // sticks again at the cone's edge, as it does at a resolved step, however long the step.
     bool restick_on_reversal = false;
+
+    // The largest tangential spring force a contact with normal spring force fn (F_H) holds, at
+    // F_CL / F_H = critical_force and F_t,max / F_H = bound: mu fn (Coulomb), mu (fn - F_CL) above
+    // the critical load, no limit above it with infinite mu, 0 where the contact is frictionless
+    // (fn <= F_CL); the bound itself under the bounded law.
+    double tangential_limit(double mu, double fn, double critical_force, double bound = 0) const;
 };
 
 struct LubricationLaw {

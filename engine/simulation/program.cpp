@@ -15,6 +15,10 @@ systems::ScheduleOptions schedule_options(const io::Scene& scene)
     o.contacts = ph.contacts;
     o.mu_static = ph.mu_static;
     o.mu_dynamic = ph.mu_dynamic;
+    o.friction_law = ph.friction;
+    o.critical_load = ph.critical_load;
+    o.max_tangential_force = ph.max_tangential_force;
+    o.cohesion = ph.cohesion;
     o.initial_stiffness = io::initial_stiffness(scene);
     for (const io::Stage& stage : io::run_stages(scene))
         o.stress_control = o.stress_control || stage.control == model::Control::stress;

@@ -39,6 +39,10 @@ RUN_CONFIGURATION = "configuration.txt"
 PLAIN = ("scene.toml", "contact_angles.tsv", RUN_CONFIGURATION)
 COMPRESSED = ("pair_distribution_lab.tsv", "pair_distribution_principal.tsv", "timeseries.tsv")
 CAMPAIGN_SCENE = "campaign_scene.toml"
+# Scene keys that runs of older builds do not write, with the value those builds ran with: an
+# archived scene without them is the same scene as one with these values.
+KEYS_ADDED_LATER = {("physics", "friction"): "coulomb", ("physics", "critical_load"): 1.0,
+                    ("physics", "max_tangential_force"): 1.0, ("physics", "cohesion"): 0.0}
 
 
 def _copy_atomically(src, dst, compress=False, decompress=False):
@@ -59,6 +63,9 @@ def _comparable_scene(path, ignore=()):
             scene = tomllib.load(f)
     except (OSError, tomllib.TOMLDecodeError) as e:
         raise cr.RootError(f"{path}: cannot read the scene: {e}") from None
+    for (table, key), value in KEYS_ADDED_LATER.items():
+        if isinstance(scene.get(table), dict):
+            scene[table].setdefault(key, value)
     for dotted in ("output.dir",) + tuple(ignore):
         *tables, key = dotted.split(".")
         table = scene

@@ -4,7 +4,7 @@
 // the exponential); Coulomb saturation (13.9) with static and dynamic friction; the spring in
 // the tangent plane while the normal turns; no tangential spring without friction; the life
 // cycle (created at h <= 0 with xi = 0, removed at h > 0); spring forces and torques in the
-// contact load; the closed form of the dashpot's affine part (5.3).
+// contact load; the closed form of the dashpot's affine part (5.3); the critical-load law (5.5).
 #include "engine/model/cell_geometry.hpp"
 #include "systems/contacts.hpp"
 #include "systems/integrate.hpp"
@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -49,9 +50,10 @@ double overlap(const components::World& w)
 
 // Overlaps delta_k after each of `steps` fixed steps of two equal spheres on the vorticity /
 // neutral axis (no imposed relative motion: L e_z = 0, E e_z = 0, Omega_inf x e_z = 0).
-std::vector<double> relaxation(FlowType flow, model::Integrator integrator, double dt, int steps)
+std::vector<double> relaxation(FlowType flow, model::Integrator integrator, double dt, int steps, double cohesion = 0)
 {
     auto scene = contact_scene(flow);
+    scene.physics.cohesion = cohesion;
     scene.numerics.integrator = integrator;
     scene.numerics.fixed_dt = dt;
     auto sim = test_support::make_simulation(scene, two_spheres({15, 15, 15}, 1.0, {15, 15, 16.99}, 1.0));
@@ -392,5 +394,159 @@ TEST(Contacts, DashpotAffineForceAndTorquesMatchTheClosedFormOfSection5_3)
         EXPECT_LE((load.segment<3>(6) - fn * n + f_aff).norm(), 1e-12 * scale);
         EXPECT_LE((load.segment<3>(3) - t_i).norm(), 1e-12 * scale);
         EXPECT_LE((load.segment<3>(9) - t_j).norm(), 1e-12 * scale);
+    }
+}
+
+// The critical-load law of physics.md 5.5 on the doublet of the Coulomb test above (f_n = 144
+// at h = -0.01): with F_CL above f_n the contact is frictionless at every step (no spring, no
+// tangential load or torque, counted with the sliding ones); with F_CL = 100 below it the spring
+// sticks at k v dt and slides from the first step beyond mu_s (f_n - F_CL), held at
+// mu_d (f_n - F_CL); with infinite mu it sticks however far it is driven.  F_CL / F_H is
+// critical_load / rate.
+namespace {
+
+struct CriticalLoadRun {
+    double fn = 0;
+    std::vector<Vec3> xi, ft_load, torque_i;
+    std::vector<int> sliding;
+};
+
+CriticalLoadRun drive_critical_load(model::FrictionLaw friction, double critical_force, double mu_s, double mu_d,
+                                    int steps, double overlap = 0.01)
+{
+    const double ai = 1.0, aj = 1.4, abar = 1.2, dt = 1e-3;
+    const Vec3 n = Vec3(1, 2, 2) / 3.0;
+    const Vec3 x0(15, 15, 15);
+    Bench bench(x0, ai, x0 + (2 - overlap) * abar * n, aj, mu_s, mu_d, dt);
+    auto& w = bench.world();
+    bench.law.friction = true;
+    bench.law.friction_law = friction;
+    // In the rate's force unit: the critical load, or the bound of the bounded law.
+    (friction == model::FrictionLaw::bounded ? bench.law.tangential_bound : bench.law.critical_load) =
+        critical_force * w.control.rate;
+    bench.contacts.law = bench.law;
+    CriticalLoadRun out;
+    out.fn = bench.law.kn * abar * abar * overlap;
+    const Vec3 ui(0.1, -0.2, 0.3), uj(0.4, 0.1, -0.1), oi(0.2, 0.0, -0.1), oj(0.0, 0.3, 0.1);
+    for (int k = 0; k < steps; ++k) {
+        bench.step(ui, oi, uj, oj);
+        out.xi.push_back(w.pairs.xi.col(0));
+        const auto load = w.interactions.load_contact.col(0);
+        out.ft_load.push_back(load.segment<3>(0) + out.fn * w.pairs.normal.col(0));
+        out.torque_i.push_back(load.segment<3>(3));
+        out.sliding.push_back(w.pairs.sliding[0]);
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(Contacts, BelowTheCriticalLoadAContactIsFrictionless)
+{
+    for (const auto law : {model::FrictionLaw::critical_load, model::FrictionLaw::critical_load_infinite_mu}) {
+        const auto run = drive_critical_load(law, 200.0, 1.0, 1.0, 40);
+        ASSERT_LT(run.fn, 200.0);
+        for (std::size_t k = 0; k < run.xi.size(); ++k) {
+            SCOPED_TRACE("step " + std::to_string(k + 1));
+            EXPECT_EQ(run.xi[k].norm(), 0.0);
+            EXPECT_EQ(run.sliding[k], 1);
+            EXPECT_LE(run.ft_load[k].norm(), 1e-12 * run.fn);
+            EXPECT_LE(run.torque_i[k].norm(), 1e-12 * run.fn);
+        }
+    }
+}
+
+TEST(Contacts, AboveTheCriticalLoadTheLimitIsMuTimesTheExcessLoad)
+{
+    const double critical = 100.0, kt = 5e3, abar = 1.2;
+    for (const double mu_d : {1.0, 0.5}) {
+        SCOPED_TRACE("mu_d " + std::to_string(mu_d));
+        const auto run = drive_critical_load(model::FrictionLaw::critical_load, critical, 1.0, mu_d, 120);
+        const double excess = run.fn - critical;
+        ASSERT_GT(excess, 0.0);
+        int first_sliding = -1;
+        for (std::size_t k = 0; k < run.xi.size(); ++k) {
+            SCOPED_TRACE("step " + std::to_string(k + 1));
+            const double ft = kt * abar * run.xi[k].norm();
+            EXPECT_NEAR(run.ft_load[k].norm(), ft, 1e-12 * run.fn);
+            if (first_sliding < 0 && kt * abar * run.xi[0].norm() * static_cast<double>(k + 1) <= 1.0 * excess) {
+                EXPECT_EQ(run.sliding[k], 0);
+                EXPECT_LE((run.xi[k] - static_cast<double>(k + 1) * run.xi[0]).norm(), 1e-12 * run.xi[k].norm());
+            } else {
+                if (first_sliding < 0) first_sliding = static_cast<int>(k);
+                EXPECT_EQ(run.sliding[k], 1);
+                EXPECT_NEAR(ft, mu_d * excess, 1e-12 * run.fn);
+            }
+        }
+        // It slides well before the Coulomb limit mu_s f_n would let it: f_n / (f_n - F_CL) times sooner.
+        EXPECT_GT(first_sliding, 2);
+        EXPECT_LT(kt * abar * run.xi[0].norm() * (first_sliding + 1), 1.0 * run.fn);
+    }
+}
+
+TEST(Contacts, AboveTheCriticalLoadWithInfiniteMuAContactNeverSlides)
+{
+    const auto run = drive_critical_load(model::FrictionLaw::critical_load_infinite_mu, 100.0, 1.0, 1.0, 400);
+    const double kt = 5e3, abar = 1.2;
+    EXPECT_GT(kt * abar * run.xi.back().norm(), 2 * run.fn);   // far beyond the Coulomb limit mu f_n
+    for (std::size_t k = 0; k < run.xi.size(); ++k) {
+        EXPECT_EQ(run.sliding[k], 0);
+        EXPECT_LE((run.xi[k] - static_cast<double>(k + 1) * run.xi[0]).norm(), 1e-12 * run.xi[k].norm());
+    }
+}
+
+TEST(Contacts, TheCriticalLoadLawTendsToCoulombBitwiseAsTheLoadVanishes)
+{
+    const auto coulomb = drive_critical_load(model::FrictionLaw::coulomb, 0.0, 1.0, 0.5, 120);
+    const auto vanishing = drive_critical_load(model::FrictionLaw::critical_load, 1e-300, 1.0, 0.5, 120);
+    ASSERT_TRUE(std::count(coulomb.sliding.begin(), coulomb.sliding.end(), 1) > 10);
+    for (std::size_t k = 0; k < coulomb.xi.size(); ++k) {
+        EXPECT_EQ(coulomb.xi[k], vanishing.xi[k]);
+        EXPECT_EQ(coulomb.sliding[k], vanishing.sliding[k]);
+    }
+}
+
+// The bounded law (physics.md 5.6): the same cap F_t,max = 30 at two normal loads (f_n 144 and
+// 288), with mu out of play; below it the spring sticks at k v dt.
+TEST(Contacts, ABoundedTangentialForceHoldsItsCapWhateverTheNormalLoad)
+{
+    const double cap = 30.0, kt = 5e3, abar = 1.2;
+    for (const double overlap : {0.01, 0.02}) {
+        SCOPED_TRACE("overlap " + std::to_string(overlap));
+        const auto run = drive_critical_load(model::FrictionLaw::bounded, cap, 0.05, 0.05, 120, overlap);
+        ASSERT_GT(0.05 * run.fn, 0.0);
+        bool slid = false;
+        for (std::size_t k = 0; k < run.xi.size(); ++k) {
+            SCOPED_TRACE("step " + std::to_string(k + 1));
+            const double ft = kt * abar * run.xi[k].norm();
+            if (!slid && kt * abar * run.xi[0].norm() * static_cast<double>(k + 1) <= cap) {
+                EXPECT_EQ(run.sliding[k], 0);
+            } else {
+                slid = true;
+                EXPECT_EQ(run.sliding[k], 1);
+                EXPECT_NEAR(ft, cap, 1e-12 * cap);
+            }
+        }
+        EXPECT_TRUE(slid);
+    }
+}
+
+// Cohesion (physics.md 5.7): the adhesive force F_c pulls the doublet of 13.8 to the overlap at
+// which the normal spring balances it, delta_eq = F_c / kn (equal spheres, F_c / F_H =
+// cohesion / rate), and the distance to it shrinks by the same Euler factor 1 - dt / tau; the
+// contact never opens.
+TEST(Contacts, CohesionHoldsTheDoubletAtTheOverlapWhereTheSpringBalancesIt)
+{
+    const double kn = 1e4, rate = 0.05, tau = 1e-3 + 1.0 / (2 * kn), dt = 1e-5;
+    for (const double f_c : {50.0, 300.0}) {   // delta_eq 0.005 below the start, 0.03 above it
+        SCOPED_TRACE("F_c " + std::to_string(f_c));
+        const double equilibrium = f_c / kn;
+        const auto delta = relaxation(FlowType::shear, model::Integrator::euler, dt, 20, f_c * rate);
+        double worst = 0;
+        for (std::size_t k = 1; k < delta.size(); ++k)
+            worst = std::max(worst, std::abs((delta[k] - equilibrium) / (delta[k - 1] - equilibrium) / (1 - dt / tau) - 1));
+        EXPECT_LT(worst, 1e-8);
+        const auto settled = relaxation(FlowType::shear, model::Integrator::euler, 2e-4, 400, f_c * rate);
+        EXPECT_NEAR(settled.back(), equilibrium, 1e-9);
     }
 }

@@ -85,6 +85,10 @@ void expect_same_scene(const Scene& a, const Scene& b)
     EXPECT_EQ(p.contacts, q.contacts);
     EXPECT_EQ(p.mu_static, q.mu_static);
     EXPECT_EQ(p.mu_dynamic, q.mu_dynamic);
+    EXPECT_EQ(p.friction, q.friction);
+    EXPECT_EQ(p.critical_load, q.critical_load);
+    EXPECT_EQ(p.max_tangential_force, q.max_tangential_force);
+    EXPECT_EQ(p.cohesion, q.cohesion);
     EXPECT_EQ(p.kn, q.kn);
     EXPECT_EQ(p.kt, q.kt);
     EXPECT_EQ(p.contact_relaxation_time, q.contact_relaxation_time);
@@ -124,10 +128,11 @@ TEST(SceneParser, UnknownKeyNamesTheLineAndTheAllowedKeys)
 {
     EXPECT_EQ(error_of("[run]\nflow = \"shear\"\nrte = 0.02\n"),
               "scene.toml:3: unknown key run.rte (allowed in [run]: flow, rate, strain, beta3, control, stress, stage)");
-    EXPECT_EQ(error_of(base + "[physics]\nfriction = 1\n"),
-              "scene.toml:7: unknown key physics.friction (allowed in [physics]: lubrication, "
+    EXPECT_EQ(error_of(base + "[physics]\nfriction_model = 1\n"),
+              "scene.toml:7: unknown key physics.friction_model (allowed in [physics]: lubrication, "
               "lub_regularisation, lub_max_gap, drag, repulsion, repulsion_length, repulsion_prefactor, "
-              "contacts, mu, mu_static, mu_dynamic, kn, kt, stiffness_table, auto_stiffness, overlap_target, "
+              "contacts, mu, mu_static, mu_dynamic, friction, critical_load, max_tangential_force, cohesion, kn, kt, "
+              "stiffness_table, auto_stiffness, overlap_target, "
               "stretch_target, stiffness_window, contact_relaxation_time)");
     // The first unknown key in file order, not in alphabetical order.
     EXPECT_EQ(error_of(base + "[output]\nzz = 1\naa = 2\n").substr(0, 37),
@@ -141,8 +146,8 @@ TEST(SceneParser, UnknownTableIsAnError)
 {
     EXPECT_EQ(error_of(base + "[phyiscs]\nmu = 1\n"),
               "scene.toml:6: unknown table [phyiscs] (allowed tables: run, particles, physics, numerics, output)");
-    EXPECT_EQ(error_of(base + "[physics.friction]\nmu = 1\n").substr(0, 69),
-              "scene.toml:6: unknown table [physics.friction] (allowed in [physics]:");
+    EXPECT_EQ(error_of(base + "[physics.friction_model]\nmu = 1\n").substr(0, 75),
+              "scene.toml:6: unknown table [physics.friction_model] (allowed in [physics]:");
     EXPECT_EQ(error_of("top = 1\n" + base),
               "scene.toml:1: unknown key top (allowed tables: run, particles, physics, numerics, output)");
 }
@@ -736,6 +741,44 @@ TEST(SceneParser, ContactIntegratorAndSpringBoundTakeTheirNamesAndRange)
     EXPECT_NE(error_of(base + "[numerics]\nspring_dt_bound = \"tight\"\n").find("expected \"auto\" or a number in [0, 1000]"),
               std::string::npos);
     EXPECT_NE(error_of(base + "[numerics]\nspring_dt_bound = -1\n").find("scene.toml:7: numerics.spring_dt_bound"),
+              std::string::npos);
+}
+
+// The contact laws (physics.md 5.5-5.7): Coulomb by default, the critical-load and bounded laws by name
+// with their forces, and cohesion, each round-tripping through the writer within its range.
+TEST(SceneParser, ContactLawKeysTakeTheirNamesAndRanges)
+{
+    const Scene d = io::parse_scene_text(base, "s");
+    EXPECT_EQ(d.physics.friction, model::FrictionLaw::coulomb);
+    EXPECT_EQ(d.physics.critical_load, 1.0);
+    for (const auto& [name, law] : {std::pair{"critical-load", model::FrictionLaw::critical_load},
+                                    std::pair{"critical-load-infinite-mu", model::FrictionLaw::critical_load_infinite_mu}}) {
+        const Scene c = io::parse_scene_text(
+            base + "[physics]\nrepulsion = false\nfriction = \"" + name + "\"\ncritical_load = 0.25\n", "s");
+        EXPECT_EQ(c.physics.friction, law);
+        EXPECT_EQ(c.physics.critical_load, 0.25);
+        const Scene back = io::parse_scene_text(io::scene_to_toml(c), "echo.toml");
+        EXPECT_EQ(back.physics.friction, law);
+        EXPECT_EQ(back.physics.critical_load, 0.25);
+    }
+    EXPECT_EQ(error_of(base + "[physics]\ncritical_load = -1\n"),
+              "scene.toml:7: physics.critical_load = -1 is out of range; expected critical_load > 0");
+    EXPECT_EQ(error_of(base + "[physics]\nfriction = \"clm\"\n"),
+              "scene.toml:7: physics.friction = \"clm\" is not allowed; expected one of coulomb, critical-load, "
+              "critical-load-infinite-mu, bounded");
+    const Scene b = io::parse_scene_text(base + "[physics]\nfriction = \"bounded\"\nmax_tangential_force = 3\n", "s");
+    EXPECT_EQ(b.physics.friction, model::FrictionLaw::bounded);
+    EXPECT_EQ(b.physics.max_tangential_force, 3.0);
+    EXPECT_EQ(io::parse_scene_text(io::scene_to_toml(b), "echo.toml").physics.max_tangential_force, 3.0);
+    EXPECT_EQ(error_of(base + "[physics]\nmax_tangential_force = 0\n"),
+              "scene.toml:7: physics.max_tangential_force = 0 is out of range; expected max_tangential_force > 0");
+    const Scene c = io::parse_scene_text(base + "[physics]\ncohesion = 2.5\n", "s");
+    EXPECT_EQ(c.physics.cohesion, 2.5);
+    EXPECT_EQ(io::parse_scene_text(io::scene_to_toml(c), "echo.toml").physics.cohesion, 2.5);
+    EXPECT_EQ(error_of(base + "[physics]\ncohesion = -1\n"),
+              "scene.toml:7: physics.cohesion = -1 is out of range; expected cohesion >= 0");
+    EXPECT_NE(error_of("[run]\nflow = \"shear\"\ncontrol = \"stress\"\nstress = 0.1\n[particles.generator]\nn = 100\n[physics]\ncohesion = 1\n")
+                  .find("physics.cohesion > 0 needs run.control = \"rate\""),
               std::string::npos);
 }
 

@@ -229,6 +229,18 @@ struct OldRun {
 const std::vector<std::string> before_version_five = {"numerics.contact_integrator=explicit",
                                                       "numerics.spring_dt_bound=0", "physics.auto_stiffness=rate"};
 
+// The scene key as a build before physics.friction wrote it: without the two lines that the
+// loader adds to such a key (the Coulomb law, the only one it had).
+std::string without_friction_lines(std::string key)
+{
+    for (const std::string line : {"friction = \"coulomb\"\n", "critical_load = 1.0\n", "max_tangential_force = 1.0\n",
+                                   "cohesion = 0.0\n"}) {
+        const auto at = key.find("\n" + line);
+        if (at != std::string::npos) key.erase(at + 1, line.size());
+    }
+    return key;
+}
+
 OldRun resume_old_run(std::uint32_t version, std::vector<std::string> overrides = {})
 {
     OldRun o;
@@ -246,7 +258,7 @@ OldRun resume_old_run(std::uint32_t version, std::vector<std::string> overrides 
     o.loaded = test_support::setup_run(scene);
     io::LoopState loop;
     io::parse_checkpoint(bytes, name, io::checkpoint_scene_key(scene), o.loaded->world, loop);
-    o.rewritten = io::serialize_checkpoint(o.loaded->world, loop, io::checkpoint_scene_key(scene));
+    o.rewritten = io::serialize_checkpoint(o.loaded->world, loop, without_friction_lines(io::checkpoint_scene_key(scene)));
     o.bytes = bytes;
     std::tie(o.resumed, o.result) = resume_to_end(scene);
     EXPECT_TRUE(fs::exists(o.dir / "summary.json"));
