@@ -336,6 +336,23 @@ class LocalCampaign(unittest.TestCase):
                         self.assertEqual(fa.read(), fb.read(), f"{rid}/{name}")
         self.assertIn("0 runs restored", campaign("restore", fresh, dest).stdout)
 
+        # An archive of a build before the contact-law keys (physics.md 5.5-5.7) holds scenes
+        # without them: they read as the Coulomb law without cohesion, so the runs restore.
+        older = os.path.join(self.tmp, "older_archive")
+        shutil.copytree(dest, older)
+        for rid in os.listdir(older):
+            path = os.path.join(older, rid, "scene.toml")
+            with open(path) as f:
+                lines = [l for l in f if l.split("=")[0].strip() not in
+                         ("friction", "critical_load", "max_tangential_force", "cohesion")]
+            with open(path, "w") as f:
+                f.writelines(lines)
+        again = os.path.join(self.tmp, "again")
+        self.assertEqual(campaign("expand", self.path, "--root", again).returncode, 0)
+        r = campaign("restore", again, older)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("8 runs restored", r.stdout)
+
         # Another scene (a longer strain) is not these results: refused, nothing restored.
         other = os.path.join(self.tmp, "other")
         longer = write(self.tmp, "longer.toml", SWEEP.format(root=other, base=BASE, strain=0.2, transient=0.05))
