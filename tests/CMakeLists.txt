@@ -181,6 +181,9 @@ set_tests_properties(analysis_and_figures PROPERTIES LABELS python ENVIRONMENT M
 # The half-window test of a point's averaging window on series whose halves are known.
 add_test(NAME half_window_stationarity COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_stationarity.py)
 set_tests_properties(half_window_stationarity PROPERTIES LABELS python)
+# The package's version and dir() without the compiled engine.
+add_test(NAME python_package_api COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_package_api.py)
+set_tests_properties(python_package_api PROPERTIES LABELS python)
 # The paper-table bands pass the recorded single-seed table and fail each injected fault.
 add_test(NAME paper_table_bands_catch_their_faults
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_table_check.py)

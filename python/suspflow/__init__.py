@@ -13,7 +13,10 @@ campaign modules work where the compiled module is not built.
 import json
 import os
 
-__all__ = ["Simulation", "SceneError", "NumericalFailure", "read_timeseries", "read_summary"]
+# The release: the project's (CMakeLists.txt) and the package's (pyproject.toml), held equal by
+# tests/python/test_package_api.py.
+__version__ = "0.4.0"
+__all__ = ["Simulation", "SceneError", "NumericalFailure", "read_timeseries", "read_summary", "__version__"]
 _ENGINE = ("Simulation", "SceneError", "NumericalFailure", "scene_text")
 
 
@@ -22,6 +25,11 @@ def __getattr__(name):
         from . import simulation
         return getattr(simulation, name)
     raise AttributeError(f"module 'suspflow' has no attribute {name!r}")
+
+
+def __dir__():
+    """The module's names with the engine's, which load on first use."""
+    return sorted(set(globals()) | set(_ENGINE))
 
 
 def read_timeseries(folder):
