@@ -122,7 +122,8 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     cli.add_option("--seed", seed, "generator seed");
     cli.add_option("--threads", threads, "worker threads (0 = all cores)");
     cli.add_option("--out", out, "run folder");
-    cli.add_option("--set", sets, "override any scene key: --set physics.mu=0.5 (repeatable)");
+    // One value per --set, so that a scene file after it stays the positional scene.
+    cli.add_option("--set", sets, "override any scene key: --set physics.mu=0.5 (repeatable)")->allow_extra_args(false);
     cli.add_flag("--overwrite", overwrite, "allow writing into a non-empty run folder");
     cli.add_flag("--resume", resume,
                  "continue the run in its folder from checkpoint.bin (nothing to do if summary.json exists; "

@@ -114,6 +114,11 @@ add_test(NAME app_names_the_option_as_typed
 add_test(NAME app_refuses_retune_without_resume
     COMMAND ${EXPECT_EXIT} 2 "^suspflow-shear: --retune needs --resume$"
             $<TARGET_FILE:suspflow-shear> --retune --out ${PROJECT_BINARY_DIR}/app_test_never_written)
+# --set takes one value: a scene file after it is the scene, not a second override.
+add_test(NAME app_set_leaves_a_following_scene_file_as_the_scene
+    COMMAND ${EXPECT_EXIT} 0 "^.*scenes/shear.toml: scene ok \\(shear, rate 0.02, strain 1\\)"
+            $<TARGET_FILE:suspflow-shear> --set particles.generator.n=100 ${PROJECT_SOURCE_DIR}/scenes/shear.toml --check
+            --out ${PROJECT_BINARY_DIR}/app_test_never_written)
 add_test(NAME app_prints_its_version
     COMMAND ${EXPECT_EXIT} 0 "^suspflow-extension ${PROJECT_VERSION} \\(" $<TARGET_FILE:suspflow-extension> --version)
 add_test(NAME app_refuses_a_scene_of_the_other_flow
