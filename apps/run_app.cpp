@@ -225,8 +225,16 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     if (check) {
         try {
             simulation::check_scene_configuration(scene);
-            // The folder as a run would find it: occupied needs --resume or --overwrite.
+            // The folder as a run would find it: occupied needs --resume or --overwrite; it must
+            // be writable; a checkpoint to resume must be of this scene (or differ only in
+            // [numerics] with --retune).  Nothing is written.
             if (!resume) io::refuse_occupied_run_folder(scene.output.dir, scene.output.overwrite);
+            io::check_run_folder_writable(scene.output.dir);
+            if (resume && io::has_checkpoint(scene.output.dir)) {
+                components::World scratch;
+                io::LoopState loop;
+                io::load_checkpoint(scene.output.dir, io::checkpoint_scene_key(scene), scratch, loop, retune);
+            }
         } catch (const model::Error& e) {
             std::cerr << program_name << ": " << e.what() << '\n';
             return 2;

@@ -7,6 +7,8 @@
 #include "engine/io/scene_parser.hpp"
 #include "engine/model/units.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -97,6 +99,17 @@ void refuse_occupied_run_folder(const std::string& dir, bool overwrite)
         throw model::Error("run folder " + dir +
                     " exists and is not empty; choose another --out, pass --overwrite to replace it, or --resume to "
                     "continue the run in it");
+}
+
+void check_run_folder_writable(const std::string& dir)
+{
+    std::error_code ec;
+    fs::path at = fs::absolute(fs::path(dir), ec);
+    while (!fs::exists(at, ec) && at.has_parent_path() && at.parent_path() != at) at = at.parent_path();
+    const bool is_folder = fs::is_directory(at, ec);
+    if (!is_folder || ::access(at.c_str(), W_OK | X_OK) != 0)
+        throw model::Error("run folder " + dir + " cannot be written: " + at.string() +
+                           (is_folder ? " is not writable" : " is not a folder") + "; choose another --out");
 }
 
 void prepare_run_folder(const std::string& dir, bool overwrite)

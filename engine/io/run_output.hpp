@@ -51,6 +51,9 @@ MeanSem block_average(const std::vector<double>& values);
 
 // Throws model::Error if `dir` exists, is not empty and overwrite is false.
 void refuse_occupied_run_folder(const std::string& dir, bool overwrite);
+// Throws model::Error, naming the folder, when a run could not write it: the folder, or the
+// nearest folder above it that exists, is not a writable directory.  Writes nothing.
+void check_run_folder_writable(const std::string& dir);
 // The same check, then creates the folder.
 void prepare_run_folder(const std::string& dir, bool overwrite);
 

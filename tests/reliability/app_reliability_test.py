@@ -116,6 +116,18 @@ def test_signals(root):
             check(p.returncode == 75, f"{flow} {sig.name}: exit status 75 (got {p.returncode})")
             check(os.path.exists(os.path.join(out, "checkpoint.bin")), f"{flow} {sig.name}: checkpoint written")
             check("continue with --resume" in err, f"{flow} {sig.name}: says how to continue")
+            if sig == signal.SIGINT:
+                # --check --resume reads the checkpoint as the resume would: another scene is
+                # refused in one line, the same scene passes, and nothing in the folder changes.
+                before = {f: read(os.path.join(out, f)) for f in os.listdir(out)}
+                r = run(flow, out, strain, "--check", "--resume", "--set", "physics.mu=0.5")
+                check(r.returncode == 2 and "written for another scene" in r.stderr
+                      and len(r.stderr.strip().splitlines()) == 1,
+                      f"{flow}: --check --resume refuses another scene's checkpoint (rc {r.returncode})")
+                r = run(flow, out, strain, "--check", "--resume")
+                check(r.returncode == 0 and "scene ok" in r.stdout, f"{flow}: --check --resume passes its own scene")
+                check({f: read(os.path.join(out, f)) for f in os.listdir(out)} == before,
+                      f"{flow}: --check left the folder as it was")
             r = run(flow, out, strain, "--resume")
             check(r.returncode == 0 and "resuming from" in r.stderr, f"{flow} {sig.name}: resumes (rc {r.returncode})")
             diff = same_outputs(ref, out)
@@ -171,6 +183,10 @@ def test_refuse(root):
     check(r.returncode == 2 and "not empty" in r.stderr, "--check reports the occupied folder as a run would (rc 2)")
     r = run("shear", out, 0.01, "--check", "--resume")
     check(r.returncode == 0 and "scene ok" in r.stdout, "--check --resume validates without running")
+    # An --out below a file cannot be written: --check says so, as the run would find it.
+    below_a_file = os.path.join(keep, "run")
+    r = run("shear", below_a_file, 0.01, "--check")
+    check(r.returncode == 2 and "is not a folder" in r.stderr, f"--check refuses a folder it could not create (rc {r.returncode})")
 
 
 def test_determinism(root):
