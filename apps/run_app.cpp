@@ -17,6 +17,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -68,6 +70,19 @@ const char* flow_word(model::FlowType flow)
 }
 
 // A scene file that names another flow is refused rather than silently run as this one.
+// An error bar to two significant figures, trailing zeros kept: 1.0, 0.38, 0.050, 65, 120.
+std::string two_significant(double x)
+{
+    if (!std::isfinite(x) || x == 0) return x == 0 ? "0" : "n/a";
+    const int exponent = static_cast<int>(std::floor(std::log10(std::abs(x))));
+    const double step = std::pow(10.0, exponent - 1);
+    const double rounded = std::round(x / step) * step;   // may carry to the next decade (9.96 -> 10)
+    const int digits = std::max(0, 1 - static_cast<int>(std::floor(std::log10(std::abs(rounded)))));
+    char text[64];
+    std::snprintf(text, sizeof text, "%.*f", digits, rounded);
+    return text;
+}
+
 void refuse_another_flow(const std::string& scene_file, const std::vector<std::string>& sets, model::FlowType flow)
 {
     io::Scene own;
@@ -305,9 +320,9 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
         options.retune = retune;
         const auto result = sim->run(std::cerr, options);
         if (result.status == simulation::RunStatus::interrupted) return runtime::run_interrupted_status;
-        std::printf("%s: kappa/eta0 = %.4g +- %.2g (strain %.3g, %ld steps, %.1f s) -> %s/summary.json\n", flow_name,
-                    result.kappa_mean, result.kappa_sem, world.clock.time, result.steps, result.wall_seconds,
-                    scene.output.dir.c_str());
+        std::printf("%s: kappa/eta0 = %.4g +- %s (strain %.3g, %ld steps, %.1f s) -> %s/summary.json\n", flow_name,
+                    result.kappa_mean, two_significant(result.kappa_sem).c_str(), world.clock.time, result.steps,
+                    result.wall_seconds, scene.output.dir.c_str());
         return 0;
     } catch (const model::NumericalFailure& e) {
         std::cerr << program_name << ": " << e.what() << '\n';

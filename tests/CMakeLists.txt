@@ -114,6 +114,12 @@ add_test(NAME app_names_the_option_as_typed
 add_test(NAME app_refuses_retune_without_resume
     COMMAND ${EXPECT_EXIT} 2 "^suspflow-shear: --retune needs --resume$"
             $<TARGET_FILE:suspflow-shear> --retune --out ${PROJECT_BINARY_DIR}/app_test_never_written)
+# The closing line's error bar has two significant figures (1.0, 0.38, 0.050; not 1 or 0.05).
+add_test(NAME app_prints_the_error_bar_to_two_significant_figures
+    COMMAND ${EXPECT_EXIT} 0 "kappa/eta0 = [0-9.]+ \\+- ([1-9]\\.[0-9]|0\\.0*[1-9][0-9]|[1-9][0-9]+) \\(strain 0.1,"
+            $<TARGET_FILE:suspflow-shear> --strain 0.1 --set particles.generator.n=60 --set particles.generator.aspect=[1,1,1]
+            --set output.snapshot_interval=0 --set output.microstructure=false --threads 1 --overwrite
+            --out ${PROJECT_BINARY_DIR}/runs/app_error_bar)
 # --set takes one value: a scene file after it is the scene, not a second override.
 add_test(NAME app_set_leaves_a_following_scene_file_as_the_scene
     COMMAND ${EXPECT_EXIT} 0 "^.*scenes/shear.toml: scene ok \\(shear, rate 0.02, strain 1\\)"
