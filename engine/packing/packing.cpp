@@ -17,8 +17,9 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
-#include <random>
+#include <numeric>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -26,7 +27,7 @@
 namespace packing {
 namespace {
 
-constexpr int generator_version = 1;
+constexpr int generator_version = 2;
 constexpr double inflation = 1e-3;      // radii inflated by this fraction while relaxing
 constexpr double max_step = 0.05;       // displacement cap per FIRE step (a)
 constexpr double skin_default = 0.4;    // Verlet skin of the relaxation (a)
@@ -434,21 +435,34 @@ io::Configuration generate_packing(const io::GeneratorSpec& spec, double interac
                     "phi = 0.64-0.65, so expected a lower phi");
 
     // Wrap into [0, L); a tiny negative coordinate can round to L itself, which maps to 0.
+    std::vector<std::array<double, 3>> wrapped(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i)
+        for (int d = 0; d < 3; ++d) {
+            const double L = edges[d];
+            double w = x[3 * static_cast<std::size_t>(i) + d];
+            w -= L * std::floor(w / L);
+            if (w >= L || w < 0) w = 0;
+            wrapped[static_cast<std::size_t>(i)][static_cast<std::size_t>(d)] = w;
+        }
+    // The small particles first, then the large, each by ascending y (the gradient and
+    // compression axis, which neither flow mixes fast): particles near in the list are near in
+    // space, so the pair and particle loops read memory in order (1.12x faster steps at
+    // N = 2000, docs/performance.md, "Threads").
+    std::vector<int> order(static_cast<std::size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    const auto by_y = [&](int a, int b) { return wrapped[static_cast<std::size_t>(a)][1] < wrapped[static_cast<std::size_t>(b)][1]; };
+    std::stable_sort(order.begin(), order.begin() + n1, by_y);
+    std::stable_sort(order.begin() + n1, order.end(), by_y);
     io::Configuration config;
     config.lx = edges[0];
     config.ly = edges[1];
     config.lz = edges[2];
     config.position.resize(3, n);
     config.radius.resize(n);
-    for (int i = 0; i < n; ++i) {
-        for (int d = 0; d < 3; ++d) {
-            const double L = edges[d];
-            double w = x[3 * static_cast<std::size_t>(i) + d];
-            w -= L * std::floor(w / L);
-            if (w >= L || w < 0) w = 0;
-            config.position(d, i) = w;
-        }
-        config.radius(i) = radius[static_cast<std::size_t>(i)];
+    for (int q = 0; q < n; ++q) {
+        const auto i = static_cast<std::size_t>(order[static_cast<std::size_t>(q)]);
+        for (int d = 0; d < 3; ++d) config.position(d, q) = wrapped[i][static_cast<std::size_t>(d)];
+        config.radius(q) = radius[i];
     }
 
     const double overlap = io::max_surface_overlap(config);

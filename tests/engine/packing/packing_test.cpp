@@ -136,7 +136,7 @@ TEST(Packing, CommentsRecordTheParameters)
     const auto c = packing::generate_packing(s, 0);
     std::string all;
     for (const auto& line : c.comments) all += line + "\n";
-    for (const char* part : {"generator version 1", "N = 200", "N1 = 147", "N2 = 53",
+    for (const char* part : {"generator version 2", "N = 200", "N1 = 147", "N2 = 53",
                              "phi = 0.5", "size ratio = 1.4", "aspect = 3:3:2", "seed = 42",
                              "max surface overlap = -"})
         EXPECT_NE(all.find(part), std::string::npos) << part << " missing from\n" << all;
@@ -151,6 +151,19 @@ TEST(Packing, SameSeedGivesTheSamePackingAndSeedsDiffer)
     EXPECT_EQ(a.comments, b.comments);
     EXPECT_FALSE(bitwise_equal(a, c));
     EXPECT_EQ(a.lx, c.lx);  // the box depends only on N, phi, the species and the aspect
+}
+
+TEST(Packing, EachSpeciesIsListedByAscendingY)
+{
+    // Near in the list, near in space along the axis neither flow mixes fast; the small
+    // particles still come first.
+    const auto s = spec(400, 0.55, 1.4, 3, {5, 5, 2});
+    const auto c = packing::generate_packing(s, 0);
+    const auto n1 = static_cast<Eigen::Index>(packing::species_counts(s).small);
+    for (Eigen::Index i = 1; i < c.radius.size(); ++i)
+        if (i != n1) EXPECT_LE(c.position(1, i - 1), c.position(1, i)) << "particle " << i;
+    EXPECT_EQ(c.radius(n1 - 1), 1.0);
+    EXPECT_EQ(c.radius(n1), 1.4);
 }
 
 TEST(Packing, OneAndTwoThreadsGiveBitwiseTheSamePacking)
