@@ -38,8 +38,7 @@ void PairUpdate::operator()(components::World& world) const
     const std::size_t n_pairs = pairs.size();
     const double critical_force = law.critical_load / world.control.rate;   // F_CL / F_H at the state's rate
     const double bound = law.tangential_bound / world.control.rate;          // F_t,max / F_H
-    const bool critical = law.friction_law == model::FrictionLaw::critical_load ||
-                          law.friction_law == model::FrictionLaw::critical_load_infinite_mu;
+    const bool critical = model::is_critical_load(law.friction_law);
 
     const double max_slip = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, n_pairs, 256), 0.0,

@@ -38,8 +38,7 @@ public:
         law_.mu_static = o.mu_static;
         law_.mu_dynamic = o.mu_dynamic;
         law_.friction_law = o.friction_law;
-        const bool critical = o.friction_law == model::FrictionLaw::critical_load ||
-                              o.friction_law == model::FrictionLaw::critical_load_infinite_mu;
+        const bool critical = model::is_critical_load(o.friction_law);
         law_.critical_load = critical ? o.critical_load : 0.0;
         law_.tangential_bound = o.friction_law == model::FrictionLaw::bounded ? o.max_tangential_force : 0.0;
         law_.cohesion = o.cohesion;

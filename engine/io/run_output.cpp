@@ -336,8 +336,7 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     const auto& ph = scene_.physics;
     std::ostringstream critical;
     critical << "F_CL/" << ph.critical_load;
-    const bool repulsive_unit = ph.repulsion || (ph.friction != model::FrictionLaw::critical_load &&
-                                                 ph.friction != model::FrictionLaw::critical_load_infinite_mu);
+    const bool repulsive_unit = ph.repulsion || !model::is_critical_load(ph.friction);
     const std::string force_unit = repulsive_unit ? "F_R(0)" : ph.critical_load == 1.0 ? "F_CL" : critical.str();
     j << "  \"units\": \"kappa, lambda0, lambda3" << (shear ? ", eta" : extension ? ", eta_E" : "") << " in eta0; pressure"
       << (shear ? ", N1, N2" : "") << " in eta0 eps_dot; angle in degrees; overlap, stretch in a; kn, kt in F_H"

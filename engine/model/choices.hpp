@@ -17,6 +17,12 @@ enum class RepulsionPrefactor { derjaguin, unit };
 // model, frictionless while f_n <= F_CL and Coulomb with mu (f_n - F_CL) above, or with no limit;
 // or a bound F_t,max on the tangential force whatever f_n.
 enum class FrictionLaw { coulomb, critical_load, critical_load_infinite_mu, bounded };
+// Either critical-load law: contacts below F_CL are frictionless, and F_CL sets the force unit
+// when there is no repulsion (physics.md 5.5).
+inline bool is_critical_load(FrictionLaw law)
+{
+    return law == FrictionLaw::critical_load || law == FrictionLaw::critical_load_infinite_mu;
+}
 // What kn = "auto" means (physics.md 8.6): a feedback on overlap and stretch targets, or the
 // fixed rate rule auto_kn (engine/model/stiffness.hpp).
 enum class AutoStiffness { feedback, rate };
