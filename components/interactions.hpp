@@ -25,6 +25,8 @@ struct Interactions {
     // Implicit springs only (physics.md 8.5; empty otherwise): per contact the stiffnesses
     // kn abar and kt abar (0 when sliding) of K, and K (V_aff - V_ref) for the solve's load.
     std::vector<double> stiffness_normal, stiffness_tangential;
+    Eigen::Matrix3Xd stiffness_direction;   // a sliding contact's direction t inside a stick-slip iteration, else 0
+    bool has_direction = false;             // some column of stiffness_direction is non-zero
     PairLoad stiffness_load;
 
     // Written by repulsion.
@@ -50,6 +52,8 @@ struct Interactions {
     {
         stiffness_normal.assign(n, 0.0);
         stiffness_tangential.assign(n, 0.0);
+        stiffness_direction.setZero(3, static_cast<Eigen::Index>(n));
+        has_direction = false;
         stiffness_load.setZero(12, static_cast<Eigen::Index>(n));
     }
     bool has_stiffness(std::size_t pairs) const { return stiffness_normal.size() == pairs && pairs > 0; }

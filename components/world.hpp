@@ -3,6 +3,7 @@
 
 #include "components/cell.hpp"
 #include "components/clock.hpp"
+#include "components/contact_trial.hpp"
 #include "components/control.hpp"
 #include "components/flow.hpp"
 #include "components/integrator_state.hpp"
@@ -44,6 +45,7 @@ struct World {
     components::Stress stress;
     components::Stress corrector_stress;   // stress control: the corrector's state, for its rate only
     components::ContactStiffness stiffness;
+    components::ContactTrial contact_trial;
     components::Microstructure microstructure;
     components::Clock clock;
     components::IntegratorState integrator;

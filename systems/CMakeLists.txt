@@ -11,6 +11,7 @@ add_library(suspflow_systems
     shared/block_incomplete_cholesky.cpp
     shared/block_jacobi.cpp
     shared/solution_velocities.cpp
+    stick_slip.cpp
     solve.cpp
     rate_control.cpp
     stress.cpp

@@ -23,7 +23,12 @@ void Contacts::operator()(components::World& world) const
     if (implicit_springs && out.stiffness_normal.size() != n) out.resize_stiffness(n);
     const auto& start = world.integrator;
     const double cohesion = law.cohesion / world.control.rate;   // F_c / F_H at the state's rate
+    // Inside a stick-slip iteration the trial's states and springs stand for the pair state's.
+    const auto& trial = world.contact_trial;
+    const auto& springs = trial.active ? trial.spring : pairs.xi;
+    const auto& sliding = trial.active ? trial.sliding : pairs.sliding;
 
+    if (implicit_springs) out.has_direction = trial.active;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t p = range.begin(); p != range.end(); ++p) {
             const auto c = static_cast<Eigen::Index>(p);
@@ -33,6 +38,7 @@ void Contacts::operator()(components::World& world) const
                 out.spring_normal[p] = 0;
                 if (implicit_springs) {
                     out.stiffness_normal[p] = out.stiffness_tangential[p] = 0;
+                    out.stiffness_direction.col(c).setZero();
                     out.stiffness_load.col(c).setZero();
                 }
                 continue;
@@ -43,7 +49,7 @@ void Contacts::operator()(components::World& world) const
 
             // Springs: f_n = kn abar^2 (-h) along -n on i; f_t = kt abar xi on i.
             const double fn = law.kn * abar * abar * (-pairs.gap[p]);
-            const Vec3 ft = law.friction ? Vec3(law.kt * abar * pairs.xi.col(c)) : Vec3::Zero();
+            const Vec3 ft = law.friction ? Vec3(law.kt * abar * springs.col(c)) : Vec3::Zero();
             Vec3 force_i = -fn * nrm + ft;
             if (cohesion > 0) force_i += cohesion * nrm;   // pulls i towards j, j towards i
             Eigen::Matrix<double, 12, 1> load;
@@ -72,7 +78,12 @@ void Contacts::operator()(components::World& world) const
 
             // Implicit springs: K and K (V_aff - V_ref), V_aff = (0, Omega_inf, L r, Omega_inf).
             const double kn_e = law.kn * abar;
-            const double kt_e = law.friction && !pairs.sliding[p] ? law.kt * abar : 0.0;
+            double kt_e = law.friction && !sliding[p] ? law.kt * abar : 0.0;
+            Vec3 t = Vec3::Zero();
+            if (trial.active && sliding[p]) {   // the iteration's sliding contact: stiff across its direction
+                kt_e = trial.stiffness[p];
+                t = trial.direction.col(c);
+            }
             stiffness::Vec12 v;
             v << Vec3::Zero(), flow.omega_inf, flow.grad_u * pairs.r.col(c), flow.omega_inf;
             if (corrector) {
@@ -84,7 +95,8 @@ void Contacts::operator()(components::World& world) const
             }
             out.stiffness_normal[p] = kn_e;
             out.stiffness_tangential[p] = kt_e;
-            out.stiffness_load.col(c) = stiffness::apply(kn_e, kt_e, ai, aj, nrm, v);
+            out.stiffness_direction.col(c) = t;
+            out.stiffness_load.col(c) = stiffness::apply(kn_e, kt_e, ai, aj, nrm, v, t);
         }
     });
 }

@@ -3,6 +3,7 @@
 // collected as the contact right-hand side of the solve.  With implicit springs (physics.md 8.5)
 // also each contact's stiffness and K (V_aff - V_ref): V_ref = 0 for the forces that start a step,
 // the predictor's total velocities for the corrector's forces (`corrector`).
+// Inside a stick-slip iteration (stick_slip.hpp) the contacts take the trial's states and springs.
 // Reads pair geometry/state, radii, the flow and (corrector) the step's start; writes the contact
 // load, spring forces and stiffnesses.
 #pragma once
@@ -20,7 +21,8 @@ struct Contacts {
     static runtime::Access access()
     {
         using F = runtime::Field;
-        return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::integrator_state, F::flow, F::rate},
+        return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::integrator_state, F::flow, F::rate,
+                 F::contact_trial},
                 {F::contact_load}};
     }
     model::ContactLaw law;

@@ -2,6 +2,7 @@
 
 #include "engine/model/cell_geometry.hpp"
 #include "engine/model/pair_range.hpp"
+#include "systems/shared/slip_velocity.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -15,15 +16,6 @@ namespace systems {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-
-// Slip velocity of j's surface relative to i's at the contact (physics.md 5.2), from the
-// relative translational velocity U_j* - U_i and total angular velocities.
-Vec3 slip_velocity(const Vec3& n, const Vec3& du_rel, const Vec3& omega_i, const Vec3& omega_j,
-                   double ai, double aj)
-{
-    const Vec3 v = du_rel - (ai * omega_i + aj * omega_j).cross(n);
-    return v - n.dot(v) * n;
-}
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include "systems/rate_control.hpp"
 #include "systems/repulsion.hpp"
 #include "systems/solve.hpp"
+#include "systems/stick_slip.hpp"
 #include "systems/stress.hpp"
 
 #include <cstdio>
@@ -47,7 +48,9 @@ public:
         neighbours_.lub_max_gap = o.lubrication.h_max;
         const bool euler = o.integrator == model::Integrator::euler;
         implicit_ = o.contacts && o.contact_integrator == model::ContactIntegrator::implicit_springs;
-        law_.restick_on_reversal = implicit_;
+        stick_slip_iterations_ = implicit_ && law_.friction ? o.stick_slip_iterations : 0;
+        // The iteration decides sticking within the step; without it a reversed slip re-sticks after it.
+        law_.restick_on_reversal = implicit_ && stick_slip_iterations_ == 0;
         contacts_.implicit_springs = implicit_;
         corrector_contacts_.implicit_springs = implicit_;
         corrector_contacts_.corrector = true;
@@ -134,6 +137,7 @@ private:
     StepControl control_;
     bool with_repulsion_ = true, with_contacts_ = true, euler_ = false, implicit_ = false;
     double drag_ = 1, spring_dt_bound_ = 0;
+    int stick_slip_iterations_ = 0;
     std::vector<std::string> warnings_;
     bool stress_requested_ = false;
     bool stress_control_ = false;   // some stage holds the stress: the rate-control nodes are wired
@@ -150,6 +154,34 @@ private:
                                 [control, this] { control(world_); });
         p.after(stress, id);
         return id;
+    }
+
+    // A stage's solve, then (implicit springs) re-solves while the stick/slip states its velocities
+    // lead to differ from the ones it assumed, at most stick_slip_iterations times (physics.md 8.5).
+    void solve_stage(Columns columns, int stage)
+    {
+        solve_.solve(world_, columns, stage);
+        if (stick_slip_iterations_ == 0) return;
+        const StickSlip trial{law_, stage == 1};
+        auto& counts = world_.contact_trial;
+        for (int k = 0; k < stick_slip_iterations_; ++k) {
+            const std::size_t changes = trial(world_);
+            if (changes == 0) break;
+            counts.changes += changes;
+            ++counts.resolves;
+            (stage == 1 ? corrector_contacts_ : contacts_)(world_);
+            solve_.solve(world_, columns, stage);
+        }
+        end_stick_slip(world_);
+    }
+    static runtime::Access solve_stage_access()
+    {
+        runtime::Access a = Solve::access();
+        for (const runtime::Access& b : {Contacts::access(), StickSlip::access()}) {
+            a.reads.insert(a.reads.end(), b.reads.begin(), b.reads.end());
+            a.writes.insert(a.writes.end(), b.writes.begin(), b.writes.end());
+        }
+        return a;
     }
 
     PairUpdate pair_update(PairStage stage) const { return PairUpdate{stage, neighbours_.lub_max_gap, law_}; }
@@ -275,8 +307,8 @@ private:
     std::pair<NodeId, NodeId> add_step_head(Pipeline& p, const char* solve_name)
     {
         // The split by origin only where the stress of this state is wanted.
-        const NodeId solve = p.add(solve_name, Solve::access(), [this] {
-            solve_.solve(world_, stress_requested_ ? Columns::origin : controlling() ? Columns::rate_free : Columns::total, 0);
+        const NodeId solve = p.add(solve_name, solve_stage_access(), [this] {
+            solve_stage(stress_requested_ ? Columns::origin : controlling() ? Columns::rate_free : Columns::total, 0);
         });
         if (implicit_) {
             const NodeId size = p.add("step_size", StepSize::access(), [this] { StepSize{control_}(world_); });
@@ -308,8 +340,8 @@ private:
         p.after({deform, move_pred, stress}, update_pred);
         const auto forces_pred = add_forces(p, update_pred, true);
         const NodeId solve_corr =
-            p.add("solve_corrector", Solve::access(), [this] {
-                solve_.solve(world_, controlling() ? Columns::rate_free : Columns::total, 1);
+            p.add("solve_corrector", solve_stage_access(), [this] {
+                solve_stage(controlling() ? Columns::rate_free : Columns::total, 1);
             });
         for (NodeId f : forces_pred) p.after(f, solve_corr);
         const NodeId move_corr = p.add("corrector_move", CorrectorMove::access(), [this] { CorrectorMove{}(world_); });

@@ -34,6 +34,7 @@ struct ScheduleOptions {
     model::Integrator integrator = model::Integrator::predictor_corrector;
     model::ContactIntegrator contact_integrator = model::ContactIntegrator::implicit_springs;
     double spring_dt_bound = 4.0;                     // dt <= bound / Lambda, 0 = none
+    int stick_slip_iterations = 8;                    // re-solves per stage while the stick/slip states change
     double disp_max = 1e-3, dt_min = 0.0, dt_max = 2e-4;
     std::optional<double> fixed_dt;
     double skin = 0.2;

@@ -169,9 +169,14 @@ void Solve::assemble(components::World& world, int stage)
     const bool stiff = options_.implicit_springs && has_contact && inter.has_stiffness(pairs.size());
     const double c = stiff ? (stage == 0 ? 1.0 : 0.5) * world.integrator.dt_pending : 0.0;
     lin.spring_coefficient = c;
+    const bool turned = stiff && inter.has_direction;
     const auto spring_block = [&](std::size_t p, int ab) {
+        const auto c = static_cast<Eigen::Index>(p);
+        if (turned)
+            return stiffness::block(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[pairs.i[p]],
+                                    radius[pairs.j[p]], pairs.normal.col(c), ab, inter.stiffness_direction.col(c));
         return stiffness::block(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[pairs.i[p]],
-                                radius[pairs.j[p]], pairs.normal.col(static_cast<Eigen::Index>(p)), ab);
+                                radius[pairs.j[p]], pairs.normal.col(c), ab);
     };
 
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {

@@ -51,6 +51,7 @@ void Stress::operator()(components::World& world) const
         const auto c = static_cast<Eigen::Index>(p);
         const int i = pairs.i[p], j = pairs.j[p];
         const Vec3 n = pairs.normal.col(c);
+        const Vec3 direction = inter.has_direction ? Vec3(inter.stiffness_direction.col(c)) : Vec3::Zero();
         const Vec3 r = pairs.r.col(c);
 
         // Repulsion dipole: sym(r F^R_i) with F^R_i = -f_R n.
@@ -76,7 +77,7 @@ void Stress::operator()(components::World& world) const
                 v << vi, vj;
                 f -= spring_c * (inter.stiffness_load.col(c).head<3>() +
                                  stiffness::apply(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[i],
-                                                  radius[j], n, v).head<3>());
+                                                  radius[j], n, v, direction).head<3>());
             }
             acc.contact += sym(r, f);
             if (rate_split) {
@@ -92,7 +93,7 @@ void Stress::operator()(components::World& world) const
                     stiffness::Vec12 v;
                     v << ri, rj;
                     g += spring_c * stiffness::apply(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[i],
-                                                     radius[j], n, v).head<3>();
+                                                     radius[j], n, v, direction).head<3>();
                 }
                 acc.contact_of_repulsion -= sym(r, g);
             }

@@ -87,6 +87,14 @@ std::string with_contact_integrator(const std::string& key)
     return with_lines_after(key, "integrator = ", "contact_integrator = \"explicit\"\nspring_dt_bound = 0.0");
 }
 
+// The scene of a checkpoint from a build without numerics.stick_slip_iterations: no iteration,
+// the step that build took.
+std::string with_stick_slip_iterations(const std::string& key)
+{
+    if (key.find("\nstick_slip_iterations = ") != std::string::npos) return key;
+    return with_lines_after(key, "spring_dt_bound = ", "stick_slip_iterations = 0");
+}
+
 // The scene of a checkpoint from a build without physics.friction: the Coulomb law, the only one
 // that build had.
 std::string with_friction_law(const std::string& key)
@@ -245,7 +253,7 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     r.expect_tag("SCEN");
     std::string stored =
         with_run_folder_configuration(
-            with_friction_law(with_auto_stiffness(with_contact_integrator(without_comment_lines(r.get_string())))));
+            with_friction_law(with_auto_stiffness(with_stick_slip_iterations(with_contact_integrator(without_comment_lines(r.get_string()))))));
     std::string wanted = without_comment_lines(scene_key);
     if (numerics_may_differ) {
         stored = without_numerics(stored);

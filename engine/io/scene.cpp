@@ -39,7 +39,7 @@ double resolved_kt(const Scene& scene)
 double resolved_spring_dt_bound(const Scene& scene)
 {
     const auto& n = scene.numerics;
-    return n.spring_dt_bound ? *n.spring_dt_bound : model::auto_spring_dt_bound(n.contact_integrator);
+    return n.spring_dt_bound ? *n.spring_dt_bound : model::auto_spring_dt_bound(n.contact_integrator, n.stick_slip_iterations);
 }
 
 model::LubricationChoice lubrication_choice(const PhysicsSpec& physics)

@@ -60,7 +60,10 @@ struct NumericsSpec {
     model::Integrator integrator = model::Integrator::predictor_corrector;
     model::ContactIntegrator contact_integrator = model::ContactIntegrator::implicit_springs;
     std::optional<double> spring_dt_bound;  // dt <= bound / Lambda (physics.md 8.5), >= 0, 0 = none;
-                                            // unset = "auto": auto_spring_dt_bound(contact_integrator)
+                                            // unset = "auto": auto_spring_dt_bound(contact_integrator,
+                                            // stick_slip_iterations)
+    int stick_slip_iterations = 8;     // implicit springs: re-solves per solve stage while a contact's Coulomb
+                                       // state differs from the one the solve assumed, 0..50 (physics.md 8.5)
     double disp_max = 1e-3;            // max non-affine displacement per step (a), > 0
     double dt_min = 0.0;               // optional clamps on the adaptive step (strain)
     double dt_max = 2e-4;              // 0 = no clamp; 2e-4: the largest step the convergence study of

@@ -770,7 +770,7 @@ void read_numerics(const Context& ctx, Scene& s)
 {
     const Section n(ctx, ctx.root.get_as<toml::table>("numerics"), "numerics");
     auto& nu = s.numerics;
-    n.allow({"integrator", "contact_integrator", "spring_dt_bound", "disp_max", "dt_min", "dt_max", "fixed_dt", "skin", "threads", "ordering", "solver",
+    n.allow({"integrator", "contact_integrator", "spring_dt_bound", "stick_slip_iterations", "disp_max", "dt_min", "dt_max", "fixed_dt", "skin", "threads", "ordering", "solver",
              "solver_tolerance", "refactor_iterations", "switch_iterations", "elide", "max_overlap"});
     set_if(n.choice("integrator", integrator_names), nu.integrator);
     set_if(n.choice("contact_integrator", contact_integrator_names), nu.contact_integrator);
@@ -782,6 +782,7 @@ void read_numerics(const Context& ctx, Scene& s)
     } else {
         nu.spring_dt_bound = n.number("spring_dt_bound", closed(0, 1000));
     }
+    if (const auto k = n.integer("stick_slip_iterations", {0, 50})) nu.stick_slip_iterations = static_cast<int>(*k);
     set_if(n.number("disp_max", open_closed(0, 0.1)), nu.disp_max);
     set_if(n.number("dt_min", ge(0)), nu.dt_min);
     set_if(n.number("dt_max", ge(0)), nu.dt_max);
@@ -1014,6 +1015,7 @@ std::string scene_to_toml(const Scene& s)
     o << "integrator = " << str(name_of(integrator_names, n.integrator)) << "\n";
     o << "contact_integrator = " << str(name_of(contact_integrator_names, n.contact_integrator)) << "\n";
     o << "spring_dt_bound = " << (n.spring_dt_bound ? number17(*n.spring_dt_bound) : str("auto")) << "\n";
+    o << "stick_slip_iterations = " << n.stick_slip_iterations << "\n";
     o << "disp_max = " << number17(n.disp_max) << "\n";
     o << "dt_min = " << number17(n.dt_min) << "\n";
     o << "dt_max = " << number17(n.dt_max) << "\n";

@@ -7,7 +7,7 @@ namespace io {
 
 namespace {
 
-constexpr std::array<SchemaKey, 65> keys{{
+constexpr std::array<SchemaKey, 66> keys{{
     {"run.flow", "string", "", "one of shear, extension, mixed",
      "shear | extension | mixed (required; mixed also needs beta3, 0 <= beta3 < 1)"},
     {"run.rate", "number", "", "rate > 0",
@@ -94,6 +94,8 @@ constexpr std::array<SchemaKey, 65> keys{{
      "implicit (spring stiffness in the solve, stable at any kn, kt, dt)"},
     {"numerics.spring_dt_bound", "number or \"auto\"", "\"auto\"", "\"auto\" or a number in [0, 1000] (0: no bound)",
      "dt <= bound / (kt M_t) (physics.md 8.5), 0 .. 1000, 0 = none;"},
+    {"numerics.stick_slip_iterations", "integer", "8", "an integer with 0 <= stick_slip_iterations <= 50",
+     "implicit springs: re-solves of a stage while a contact's stick/slip state changes, 0 .. 50"},
     {"numerics.disp_max", "number", "1e-3", "0 < disp_max <= 0.1",
      "max non-affine displacement per step, 0 < d <= 0.1"},
     {"numerics.dt_min", "number", "0.0", "dt_min >= 0",

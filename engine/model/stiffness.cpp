@@ -44,9 +44,10 @@ double auto_kn(double rate)
     return 1e4 * std::min(grow, 100.0);
 }
 
-double auto_spring_dt_bound(ContactIntegrator integrator)
+double auto_spring_dt_bound(ContactIntegrator integrator, int stick_slip_iterations)
 {
-    return integrator == ContactIntegrator::explicit_springs ? 1.0 : 4.0;
+    if (integrator == ContactIntegrator::explicit_springs) return 1.0;
+    return stick_slip_iterations > 0 ? 20.0 : 4.0;
 }
 
 }  // namespace model

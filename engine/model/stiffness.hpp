@@ -30,8 +30,9 @@ double auto_kn(double rate);
 inline constexpr double feedback_kn_min = 1e4, feedback_kn_max = 1e7;
 
 // The largest spring rate times dt of each contact integrator by default (physics.md 8.5):
-// explicit 1 (half its stability limit); implicit 4, where the step error of kappa(strain) stays
-// within 2 % (the study of docs/performance.md: it grows with kt·M_t·dt, not with dt alone).
-double auto_spring_dt_bound(ContactIntegrator integrator);
+// explicit 1 (half its stability limit); implicit with the stick-slip iteration 20, without it 4:
+// where the step error of kappa(strain) stays within 2 % (docs/performance.md: it grows with
+// kt·M_t·dt, not with dt alone).
+double auto_spring_dt_bound(ContactIntegrator integrator, int stick_slip_iterations);
 
 }  // namespace model

@@ -15,6 +15,7 @@ enum class Field {
     neighbour_state,   // the neighbour list's build record (when to rebuild)
     rate,              // the rate of the state and what holds it (World::control)
     stress_request,    // which stresses a step computes (World::stress_request): set between steps
+    contact_trial,     // the stick-slip iteration's contact states inside one solve stage (World::contact_trial)
 };
 
 std::string_view field_name(Field f);

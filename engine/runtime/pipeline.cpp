@@ -31,6 +31,7 @@ std::string_view field_name(Field f)
     case Field::neighbour_state: return "neighbour_state";
     case Field::rate: return "rate";
     case Field::stress_request: return "stress_request";
+    case Field::contact_trial: return "contact_trial";
     }
     return "?";
 }

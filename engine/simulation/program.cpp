@@ -25,6 +25,7 @@ systems::ScheduleOptions schedule_options(const io::Scene& scene)
     o.integrator = nu.integrator;
     o.contact_integrator = nu.contact_integrator;
     o.spring_dt_bound = io::resolved_spring_dt_bound(scene);
+    o.stick_slip_iterations = nu.stick_slip_iterations;
     o.disp_max = nu.disp_max;
     o.dt_min = nu.dt_min;
     o.dt_max = nu.dt_max;

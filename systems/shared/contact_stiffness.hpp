@@ -3,8 +3,11 @@
 // changes at the rate -kn_e Bn^T Bn v and the tangential one at -kt_e Bt^T Bt v, with
 //   Bn v = n . (U_j - U_i)                                   (approach rate, times -1)
 //   Bt v = Q (U_j - U_i) + n x (a_i Omega_i + a_j Omega_j)   (slip velocity, physics.md 5.2)
-// kn_e = kn abar, kt_e = kt abar (zero for a sliding or frictionless contact).  K is symmetric
-// positive semi-definite and annihilates a uniform translation.  Shared by contacts (the load
+// kn_e = kn abar, kt_e = kt abar (zero for a sliding or frictionless contact).  Inside a stick-slip
+// iteration a sliding contact has a sliding direction t (a unit vector in the tangent plane, zero
+// otherwise): its force at the cone's edge turns with the slip but keeps its size, so its
+// stiffness acts across t only, kt_e (Q - t t^T) in place of kt_e Q, with kt_e the edge force over
+// the trial spring's length.  K is symmetric positive semi-definite and annihilates a uniform translation.  Shared by contacts (the load
 // K (V_aff - V_ref)), solve (R + c K) and stress (the force the solve used).
 #pragma once
 
@@ -18,6 +21,34 @@ using model::resistance::Vec3;
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 
 // K^{ab} for ab = ii, ij or jj (model::resistance::ii, ij, jj); K^{ji} = (K^{ij})^T.
+// With a sliding direction t, the tangential projector Q - t t^T replaces Q (blocks from
+// Bt^T (Q - t t^T) Bt, Bt = (-Q, a_i [n]x, Q, a_j [n]x)).
+inline Block6 block(double kn_e, double kt_e, double ai, double aj, const Vec3& n, int ab, const Vec3& t)
+{
+    const Mat3 p = n * n.transpose();
+    const Mat3 q = Mat3::Identity() - p - t * t.transpose();
+    const Mat3 nx = model::resistance::cross_matrix(n);
+    const Mat3 qn = q * nx, nq = nx * q, nqn = nx * q * nx;
+    Block6 k;
+    if (ab == model::resistance::ii) {
+        k.topLeftCorner<3, 3>() = kn_e * p + kt_e * q;
+        k.topRightCorner<3, 3>() = -kt_e * ai * qn;
+        k.bottomLeftCorner<3, 3>() = kt_e * ai * nq;
+        k.bottomRightCorner<3, 3>() = -kt_e * ai * ai * nqn;
+    } else if (ab == model::resistance::jj) {
+        k.topLeftCorner<3, 3>() = kn_e * p + kt_e * q;
+        k.topRightCorner<3, 3>() = kt_e * aj * qn;
+        k.bottomLeftCorner<3, 3>() = -kt_e * aj * nq;
+        k.bottomRightCorner<3, 3>() = -kt_e * aj * aj * nqn;
+    } else {
+        k.topLeftCorner<3, 3>() = -kn_e * p - kt_e * q;
+        k.topRightCorner<3, 3>() = -kt_e * aj * qn;
+        k.bottomLeftCorner<3, 3>() = -kt_e * ai * nq;
+        k.bottomRightCorner<3, 3>() = -kt_e * ai * aj * nqn;
+    }
+    return k;
+}
+
 inline Block6 block(double kn_e, double kt_e, double ai, double aj, const Vec3& n, int ab)
 {
     const Mat3 p = n * n.transpose();
@@ -43,13 +74,14 @@ inline Block6 block(double kn_e, double kt_e, double ai, double aj, const Vec3& 
     return k;
 }
 
-// K v without forming K.
-inline Vec12 apply(double kn_e, double kt_e, double ai, double aj, const Vec3& n, const Vec12& v)
+// K v without forming K (t: the sliding direction, zero when none).
+inline Vec12 apply(double kn_e, double kt_e, double ai, double aj, const Vec3& n, const Vec12& v,
+                   const Vec3& t = Vec3::Zero())
 {
     const Vec3 du = v.segment<3>(6) - v.segment<3>(0);
     const double approach = n.dot(du);
     const Vec3 slip = du - approach * n + n.cross(ai * v.segment<3>(3) + aj * v.segment<3>(9));
-    const Vec3 fn = kn_e * approach * n, ft = kt_e * slip;
+    const Vec3 fn = kn_e * approach * n, ft = kt_e * (slip - t.dot(slip) * t);
     Vec12 out;
     out.segment<3>(0) = -fn - ft;
     out.segment<3>(3) = -ai * n.cross(ft);

@@ -40,12 +40,14 @@ FIELDS = {
     ("interactions", "spring_normal"): "contact_load", ("interactions", "stiffness_normal"): "contact_load",
     ("interactions", "stiffness_tangential"): "contact_load", ("interactions", "stiffness_load"): "contact_load",
     ("interactions", "resize_contact"): "contact_load", ("interactions", "resize_stiffness"): "contact_load",
-    ("interactions", "has_stiffness"): "contact_load", ("interactions", "resize_resistance"): "resistance",
+    ("interactions", "has_stiffness"): "contact_load", ("interactions", "stiffness_direction"): "contact_load",
+    ("interactions", "has_direction"): "contact_load", ("interactions", "resize_resistance"): "resistance",
     ("interactions", "repulsion"): "repulsion_load", ("interactions", "resize_repulsion"): "repulsion_load",
     ("cell", None): "cell", ("flow", None): "flow", ("clock", None): "clock",
     ("linear", None): "linear_system", ("stress", None): "stress", ("corrector_stress", None): "stress",
     ("integrator", None): "integrator_state", ("neighbours", None): "neighbour_state",
     ("control", None): "rate", ("stress_request", None): "stress_request",
+    ("contact_trial", None): "contact_trial",
 }
 # Not pipeline nodes: the run loop calls Observe outside the step; schedule builds the graph.
 SKIP = {"schedule.cpp", "microstructure.cpp"}

@@ -1,7 +1,7 @@
 // determinism_test.cpp: the whole step program gives bitwise identical results on 1 and 2 TBB
 // threads (style.md 5): 50 adaptive predictor-corrector steps from conf_N500_contacts.txt at
 // rate 0.05 with friction, in simple shear and in planar extension, with implicit and with
-// explicit springs (physics.md 8.5); positions, velocities,
+// explicit springs (physics.md 8.5), and with the stick-slip iteration; positions, velocities,
 // springs, contact states, clock, cell and the stress split compared bit for bit.
 // BLAS is limited to one thread as in the apps (TBB owns the cores).
 #include "systems/solve.hpp"
@@ -33,12 +33,13 @@ struct Outcome {
 // N = 500 step keep the two runs per flow within a few seconds.
 constexpr int steps = 50;
 
-Outcome run(FlowType flow, int threads, model::ContactIntegrator springs)
+Outcome run(FlowType flow, int threads, model::ContactIntegrator springs, int stick_slip_iterations)
 {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     const auto config = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     auto scene = test_support::reference_scene(flow, 0.05);
     scene.numerics.contact_integrator = springs;
+    scene.numerics.stick_slip_iterations = stick_slip_iterations;
     auto sim = test_support::make_simulation(scene, config);
     auto& w = sim->world;
     w.integrator.next_stop = 1e300;
@@ -73,11 +74,12 @@ bool same_bits(const M& a, const M& b)
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-void check(FlowType flow, model::ContactIntegrator springs = model::ContactIntegrator::explicit_springs)
+void check(FlowType flow, model::ContactIntegrator springs = model::ContactIntegrator::explicit_springs,
+           int stick_slip_iterations = 0)
 {
     systems::set_blas_threads(1);
-    const Outcome one = run(flow, 1, springs);
-    const Outcome two = run(flow, 2, springs);
+    const Outcome one = run(flow, 1, springs, stick_slip_iterations);
+    const Outcome two = run(flow, 2, springs, stick_slip_iterations);
     EXPECT_TRUE(same_bits(one.position, two.position));
     EXPECT_TRUE(same_bits(one.velocity, two.velocity));
     EXPECT_TRUE(same_bits(one.omega, two.omega));
@@ -119,4 +121,14 @@ TEST(Determinism, FiftyFrictionalStepsWithImplicitSpringsAreBitwiseIdenticalOnOn
 TEST(Determinism, FiftyFrictionalStepsWithImplicitSpringsAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
 {
     check(FlowType::extension, model::ContactIntegrator::implicit_springs);
+}
+
+TEST(Determinism, FiftyFrictionalStepsWithTheStickSlipIterationAreBitwiseIdenticalOnOneAndTwoThreadsInShear)
+{
+    check(FlowType::shear, model::ContactIntegrator::implicit_springs, 5);
+}
+
+TEST(Determinism, FiftyFrictionalStepsWithTheStickSlipIterationAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
+{
+    check(FlowType::extension, model::ContactIntegrator::implicit_springs, 5);
 }

@@ -14,6 +14,7 @@
 #include "systems/lubrication.hpp"
 #include "systems/pair_update.hpp"
 #include "systems/shared/contact_stiffness.hpp"
+#include "tests/support/doublet.hpp"
 #include "tests/support/reference_world.hpp"
 #include "tests/support/report.hpp"
 
@@ -166,54 +167,12 @@ TEST(SpringRate, WithoutDashpotTheMobilitiesAreThoseOfTheDragAlone)
 
 namespace {
 
-// Two equal spheres (a = 1) touching in the flow plane along n, drag only (squeeze-only
-// lubrication: the contact dashpot is normal and the rigid doublet does not approach), no
-// repulsion, mu = 1; kt from the target kt M_t dt, kn = 2 kt.
-struct Doublet {
-    io::Scene scene;
-    std::unique_ptr<test_support::Simulation> sim;
-    double kt = 0;
-
-    Doublet(FlowType flow, double theta, double z, double dt, model::ContactIntegrator integrator)
-    {
-        scene = test_support::reference_scene(flow, 0.05);
-        scene.physics.repulsion = false;
-        scene.physics.lubrication = model::LubricationModel::normal;
-        scene.numerics.contact_integrator = integrator;
-        scene.numerics.fixed_dt = dt;
-        model::ContactLaw law;
-        law.kn = law.kt = 1;
-        const auto dashpot = io::make_lubrication_law(scene.physics, 1.0);
-        const double mt = systems::spring_rate(1, 1, law, dashpot, 1.0).mobility_t;
-        kt = z / (mt * dt);
-        scene.physics.kt = kt;
-        scene.physics.kn = 2 * kt;
-        const Vec3 n(std::cos(theta), std::sin(theta), 0), c(15, 15, 15);
-        sim = test_support::make_simulation(scene, two_spheres(c - 0.99995 * n, 1.0, c + 0.99995 * n, 1.0));
-        sim->world.integrator.next_stop = 1e300;
-    }
-
-    // Tangential contact force on j of the rigid doublet at the current separation and normal:
-    // force balance F^C_j = (d/2)(omega x n - L n), torque balance for omega (spin d omega / 2).
-    Vec3 rigid_force() const
-    {
-        const auto& w = sim->world;
-        const Vec3 n = w.pairs.normal.col(0);
-        const double d = w.pairs.distance[0];
-        const Vec3 ln = w.flow.grad_u * n;
-        const Vec3 omega = (4.0 / 3.0 * w.flow.omega_inf + 0.5 * d * n.cross(ln)) / (7.0 / 3.0 * 0.5 * d);
-        const Vec3 f = 0.5 * d * (omega.cross(n) - ln);
-        return f - n.dot(f) * n;
-    }
-    Vec3 spring_force() const { return -kt * sim->world.pairs.xi.col(0); }   // on j
-};
-
 // Largest deviation of the spring from the rigid-doublet force over steps [skip, steps), in units
 // of 2/7 (the largest rigid force in shear); -1 when the contact slid or opened.
 double doublet_deviation(FlowType flow, double theta, double z, model::ContactIntegrator integrator,
                          int steps = 200, int skip = 10, int* sign_changes = nullptr)
 {
-    Doublet d(flow, theta, z, 1e-3, integrator);
+    test_support::Doublet d(flow, theta, z, 1e-3, integrator);
     auto& w = d.sim->world;
     double worst = 0, last = 0;
     int changes = 0;

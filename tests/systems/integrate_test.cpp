@@ -138,10 +138,11 @@ std::pair<double, double> first_step_and_displacement_rule(model::ContactIntegra
 
 // With explicit springs the default spring bound (physics.md 8.5) caps the same step at
 // 1 / (kt abar M_t) of an isolated contact of two spheres of radius 1, from the scene's law (kn auto
-// at rate 0.05, kt = kn / 2); implicit springs at 4 / (kt abar M_t).
+// at rate 0.05, kt = kn / 2); implicit springs with the stick-slip iteration at 20 / (kt abar M_t).
 TEST(Integrate, AdaptiveStepIsCappedByTheSpringBound)
 {
-    EXPECT_EQ(model::auto_spring_dt_bound(model::ContactIntegrator::implicit_springs), 4.0);
+    EXPECT_EQ(model::auto_spring_dt_bound(model::ContactIntegrator::implicit_springs, 0), 4.0);
+    EXPECT_EQ(model::auto_spring_dt_bound(model::ContactIntegrator::implicit_springs, 8), 20.0);
     io::Scene scene;
     const auto [dt, by_displacement] = first_step_and_displacement_rule(model::ContactIntegrator::explicit_springs, &scene);
     model::ContactLaw law;
@@ -149,12 +150,12 @@ TEST(Integrate, AdaptiveStepIsCappedByTheSpringBound)
     law.kt = io::resolved_kt(scene);
     const auto rate = systems::spring_rate(1, 1, law, io::make_lubrication_law(scene.physics, law.kn), 1.0);
     EXPECT_NEAR(rate.mobility_t, 0.696, 1e-3);
-    const double bound = model::auto_spring_dt_bound(model::ContactIntegrator::explicit_springs);
+    const double bound = model::auto_spring_dt_bound(model::ContactIntegrator::explicit_springs, 0);
     ASSERT_LT(bound / rate.rate, by_displacement) << "the bound must bind here to be tested";
     EXPECT_NEAR(dt, bound / rate.rate, 1e-15);
 
     const auto [dt_implicit, by_displacement_implicit] = first_step_and_displacement_rule(model::ContactIntegrator::implicit_springs);
-    EXPECT_NEAR(dt_implicit, std::min(by_displacement_implicit, 4.0 / rate.rate), 1e-15);
+    EXPECT_NEAR(dt_implicit, std::min(by_displacement_implicit, 20.0 / rate.rate), 1e-15);
 }
 
 // The order of each integrator, measured: three lubricated spheres (gaps 0.2 and 0.28, inside

@@ -149,6 +149,13 @@ TEST(CheckpointResume, ShearInterruptedAtARandomStepRepeatsTheRunBitwise)
     expect_same_run(FlowType::shear, 0.05, 0.3, "resume_shear", 0.3);
 }
 
+// The stick-slip iteration's re-solves carry their warm starts into the next step.
+TEST(CheckpointResume, ShearWithTheStickSlipIterationInterruptedAtARandomStepRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_stick_slip", 0.3, model::Solver::pcg, 50, 0.1, 0.0,
+                    [](io::Scene& s) { s.numerics.stick_slip_iterations = 5; });
+}
+
 TEST(CheckpointResume, ExtensionInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
 {
     expect_same_run(FlowType::extension, 0.02, 2.0, "resume_extension", 1.85);
@@ -229,12 +236,13 @@ struct OldRun {
 const std::vector<std::string> before_version_five = {"numerics.contact_integrator=explicit",
                                                       "numerics.spring_dt_bound=0", "physics.auto_stiffness=rate"};
 
-// The scene key as a build before physics.friction wrote it: without the two lines that the
-// loader adds to such a key (the Coulomb law, the only one it had).
-std::string without_friction_lines(std::string key)
+// The scene key as a build before physics.friction and numerics.stick_slip_iterations wrote it:
+// without the lines that the loader adds to such a key (the Coulomb law, the only one it had, and
+// no stick-slip iteration).
+std::string without_added_lines(std::string key)
 {
     for (const std::string line : {"friction = \"coulomb\"\n", "critical_load = 1.0\n", "max_tangential_force = 1.0\n",
-                                   "cohesion = 0.0\n"}) {
+                                   "cohesion = 0.0\n", "stick_slip_iterations = 0\n"}) {
         const auto at = key.find("\n" + line);
         if (at != std::string::npos) key.erase(at + 1, line.size());
     }
@@ -254,11 +262,12 @@ OldRun resume_old_run(std::uint32_t version, std::vector<std::string> overrides 
     std::memcpy(&found, bytes.data() + 8, 4);
     EXPECT_EQ(found, version);
     overrides.push_back("output.dir=" + o.dir.string());
+    overrides.push_back("numerics.stick_slip_iterations=0");   // those builds decided stick and slip after the step
     const io::Scene scene = io::parse_scene_file((o.dir / "scene.toml").string(), overrides);
     o.loaded = test_support::setup_run(scene);
     io::LoopState loop;
     io::parse_checkpoint(bytes, name, io::checkpoint_scene_key(scene), o.loaded->world, loop);
-    o.rewritten = io::serialize_checkpoint(o.loaded->world, loop, without_friction_lines(io::checkpoint_scene_key(scene)));
+    o.rewritten = io::serialize_checkpoint(o.loaded->world, loop, without_added_lines(io::checkpoint_scene_key(scene)));
     o.bytes = bytes;
     std::tie(o.resumed, o.result) = resume_to_end(scene);
     EXPECT_TRUE(fs::exists(o.dir / "summary.json"));
