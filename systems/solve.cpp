@@ -171,12 +171,12 @@ void Solve::assemble(components::World& world, int stage)
     lin.spring_coefficient = c;
     const bool turned = stiff && inter.has_direction;
     const auto spring_block = [&](std::size_t p, int ab) {
-        const auto c = static_cast<Eigen::Index>(p);
+        const auto col = static_cast<Eigen::Index>(p);
         if (turned)
             return stiffness::block(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[pairs.i[p]],
-                                    radius[pairs.j[p]], pairs.normal.col(c), ab, inter.stiffness_direction.col(c));
+                                    radius[pairs.j[p]], pairs.normal.col(col), ab, inter.stiffness_direction.col(col));
         return stiffness::block(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[pairs.i[p]],
-                                radius[pairs.j[p]], pairs.normal.col(c), ab);
+                                radius[pairs.j[p]], pairs.normal.col(col), ab);
     };
 
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {

@@ -7,8 +7,9 @@
 // iteration a sliding contact has a sliding direction t (a unit vector in the tangent plane, zero
 // otherwise): its force at the cone's edge turns with the slip but keeps its size, so its
 // stiffness acts across t only, kt_e (Q - t t^T) in place of kt_e Q, with kt_e the edge force over
-// the trial spring's length.  K is symmetric positive semi-definite and annihilates a uniform translation.  Shared by contacts (the load
-// K (V_aff - V_ref)), solve (R + c K) and stress (the force the solve used).
+// the trial spring's length.  K is symmetric positive semi-definite and annihilates a uniform
+// translation.  Shared by contacts (the load K (V_aff - V_ref)), solve (R + c K) and stress (the
+// force the solve used).
 #pragma once
 
 #include "engine/model/resistance_functions.hpp"
