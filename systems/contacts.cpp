@@ -1,10 +1,8 @@
 #include "systems/contacts.hpp"
 
 #include "systems/shared/contact_stiffness.hpp"
+#include "systems/shared/pair_loop.hpp"
 #include "engine/model/resistance_functions.hpp"
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -29,75 +27,73 @@ void Contacts::operator()(components::World& world) const
     const auto& sliding = trial.active ? trial.sliding : pairs.sliding;
 
     if (implicit_springs) out.has_direction = trial.active;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t p = range.begin(); p != range.end(); ++p) {
-            const auto c = static_cast<Eigen::Index>(p);
-            if (!pairs.contact[p]) {
-                out.load_contact.col(c).setZero();
-                out.spring_force_i.col(c).setZero();
-                out.spring_normal[p] = 0;
-                if (implicit_springs) {
-                    out.stiffness_normal[p] = out.stiffness_tangential[p] = 0;
-                    out.stiffness_direction.col(c).setZero();
-                    out.stiffness_load.col(c).setZero();
-                }
-                continue;
+    for_each_pair(n, [&](std::size_t p) {
+        const auto c = static_cast<Eigen::Index>(p);
+        if (!pairs.contact[p]) {
+            out.load_contact.col(c).setZero();
+            out.spring_force_i.col(c).setZero();
+            out.spring_normal[p] = 0;
+            if (implicit_springs) {
+                out.stiffness_normal[p] = out.stiffness_tangential[p] = 0;
+                out.stiffness_direction.col(c).setZero();
+                out.stiffness_load.col(c).setZero();
             }
-            const double ai = radius[pairs.i[p]], aj = radius[pairs.j[p]];
-            const double abar = 0.5 * (ai + aj);
-            const Vec3 nrm = pairs.normal.col(c);
-
-            // Springs: f_n = kn abar^2 (-h) along -n on i; f_t = kt abar xi on i.
-            const double fn = law.kn * abar * abar * (-pairs.gap[p]);
-            const Vec3 ft = law.friction ? Vec3(law.kt * abar * springs.col(c)) : Vec3::Zero();
-            Vec3 force_i = -fn * nrm + ft;
-            if (cohesion > 0) force_i += cohesion * nrm;   // pulls i towards j, j towards i
-            Eigen::Matrix<double, 12, 1> load;
-            load.segment<3>(0) = force_i;
-            load.segment<3>(3) = ai * nrm.cross(ft);
-            load.segment<3>(6) = -force_i;
-            load.segment<3>(9) = aj * nrm.cross(ft);
-
-            // Dashpot, affine part: -R_d on (0, Omega_inf) for i and (L r, Omega_inf) for j
-            // (the uniform translation u_inf(x_i) is in the null space of R_d).
-            const auto coeffs = pair_coefficients(ai, aj);
-            const double zc = dashpot.zeta_contact, lc = dashpot.ell_contact;
-            Eigen::Matrix<double, 6, 1> vi, vj;
-            vi << Vec3::Zero(), flow.omega_inf;
-            vj << flow.grad_u * pairs.r.col(c), flow.omega_inf;
-            const Block6 rii = pair_block(coeffs, ii, nrm, zc, lc);
-            const Block6 rij = pair_block(coeffs, ij, nrm, zc, lc);
-            const Block6 rjj = pair_block(coeffs, jj, nrm, zc, lc);
-            load.segment<6>(0) -= rii * vi + rij * vj;
-            load.segment<6>(6) -= rij.transpose() * vi + rjj * vj;
-
-            out.load_contact.col(c) = load;
-            out.spring_force_i.col(c) = force_i;
-            out.spring_normal[p] = fn;
-            if (!implicit_springs) continue;
-
-            // Implicit springs: K and K (V_aff - V_ref), V_aff = (0, Omega_inf, L r, Omega_inf).
-            const double kn_e = law.kn * abar;
-            double kt_e = law.friction && !sliding[p] ? law.kt * abar : 0.0;
-            Vec3 t = Vec3::Zero();
-            if (trial.active && sliding[p]) {   // the iteration's sliding contact: stiff across its direction
-                kt_e = trial.stiffness[p];
-                t = trial.direction.col(c);
-            }
-            stiffness::Vec12 v;
-            v << Vec3::Zero(), flow.omega_inf, flow.grad_u * pairs.r.col(c), flow.omega_inf;
-            if (corrector) {
-                const auto i = pairs.i[p], j = pairs.j[p];
-                v.segment<3>(0) -= start.velocity_pred.col(i);
-                v.segment<3>(3) -= flow.omega_inf + start.omega_pred.col(i);
-                v.segment<3>(6) -= flow.grad_u * start.pair_r_start.col(c) + start.velocity_pred.col(j);
-                v.segment<3>(9) -= flow.omega_inf + start.omega_pred.col(j);
-            }
-            out.stiffness_normal[p] = kn_e;
-            out.stiffness_tangential[p] = kt_e;
-            out.stiffness_direction.col(c) = t;
-            out.stiffness_load.col(c) = stiffness::apply(kn_e, kt_e, ai, aj, nrm, v, t);
+            return;
         }
+        const double ai = radius[pairs.i[p]], aj = radius[pairs.j[p]];
+        const double abar = 0.5 * (ai + aj);
+        const Vec3 nrm = pairs.normal.col(c);
+
+        // Springs: f_n = kn abar^2 (-h) along -n on i; f_t = kt abar xi on i.
+        const double fn = law.kn * abar * abar * (-pairs.gap[p]);
+        const Vec3 ft = law.friction ? Vec3(law.kt * abar * springs.col(c)) : Vec3::Zero();
+        Vec3 force_i = -fn * nrm + ft;
+        if (cohesion > 0) force_i += cohesion * nrm;   // pulls i towards j, j towards i
+        Eigen::Matrix<double, 12, 1> load;
+        load.segment<3>(0) = force_i;
+        load.segment<3>(3) = ai * nrm.cross(ft);
+        load.segment<3>(6) = -force_i;
+        load.segment<3>(9) = aj * nrm.cross(ft);
+
+        // Dashpot, affine part: -R_d on (0, Omega_inf) for i and (L r, Omega_inf) for j
+        // (the uniform translation u_inf(x_i) is in the null space of R_d).
+        const auto coeffs = pair_coefficients(ai, aj);
+        const double zc = dashpot.zeta_contact, lc = dashpot.ell_contact;
+        Eigen::Matrix<double, 6, 1> vi, vj;
+        vi << Vec3::Zero(), flow.omega_inf;
+        vj << flow.grad_u * pairs.r.col(c), flow.omega_inf;
+        const Block6 rii = pair_block(coeffs, ii, nrm, zc, lc);
+        const Block6 rij = pair_block(coeffs, ij, nrm, zc, lc);
+        const Block6 rjj = pair_block(coeffs, jj, nrm, zc, lc);
+        load.segment<6>(0) -= rii * vi + rij * vj;
+        load.segment<6>(6) -= rij.transpose() * vi + rjj * vj;
+
+        out.load_contact.col(c) = load;
+        out.spring_force_i.col(c) = force_i;
+        out.spring_normal[p] = fn;
+        if (!implicit_springs) return;
+
+        // Implicit springs: K and K (V_aff - V_ref), V_aff = (0, Omega_inf, L r, Omega_inf).
+        const double kn_e = law.kn * abar;
+        double kt_e = law.friction && !sliding[p] ? law.kt * abar : 0.0;
+        Vec3 t = Vec3::Zero();
+        if (trial.active && sliding[p]) {   // the iteration's sliding contact: stiff across its direction
+            kt_e = trial.stiffness[p];
+            t = trial.direction.col(c);
+        }
+        stiffness::Vec12 v;
+        v << Vec3::Zero(), flow.omega_inf, flow.grad_u * pairs.r.col(c), flow.omega_inf;
+        if (corrector) {
+            const auto i = pairs.i[p], j = pairs.j[p];
+            v.segment<3>(0) -= start.velocity_pred.col(i);
+            v.segment<3>(3) -= flow.omega_inf + start.omega_pred.col(i);
+            v.segment<3>(6) -= flow.grad_u * start.pair_r_start.col(c) + start.velocity_pred.col(j);
+            v.segment<3>(9) -= flow.omega_inf + start.omega_pred.col(j);
+        }
+        out.stiffness_normal[p] = kn_e;
+        out.stiffness_tangential[p] = kt_e;
+        out.stiffness_direction.col(c) = t;
+        out.stiffness_load.col(c) = stiffness::apply(kn_e, kt_e, ai, aj, nrm, v, t);
     });
 }
 

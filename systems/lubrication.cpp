@@ -1,9 +1,7 @@
 #include "systems/lubrication.hpp"
 
 #include "engine/model/resistance_functions.hpp"
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "systems/shared/pair_loop.hpp"
 
 #include <cmath>
 
@@ -21,39 +19,37 @@ void Lubrication::operator()(components::World& world) const
     const bool tangential = law.model == model::LubricationModel::tangential;
     const bool any = law.model != model::LubricationModel::none;
 
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 128), [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t p = range.begin(); p != range.end(); ++p) {
-            const auto c = static_cast<Eigen::Index>(p);
-            const double h = pairs.gap[p];
-            double zeta = 0, ell = 0;
-            bool lubricated = false;
-            if (pairs.contact[p]) {
-                zeta = law.zeta_contact;
-                ell = law.ell_contact;
-            } else if (any && pairs.tracked[p] && h > 0 && h < law.h_max) {
-                lubricated = true;
-                zeta = gap_zeta(h, law.delta);
-                ell = tangential ? gap_ell(h, law.delta) : 0.0;
-            }
-            out.zeta[p] = zeta;
-            out.ell[p] = ell;
-            if (zeta == 0 && ell == 0) {
-                out.block_ii[p].setZero();
-                out.block_ij[p].setZero();
-                out.block_jj[p].setZero();
-                out.load_strain.col(c).setZero();
-                continue;
-            }
-            const auto coeffs = pair_coefficients(radius[pairs.i[p]], radius[pairs.j[p]]);
-            const Vec3 nrm = pairs.normal.col(c);
-            out.block_ii[p] = pair_block(coeffs, ii, nrm, zeta, ell);
-            out.block_ij[p] = pair_block(coeffs, ij, nrm, zeta, ell);
-            out.block_jj[p] = pair_block(coeffs, jj, nrm, zeta, ell);
-            if (lubricated)
-                out.load_strain.col(c) = strain_load(coeffs, nrm, e, zeta, ell);
-            else
-                out.load_strain.col(c).setZero();
+    for_each_pair(n, [&](std::size_t p) {
+        const auto c = static_cast<Eigen::Index>(p);
+        const double h = pairs.gap[p];
+        double zeta = 0, ell = 0;
+        bool lubricated = false;
+        if (pairs.contact[p]) {
+            zeta = law.zeta_contact;
+            ell = law.ell_contact;
+        } else if (any && pairs.tracked[p] && h > 0 && h < law.h_max) {
+            lubricated = true;
+            zeta = gap_zeta(h, law.delta);
+            ell = tangential ? gap_ell(h, law.delta) : 0.0;
         }
+        out.zeta[p] = zeta;
+        out.ell[p] = ell;
+        if (zeta == 0 && ell == 0) {
+            out.block_ii[p].setZero();
+            out.block_ij[p].setZero();
+            out.block_jj[p].setZero();
+            out.load_strain.col(c).setZero();
+            return;
+        }
+        const auto coeffs = pair_coefficients(radius[pairs.i[p]], radius[pairs.j[p]]);
+        const Vec3 nrm = pairs.normal.col(c);
+        out.block_ii[p] = pair_block(coeffs, ii, nrm, zeta, ell);
+        out.block_ij[p] = pair_block(coeffs, ij, nrm, zeta, ell);
+        out.block_jj[p] = pair_block(coeffs, jj, nrm, zeta, ell);
+        if (lubricated)
+            out.load_strain.col(c) = strain_load(coeffs, nrm, e, zeta, ell);
+        else
+            out.load_strain.col(c).setZero();
     });
 }
 

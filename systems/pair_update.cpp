@@ -2,11 +2,8 @@
 
 #include "engine/model/cell_geometry.hpp"
 #include "engine/model/pair_range.hpp"
+#include "systems/shared/pair_loop.hpp"
 #include "systems/shared/slip_velocity.hpp"
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,108 +29,104 @@ void PairUpdate::operator()(components::World& world) const
     const double bound = law.tangential_bound / world.control.rate;          // F_t,max / F_H
     const bool critical = model::is_critical_load(law.friction_law);
 
-    const double max_slip = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, n_pairs, 256), 0.0,
-        [&](const tbb::blocked_range<std::size_t>& range, double local_max) {
-            for (std::size_t p = range.begin(); p != range.end(); ++p) {
-                const auto i = pairs.i[p], j = pairs.j[p];
-                const auto c = static_cast<Eigen::Index>(p);
-                const double ai = particles.radius[i], aj = particles.radius[j];
+    const double max_slip = max_over_pairs(n_pairs, [&](std::size_t p) {
+        const auto i = pairs.i[p], j = pairs.j[p];
+        const auto c = static_cast<Eigen::Index>(p);
+        const double ai = particles.radius[i], aj = particles.radius[j];
 
-                // 1. Spring advance with the stage's slip velocity.
-                bool was_contact = false;
-                Vec3 xi = Vec3::Zero(), base = Vec3::Zero();   // the spring after and before the advance
-                if (stage == PairStage::predictor || stage == PairStage::euler) {
-                    was_contact = start.contact_start[p] != 0;
-                    if (was_contact && law.friction) {
-                        const Vec3 n = start.pair_normal_start.col(c);
-                        const Vec3 du = flow.grad_u * start.pair_r_start.col(c) +
-                                        start.velocity_pred.col(j) - start.velocity_pred.col(i);
-                        const Vec3 v = slip_velocity(n, du, flow.omega_inf + start.omega_pred.col(i),
-                                                     flow.omega_inf + start.omega_pred.col(j), ai, aj);
-                        local_max = std::max(local_max, v.norm());
-                        base = start.xi_start.col(c);
-                        xi = base + v * dt;
-                    }
-                } else if (stage == PairStage::corrector) {
-                    was_contact = pairs.contact[p] != 0;
-                    if (was_contact && law.friction) {
-                        // Averaged velocities; the image velocity averages L s(t) and L s(t+dt),
-                        // i.e. the relative affine velocity is L (r(X) + r(X')) / 2.
-                        const Vec3 n = pairs.normal.col(c);
-                        const Vec3 du = 0.5 * flow.grad_u * (start.pair_r_start.col(c) + pairs.r.col(c)) +
-                                        0.5 * (start.velocity_pred.col(j) + particles.velocity_na.col(j)) -
-                                        0.5 * (start.velocity_pred.col(i) + particles.velocity_na.col(i));
-                        const Vec3 oi = flow.omega_inf + 0.5 * (start.omega_pred.col(i) + particles.omega_na.col(i));
-                        const Vec3 oj = flow.omega_inf + 0.5 * (start.omega_pred.col(j) + particles.omega_na.col(j));
-                        const Vec3 v = slip_velocity(n, du, oi, oj, ai, aj);
-                        local_max = std::max(local_max, v.norm());
-                        if (start.contact_start[p]) base = start.xi_start.col(c);
-                        xi = base + v * dt;
-                    }
-                } else {
-                    was_contact = pairs.contact[p] != 0;
-                    xi = pairs.xi.col(c);
-                }
-
-                // 2. Geometry at the current positions.
-                const auto image = model::minimum_image(cell, particles.position.col(j) - particles.position.col(i));
-                const double dist = image.r.norm();
-                const Vec3 n = image.r / dist;
-                const double abar = 0.5 * (ai + aj);
-                const double h = dist / abar - 2.0;
-                pairs.r.col(c) = image.r;
-                pairs.shift.col(c) = image.shift;
-                pairs.normal.col(c) = n;
-                pairs.distance[p] = dist;
-                pairs.gap[p] = h;
-
-                // 3. Tracked and contact flags; the predictor finds no new pairs.
-                bool tracked = dist < model::tracking_range(ai, aj, lub_max_gap);
-                if (stage == PairStage::predictor) tracked = tracked && start.tracked_start[p];
-                const bool contact = law.contacts && tracked && h <= 0.0;
-                pairs.tracked[p] = tracked;
-
-                // 4. Spring: new contacts start at zero; continuing ones are projected on the
-                //    new tangent plane, then the Coulomb law rescales a sliding spring.  Under the
-                //    critical-load law a contact at or below F_CL is frictionless: no spring, and
-                //    counted with the sliding ones (no tangential stiffness in the solve).
-                std::uint8_t sliding = 0;
-                const double fn = law.kn * abar * abar * (-h);
-                if (!contact || !law.friction) {
-                    xi.setZero();
-                } else if (critical && fn <= critical_force) {
-                    xi.setZero();
-                    sliding = 1;
-                } else if (!was_contact) {
-                    xi.setZero();
-                } else if (stage == PairStage::refresh) {
-                    sliding = pairs.sliding[p];
-                } else {
-                    xi -= xi.dot(n) * n;
-                    const double ft = law.kt * abar * xi.norm();
-                    const bool was_sliding = start.sliding_start[p] != 0;
-                    const double limit =
-                        law.tangential_limit(was_sliding ? law.mu_dynamic : law.mu_static, fn, critical_force, bound);
-                    const double sliding_limit = law.tangential_limit(law.mu_dynamic, fn, critical_force, bound);
-                    if (ft > limit && law.restick_on_reversal && was_sliding && (xi - base).dot(base) < 0) {
-                        // The slip turned against the sliding spring: it sticks at the cone's edge and
-                        // the next solve, with the spring's stiffness, decides whether it holds.
-                        xi = base - base.dot(n) * n;
-                        const double f0 = law.kt * abar * xi.norm();
-                        if (f0 > sliding_limit) xi *= sliding_limit / f0;
-                    } else if (ft > limit) {
-                        sliding = 1;
-                        xi *= (ft > 0 ? sliding_limit / ft : 0.0);
-                    }
-                }
-                pairs.contact[p] = contact;
-                pairs.sliding[p] = sliding;
-                pairs.xi.col(c) = xi;
+        // 1. Spring advance with the stage's slip velocity.
+        double slip = 0;   // its speed, for the step's bound
+        bool was_contact = false;
+        Vec3 xi = Vec3::Zero(), base = Vec3::Zero();   // the spring after and before the advance
+        if (stage == PairStage::predictor || stage == PairStage::euler) {
+            was_contact = start.contact_start[p] != 0;
+            if (was_contact && law.friction) {
+                const Vec3 n = start.pair_normal_start.col(c);
+                const Vec3 du = flow.grad_u * start.pair_r_start.col(c) +
+                                start.velocity_pred.col(j) - start.velocity_pred.col(i);
+                const Vec3 v = slip_velocity(n, du, flow.omega_inf + start.omega_pred.col(i),
+                                             flow.omega_inf + start.omega_pred.col(j), ai, aj);
+                slip = v.norm();
+                base = start.xi_start.col(c);
+                xi = base + v * dt;
             }
-            return local_max;
-        },
-        [](double a, double b) { return std::max(a, b); });
+        } else if (stage == PairStage::corrector) {
+            was_contact = pairs.contact[p] != 0;
+            if (was_contact && law.friction) {
+                // Averaged velocities; the image velocity averages L s(t) and L s(t+dt),
+                // i.e. the relative affine velocity is L (r(X) + r(X')) / 2.
+                const Vec3 n = pairs.normal.col(c);
+                const Vec3 du = 0.5 * flow.grad_u * (start.pair_r_start.col(c) + pairs.r.col(c)) +
+                                0.5 * (start.velocity_pred.col(j) + particles.velocity_na.col(j)) -
+                                0.5 * (start.velocity_pred.col(i) + particles.velocity_na.col(i));
+                const Vec3 oi = flow.omega_inf + 0.5 * (start.omega_pred.col(i) + particles.omega_na.col(i));
+                const Vec3 oj = flow.omega_inf + 0.5 * (start.omega_pred.col(j) + particles.omega_na.col(j));
+                const Vec3 v = slip_velocity(n, du, oi, oj, ai, aj);
+                slip = v.norm();
+                if (start.contact_start[p]) base = start.xi_start.col(c);
+                xi = base + v * dt;
+            }
+        } else {
+            was_contact = pairs.contact[p] != 0;
+            xi = pairs.xi.col(c);
+        }
+
+        // 2. Geometry at the current positions.
+        const auto image = model::minimum_image(cell, particles.position.col(j) - particles.position.col(i));
+        const double dist = image.r.norm();
+        const Vec3 n = image.r / dist;
+        const double abar = 0.5 * (ai + aj);
+        const double h = dist / abar - 2.0;
+        pairs.r.col(c) = image.r;
+        pairs.shift.col(c) = image.shift;
+        pairs.normal.col(c) = n;
+        pairs.distance[p] = dist;
+        pairs.gap[p] = h;
+
+        // 3. Tracked and contact flags; the predictor finds no new pairs.
+        bool tracked = dist < model::tracking_range(ai, aj, lub_max_gap);
+        if (stage == PairStage::predictor) tracked = tracked && start.tracked_start[p];
+        const bool contact = law.contacts && tracked && h <= 0.0;
+        pairs.tracked[p] = tracked;
+
+        // 4. Spring: new contacts start at zero; continuing ones are projected on the
+        //    new tangent plane, then the Coulomb law rescales a sliding spring.  Under the
+        //    critical-load law a contact at or below F_CL is frictionless: no spring, and
+        //    counted with the sliding ones (no tangential stiffness in the solve).
+        std::uint8_t sliding = 0;
+        const double fn = law.kn * abar * abar * (-h);
+        if (!contact || !law.friction) {
+            xi.setZero();
+        } else if (critical && fn <= critical_force) {
+            xi.setZero();
+            sliding = 1;
+        } else if (!was_contact) {
+            xi.setZero();
+        } else if (stage == PairStage::refresh) {
+            sliding = pairs.sliding[p];
+        } else {
+            xi -= xi.dot(n) * n;
+            const double ft = law.kt * abar * xi.norm();
+            const bool was_sliding = start.sliding_start[p] != 0;
+            const double limit =
+                law.tangential_limit(was_sliding ? law.mu_dynamic : law.mu_static, fn, critical_force, bound);
+            const double sliding_limit = law.tangential_limit(law.mu_dynamic, fn, critical_force, bound);
+            if (ft > limit && law.restick_on_reversal && was_sliding && (xi - base).dot(base) < 0) {
+                // The slip turned against the sliding spring: it sticks at the cone's edge and
+                // the next solve, with the spring's stiffness, decides whether it holds.
+                xi = base - base.dot(n) * n;
+                const double f0 = law.kt * abar * xi.norm();
+                if (f0 > sliding_limit) xi *= sliding_limit / f0;
+            } else if (ft > limit) {
+                sliding = 1;
+                xi *= (ft > 0 ? sliding_limit / ft : 0.0);
+            }
+        }
+        pairs.contact[p] = contact;
+        pairs.sliding[p] = sliding;
+        pairs.xi.col(c) = xi;
+        return slip;
+    });
     if (stage != PairStage::refresh) pairs.max_slip_speed = max_slip;
 }
 

@@ -1,7 +1,6 @@
 #include "systems/repulsion.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "systems/shared/pair_loop.hpp"
 
 #include <cmath>
 
@@ -16,15 +15,13 @@ void Repulsion::operator()(components::World& world) const
     model::RepulsionLaw at = law;
     at.scale = 1.0 / world.control.rate;   // F_R(0) / F_H in the units of the state's rate
     if (out.repulsion.size() != n) out.resize_repulsion(n);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t p = range.begin(); p != range.end(); ++p) {
-            if (!pairs.tracked[p]) {
-                out.repulsion[p] = 0;
-                continue;
-            }
-            const double ai = radius[pairs.i[p]], aj = radius[pairs.j[p]];
-            out.repulsion[p] = at.force(ai, aj, pairs.distance[p] - ai - aj);
+    for_each_pair(n, [&](std::size_t p) {
+        if (!pairs.tracked[p]) {
+            out.repulsion[p] = 0;
+            return;
         }
+        const double ai = radius[pairs.i[p]], aj = radius[pairs.j[p]];
+        out.repulsion[p] = at.force(ai, aj, pairs.distance[p] - ai - aj);
     });
 }
 

@@ -1,11 +1,10 @@
 #include "systems/stick_slip.hpp"
 
 #include "engine/model/choices.hpp"
+#include "systems/shared/pair_loop.hpp"
 #include "systems/shared/slip_velocity.hpp"
 
 #include <Eigen/Geometry>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
 
 #include <cmath>
 
@@ -43,79 +42,76 @@ std::size_t StickSlip::operator()(components::World& world) const
     const double bound = law.tangential_bound / world.control.rate;
     const bool critical = model::is_critical_load(law.friction_law);
 
-    return tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, n_pairs, 256), std::size_t{0},
-        [&](const tbb::blocked_range<std::size_t>& range, std::size_t changes) {
-            for (std::size_t p = range.begin(); p != range.end(); ++p) {
-                if (!pairs.contact[p]) continue;
-                const auto i = pairs.i[p], j = pairs.j[p];
-                const auto c = static_cast<Eigen::Index>(p);
-                const double ai = particles.radius[i], aj = particles.radius[j];
-                const double abar = 0.5 * (ai + aj);
-                const double fn = law.kn * abar * abar * (-pairs.gap[p]);
-                if (critical && fn <= critical_force) continue;   // frictionless: nothing to decide
-                const Vec3 n = pairs.normal.col(c);
+    // The evaluator returns whether the pair's state changed.
+    return count_pairs(n_pairs, [&](std::size_t p) {
+        if (!pairs.contact[p]) return false;
+        const auto i = pairs.i[p], j = pairs.j[p];
+        const auto c = static_cast<Eigen::Index>(p);
+        const double ai = particles.radius[i], aj = particles.radius[j];
+        const double abar = 0.5 * (ai + aj);
+        const double fn = law.kn * abar * abar * (-pairs.gap[p]);
+        if (critical && fn <= critical_force) return false;   // frictionless: nothing to decide
+        const Vec3 n = pairs.normal.col(c);
 
-                // The trial spring at the step's end, as the stage's pair update advances it, and
-                // the part of it the solve's stiffness carries: c Bt (V - V_ref) at the velocities found.
-                Vec3 xi, carried;
-                bool was_sliding;
-                if (!corrector) {
-                    const Vec3 du = flow.grad_u * pairs.r.col(c) + particles.velocity_na.col(j) - particles.velocity_na.col(i);
-                    carried = dt * slip_velocity(n, du, flow.omega_inf + particles.omega_na.col(i),
-                                        flow.omega_inf + particles.omega_na.col(j), ai, aj);
-                    xi = pairs.xi.col(c) + carried;
-                    was_sliding = pairs.sliding[p] != 0;
-                } else {
-                    const Vec3 du = 0.5 * flow.grad_u * (start.pair_r_start.col(c) + pairs.r.col(c)) +
-                                    0.5 * (start.velocity_pred.col(j) + particles.velocity_na.col(j)) -
-                                    0.5 * (start.velocity_pred.col(i) + particles.velocity_na.col(i));
-                    const Vec3 oi = flow.omega_inf + 0.5 * (start.omega_pred.col(i) + particles.omega_na.col(i));
-                    const Vec3 oj = flow.omega_inf + 0.5 * (start.omega_pred.col(j) + particles.omega_na.col(j));
-                    const Vec3 base = start.contact_start[p] ? Vec3(start.xi_start.col(c)) : Vec3::Zero();
-                    xi = base + dt * slip_velocity(n, du, oi, oj, ai, aj);
-                    const Vec3 dv = flow.grad_u * (pairs.r.col(c) - start.pair_r_start.col(c)) +
-                                    (particles.velocity_na.col(j) - start.velocity_pred.col(j)) -
-                                    (particles.velocity_na.col(i) - start.velocity_pred.col(i));
-                    carried = 0.5 * dt * slip_velocity(n, dv, particles.omega_na.col(i) - start.omega_pred.col(i),
-                                              particles.omega_na.col(j) - start.omega_pred.col(j), ai, aj);
-                    was_sliding = start.sliding_start[p] != 0;
-                }
-                xi -= xi.dot(n) * n;
+        // The trial spring at the step's end, as the stage's pair update advances it, and
+        // the part of it the solve's stiffness carries: c Bt (V - V_ref) at the velocities found.
+        Vec3 xi, carried;
+        bool was_sliding;
+        if (!corrector) {
+            const Vec3 du = flow.grad_u * pairs.r.col(c) + particles.velocity_na.col(j) - particles.velocity_na.col(i);
+            carried = dt * slip_velocity(n, du, flow.omega_inf + particles.omega_na.col(i),
+                                flow.omega_inf + particles.omega_na.col(j), ai, aj);
+            xi = pairs.xi.col(c) + carried;
+            was_sliding = pairs.sliding[p] != 0;
+        } else {
+            const Vec3 du = 0.5 * flow.grad_u * (start.pair_r_start.col(c) + pairs.r.col(c)) +
+                            0.5 * (start.velocity_pred.col(j) + particles.velocity_na.col(j)) -
+                            0.5 * (start.velocity_pred.col(i) + particles.velocity_na.col(i));
+            const Vec3 oi = flow.omega_inf + 0.5 * (start.omega_pred.col(i) + particles.omega_na.col(i));
+            const Vec3 oj = flow.omega_inf + 0.5 * (start.omega_pred.col(j) + particles.omega_na.col(j));
+            const Vec3 base = start.contact_start[p] ? Vec3(start.xi_start.col(c)) : Vec3::Zero();
+            xi = base + dt * slip_velocity(n, du, oi, oj, ai, aj);
+            const Vec3 dv = flow.grad_u * (pairs.r.col(c) - start.pair_r_start.col(c)) +
+                            (particles.velocity_na.col(j) - start.velocity_pred.col(j)) -
+                            (particles.velocity_na.col(i) - start.velocity_pred.col(i));
+            carried = 0.5 * dt * slip_velocity(n, dv, particles.omega_na.col(i) - start.omega_pred.col(i),
+                                      particles.omega_na.col(j) - start.omega_pred.col(j), ai, aj);
+            was_sliding = start.sliding_start[p] != 0;
+        }
+        xi -= xi.dot(n) * n;
 
-                const double kt_e = law.kt * abar;
-                const double ft = kt_e * xi.norm();
-                const double limit =
-                    law.tangential_limit(was_sliding ? law.mu_dynamic : law.mu_static, fn, critical_force, bound);
-                const bool assumed = trial.sliding[p] != 0;
-                // A sliding contact whose trial spring passed through the cone to the far side sticks
-                // first: with its force at the edge the solve could not see where the slip stops, and
-                // the next solve, with the spring's stiffness, decides whether it holds.
-                const bool through = assumed && xi.dot(trial.direction.col(c)) < 0;
-                const bool sliding = ft > limit && !through;
-                if (sliding) {
-                    // The force at the edge along the trial, linearised about the velocities found:
-                    // it keeps its size and turns with the slip across t at stiffness edge / |xi|.
-                    const double edge = law.tangential_limit(law.mu_dynamic, fn, critical_force, bound);
-                    const double ratio = edge / ft;
-                    const Vec3 t = xi / xi.norm();
-                    if (!assumed || (t - trial.direction.col(c)).norm() > turn_tolerance) ++changes;
-                    trial.spring.col(c) = ratio * (xi - (carried - t.dot(carried) * t));
-                    trial.direction.col(c) = t;
-                    trial.stiffness[p] = kt_e * ratio;
-                } else if (assumed) {
-                    // Sticks about the linearisation's base: the spring whose force the solve, at the
-                    // velocities just found, carries to the trial's.
-                    ++changes;
-                    trial.spring.col(c) = corrector ? Vec3(xi - carried) : Vec3(pairs.xi.col(c));
-                    trial.direction.col(c).setZero();
-                    trial.stiffness[p] = 0;
-                }
-                trial.sliding[p] = sliding;
-            }
-            return changes;
-        },
-        [](std::size_t a, std::size_t b) { return a + b; });
+        const double kt_e = law.kt * abar;
+        const double ft = kt_e * xi.norm();
+        const double limit =
+            law.tangential_limit(was_sliding ? law.mu_dynamic : law.mu_static, fn, critical_force, bound);
+        const bool assumed = trial.sliding[p] != 0;
+        // A sliding contact whose trial spring passed through the cone to the far side sticks
+        // first: with its force at the edge the solve could not see where the slip stops, and
+        // the next solve, with the spring's stiffness, decides whether it holds.
+        const bool through = assumed && xi.dot(trial.direction.col(c)) < 0;
+        const bool sliding = ft > limit && !through;
+        bool changed = false;
+        if (sliding) {
+            // The force at the edge along the trial, linearised about the velocities found:
+            // it keeps its size and turns with the slip across t at stiffness edge / |xi|.
+            const double edge = law.tangential_limit(law.mu_dynamic, fn, critical_force, bound);
+            const double ratio = edge / ft;
+            const Vec3 t = xi / xi.norm();
+            changed = !assumed || (t - trial.direction.col(c)).norm() > turn_tolerance;
+            trial.spring.col(c) = ratio * (xi - (carried - t.dot(carried) * t));
+            trial.direction.col(c) = t;
+            trial.stiffness[p] = kt_e * ratio;
+        } else if (assumed) {
+            // Sticks about the linearisation's base: the spring whose force the solve, at the
+            // velocities just found, carries to the trial's.
+            changed = true;
+            trial.spring.col(c) = corrector ? Vec3(xi - carried) : Vec3(pairs.xi.col(c));
+            trial.direction.col(c).setZero();
+            trial.stiffness[p] = 0;
+        }
+        trial.sliding[p] = sliding;
+        return changed;
+    });
 }
 
 }  // namespace systems

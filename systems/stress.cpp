@@ -1,8 +1,8 @@
 #include "systems/stress.hpp"
 
-#include "engine/runtime/parallel.hpp"
 #include "engine/model/units.hpp"
 #include "systems/shared/contact_stiffness.hpp"
+#include "systems/shared/pair_loop.hpp"
 #include "engine/model/resistance_functions.hpp"
 
 #include <algorithm>
@@ -46,7 +46,7 @@ void Stress::operator()(components::World& world) const
 
     const bool has_repulsion = inter.repulsion.size() == pairs.size();
     const double spring_c = world.linear.spring_coefficient;
-    const Parts sums = runtime::deterministic_sum(pairs.size(), Parts{}, [&](std::size_t p, Parts& acc) {
+    const Parts sums = sum_over_pairs(pairs.size(), Parts{}, [&](std::size_t p, Parts& acc) {
         if (!pairs.tracked[p]) return;
         const auto c = static_cast<Eigen::Index>(p);
         const int i = pairs.i[p], j = pairs.j[p];
