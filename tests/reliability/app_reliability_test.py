@@ -13,6 +13,7 @@
 Every interrupted run must end with the same time series, snapshots, microstructure and summary
 (wall time aside) as the run left alone.  SUSPFLOW_TEST_SEED repeats the random moments.
 """
+import json
 import os
 import random
 import re
@@ -206,13 +207,17 @@ def test_determinism(root):
 
 
 def test_determinism_mixed(root):
-    # A mixed flow (beta3 = 0.5, its generalised cell): 1 and 2 threads, about 1400 steps.
+    # A mixed flow (beta3 = 0.5, its generalised cell): 1 and 2 threads, about 1400 steps, with the
+    # stick-slip iteration (the default) re-solving stages: more than the two solves of a step.
     outs = []
     for threads in (1, 2):
         out = os.path.join(root, f"mixed_t{threads}")
         r = run("mixed", out, 1.2, "--beta3", "0.5", "--threads", str(threads))
         check(r.returncode == 0, f"mixed {threads} threads: completes (rc {r.returncode}) {r.stderr[-200:]}")
         outs.append(out)
+    summary = json.loads(read(os.path.join(outs[0], "summary.json")))
+    solves = summary["pcg_solves"] + summary["direct_solves"]
+    check(solves > 2.05 * summary["steps"], f"mixed: the stick-slip iteration re-solves ({solves} solves, {summary['steps']} steps)")
     check(not same_outputs(outs[0], outs[1]), "mixed, beta3 0.5: 1 and 2 threads give the same bytes")
 
 

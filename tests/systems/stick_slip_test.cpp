@@ -5,7 +5,9 @@
 //   slides along the trial, one that passed through the cone from a sliding spring sticks first;
 // - a doublet in shear that sticks, turns and starts to slide where the rigid doublet's
 //   tangential force reaches mu times its normal one, at kt M_t dt = 10 and 100; sliding, its
-//   spring force is mu f_n along the rigid force and its slip that of the drag alone.
+//   spring force is mu f_n along the rigid force and its slip that of the drag alone;
+// - the step's order: that doublet's pair vector and spring direction at strain 0.8 against dt,
+//   second order with and without the iteration.
 #include "systems/shared/contact_stiffness.hpp"
 #include "systems/stick_slip.hpp"
 #include "tests/support/doublet.hpp"
@@ -14,7 +16,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -208,5 +212,76 @@ TEST(StickSlip, ADoubletSticksThenSlidesWhereTheRigidForceReachesTheCoulombLimit
         EXPECT_LT(worst_stick, 2e-2);
         EXPECT_LT(worst_slide, 1e-9);
         EXPECT_LT(worst_slip, 1e-6);
+    }
+}
+
+namespace {
+
+// The doublet of the test above at a fixed stiffness (kt M_t = 1e4) run to strain 0.8, through
+// sticking and into sliding, with the fixed step dt: the pair vector and the spring at the end.
+struct DoubletEnd {
+    Vec3 r, xi;
+};
+
+DoubletEnd doublet_at_strain(double dt, int iterations)
+{
+    constexpr double kt_mt = 1e4, strain = 0.8;
+    test_support::Doublet d(FlowType::shear, 0.8 * M_PI, kt_mt * dt, dt, model::ContactIntegrator::implicit_springs,
+                            [iterations](io::Scene& s) {
+                                s.physics.mu_static = s.physics.mu_dynamic = 0.3;
+                                s.numerics.solver = model::Solver::direct;
+                                s.numerics.stick_slip_iterations = iterations;
+                            });
+    auto& w = d.sim->world;
+    const long steps = std::lround(strain / dt);
+    for (long k = 0; k < steps; ++k) d.sim->program->step(w);
+    EXPECT_TRUE(w.pairs.contact[0]);
+    EXPECT_TRUE(w.pairs.sliding[0]) << "the doublet slides by strain 0.8";
+    return {w.pairs.r.col(0), w.pairs.xi.col(0)};
+}
+
+// Least-squares slope of log e against log dt.
+double order_of(const std::vector<double>& dts, const std::vector<double>& errors)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const double m = static_cast<double>(dts.size());
+    for (std::size_t k = 0; k < dts.size(); ++k) {
+        const double x = std::log(dts[k]), y = std::log(errors[k]);
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        sxy += x * y;
+    }
+    return (m * sxy - sx * sy) / (m * sxx - sx * sx);
+}
+
+}  // namespace
+
+// The step's order, measured: the doublet's pair vector and spring at strain 0.8 (stuck, turned,
+// then sliding) against a step 32 times finer than the finest, for kt M_t dt from 40 down to 5.
+// The pair vector and the spring's direction converge at second order with the iteration and
+// without it (measured 2.24 without, 2.34 with).  The spring's length, mu f_n / kt while it slides,
+// follows the overlap, whose stiff normal spring (kn M_n dt >> 1) the corrector's trapezoidal
+// weight relaxes without an order in this range: it stays within 4e-4 of the reference's.
+TEST(StickSlip, TheStepIsSecondOrderInDtThroughStickAndSlip)
+{
+    const std::vector<double> dts = {4e-3, 2e-3, 1e-3, 5e-4};
+    for (const int iterations : {8, 0}) {
+        SCOPED_TRACE("stick_slip_iterations = " + std::to_string(iterations));
+        const DoubletEnd ref = doublet_at_strain(dts.back() / 32, iterations);
+        std::vector<double> er, eangle;
+        for (const double dt : dts) {
+            const DoubletEnd e = doublet_at_strain(dt, iterations);
+            er.push_back((e.r - ref.r).norm());
+            eangle.push_back(e.xi.normalized().cross(ref.xi.normalized()).norm());
+            const double length = std::abs(e.xi.norm() / ref.xi.norm() - 1);
+            std::printf("iterations %d  dt %.1e  |r - r_ref| %.3e  spring angle %.3e  length %.3e\n", iterations, dt,
+                        er.back(), eangle.back(), length);
+            EXPECT_LT(length, 4e-4) << "dt " << dt;
+        }
+        const double pr = order_of(dts, er), pangle = order_of(dts, eangle);
+        std::printf("iterations %d: order %.2f (pair vector), %.2f (spring direction)\n", iterations, pr, pangle);
+        EXPECT_GT(pr, 1.8);
+        EXPECT_GT(pangle, 1.8);
     }
 }
