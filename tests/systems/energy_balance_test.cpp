@@ -3,7 +3,9 @@
 // a large box), in simple shear and planar extension:
 //   V (sigma - 2 eta0 D):D = Q + sum_pairs F^R_i.(U_j* - U_i),
 //   Q = dV.R.dV - 2 dV.b_E + sum_lub E:M:E >= 0,
-// and, without repulsion, V (sigma - 2 eta0 D):D = sum E:M:E - dV.R.dV >= 0.
+// and, without repulsion, V (sigma - 2 eta0 D):D = sum E:M:E - dV.R.dV >= 0; and on clusters with
+// overlapping frictional contacts, explicit and implicit springs, the balance with the dashpots'
+// dissipation and the springs' power (contact_balance below).
 // Hydrodynamic units: sigma in F_H/a^2, 2 eta0 D = 2D/(6 pi), V in a^3.
 // Both sides use the code's coefficients, so this proves the stress consistent with the
 // resistance matrix (a stresslet term of the wrong family breaks it), not the coefficients
@@ -11,6 +13,7 @@
 // cluster_known_answer_test.cpp and the bidisperse reference files.
 #include "engine/model/units.hpp"
 #include "engine/model/resistance_functions.hpp"
+#include "systems/shared/contact_stiffness.hpp"
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
 
@@ -32,9 +35,9 @@ using model::FlowType;
 using Vec3 = Eigen::Vector3d;
 
 // A connected random cluster in a 30^3 box: each new sphere (radius 1 or 1.4 with equal odds)
-// sits at a reduced gap in [0.005, 0.4] from a random earlier sphere, in a random direction,
-// and keeps a reduced gap >= 0.005 from every other sphere.
-io::Configuration random_cluster(int n, std::uint64_t seed)
+// sits at a reduced gap in [min_gap, max_gap] from a random earlier sphere, in a random
+// direction, and keeps a reduced gap >= min_gap from every other sphere.
+io::Configuration random_cluster(int n, std::uint64_t seed, double min_gap = 0.005, double max_gap = 0.4)
 {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -51,11 +54,11 @@ io::Configuration random_cluster(int n, std::uint64_t seed)
         const int k = static_cast<int>(u01(rng) * placed);
         Vec3 dir(gauss(rng), gauss(rng), gauss(rng));
         dir.normalize();
-        const double h = 0.005 + 0.395 * u01(rng);
+        const double h = min_gap + (max_gap - min_gap) * u01(rng);
         const Vec3 x = c.position.col(k) + 0.5 * (a + c.radius[k]) * (2 + h) * dir;
         bool ok = true;
         for (int m = 0; m < placed && ok; ++m)
-            ok = (x - c.position.col(m)).norm() / (0.5 * (a + c.radius[m])) - 2 >= 0.005;
+            ok = (x - c.position.col(m)).norm() / (0.5 * (a + c.radius[m])) - 2 >= min_gap;
         if (!ok) continue;
         c.position.col(placed) = x;
         c.radius[placed] = a;
@@ -161,6 +164,127 @@ TEST(EnergyBalance, WithoutInterparticleForcesParticleStressPowerIsStrainDissipa
             // The general identity reduces to this one.
             EXPECT_LT(std::abs(b.lhs - b.q) / b.eme, 1e-8);
             worst = std::max(worst, err);
+        }
+    }
+    RecordProperty("max_relative_error", sci(worst));
+}
+
+namespace {
+
+// The balance with contacts (physics.md 13.10): V (sigma - 2 eta0 D):D = Q_h + sum_contacts
+// (D_d + P_S) + sum_pairs P_R + C, each term from the solution and the pair loads:
+//   Q_h  the drag and lubrication dissipation, dV.R_h.dV - 2 dV.b_E + sum_lub E:M:E, with R_h the
+//        matrix less the dashpots' blocks and the implicit springs' c K;
+//   D_d  a contact's dashpot dissipation V_p.R_d.V_p >= 0, V_p = V_inf,p + dV_p its total
+//        generalised velocities, V_inf,p = (0, Omega_inf, L r, Omega_inf);
+//   P_S  the power taken by its spring, -S.V_p, S the spring load the solve used (less
+//        c K (V_aff + dV - V_ref) with implicit springs);
+//   P_R  the repulsion's, as above;
+//   C    Omega_inf . (T_i + T_j - r x F_i) of each contact's load: the couple its forces leave
+//        when the spheres overlap (r shorter than a_i + a_j), small.
+struct ContactBalance {
+    double lhs = 0, q_h = 0, dashpot = 0, springs = 0, repulsion = 0, couple = 0;
+    int contacts = 0;
+};
+
+ContactBalance contact_balance(const components::World& w)
+{
+    using namespace model::resistance;
+    using Vec12 = systems::stiffness::Vec12;
+    using Mat12 = Eigen::Matrix<double, 12, 12>;
+    const auto& lin = w.linear;
+    const auto& pairs = w.pairs;
+    const auto& inter = w.interactions;
+    const auto& radius = w.particles.radius;
+    const Eigen::Matrix3d& d = w.flow.strain_rate;
+    const Eigen::Matrix3d& l = w.flow.grad_u;
+    const int dofs = lin.dofs_per_particle;
+    EXPECT_EQ(dofs, 6);
+    const double c = lin.spring_coefficient;
+    ContactBalance b;
+    b.lhs = w.cell.volume() * ((w.stress.total() - 2.0 * d / (6.0 * model::pi)).array() * d.array()).sum();
+
+    const Eigen::VectorXd dv = lin.solution.rowwise().sum();
+    double not_hydrodynamic = 0;   // dV.(R_d + c K).dV of the contacts, inside lin's values
+    double eme = 0;
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+        const auto col = static_cast<Eigen::Index>(p);
+        const int i = pairs.i[p], j = pairs.j[p];
+        const Vec3 n = pairs.normal.col(col), r = pairs.r.col(col);
+        Vec12 dvp;
+        dvp << dv.segment<6>(6 * i), dv.segment<6>(6 * j);
+        if (!pairs.contact[p]) {
+            const double zeta = inter.zeta[p], ell = inter.ell[p];
+            if (zeta != 0 || ell != 0) eme += strain_dissipation(pair_coefficients(radius[i], radius[j]), n, d, zeta, ell);
+            if (pairs.tracked[p] && inter.repulsion.size() == pairs.size())
+                b.repulsion += -inter.repulsion[p] * n.dot(l * r + dvp.segment<3>(6) - dvp.segment<3>(0));
+            continue;
+        }
+        ++b.contacts;
+        Mat12 rd;
+        rd << inter.block_ii[p], inter.block_ij[p], inter.block_ij[p].transpose(), inter.block_jj[p];
+        Vec12 vinf;
+        vinf << Vec3::Zero(), w.flow.omega_inf, l * r, w.flow.omega_inf;
+        const Vec12 vp = vinf + dvp;
+        Vec12 spring = inter.load_contact.col(col) + rd * vinf;   // less the dashpot's affine load
+        const Vec3 t = inter.has_direction ? Vec3(inter.stiffness_direction.col(col)) : Vec3::Zero();
+        if (c > 0) {
+            const Vec12 kdv = systems::stiffness::apply(inter.stiffness_normal[p], inter.stiffness_tangential[p],
+                                                        radius[i], radius[j], n, dvp, t);
+            spring -= c * (inter.stiffness_load.col(col) + kdv);
+            not_hydrodynamic += c * dvp.dot(kdv);
+        }
+        not_hydrodynamic += dvp.dot(rd * dvp);
+        b.dashpot += vp.dot(rd * vp);
+        b.springs += -spring.dot(vp);
+        const Vec12 g = spring - rd * vp;   // the contact's whole load
+        b.couple += w.flow.omega_inf.dot(g.segment<3>(3) + g.segment<3>(9) - r.cross(Vec3(g.segment<3>(0))));
+        if (pairs.tracked[p] && inter.repulsion.size() == pairs.size())
+            b.repulsion += -inter.repulsion[p] * n.dot(l * r + dvp.segment<3>(6) - dvp.segment<3>(0));
+    }
+    b.q_h = dv.dot(systems::symmetric_multiply(lin, dv)) - not_hydrodynamic - 2.0 * dv.dot(lin.rhs.col(0)) + eme;
+    return b;
+}
+
+}  // namespace
+
+// Clusters with overlapping contacts, stepped until their springs carry load, in both flows and
+// with both spring integrators (the implicit ones with the stick-slip iteration): the power the
+// flow puts in is the drag, lubrication and dashpot dissipation plus what the springs and the
+// repulsion take, to round-off.
+TEST(EnergyBalance, WithContactsStressPowerIsDissipationPlusSpringAndRepulsivePower)
+{
+    double worst = 0;
+    for (const auto integrator : {model::ContactIntegrator::explicit_springs, model::ContactIntegrator::implicit_springs}) {
+        for (const FlowType flow : {FlowType::shear, FlowType::extension}) {
+            for (const std::uint64_t seed : {31u, 32u}) {
+                const bool implicit = integrator == model::ContactIntegrator::implicit_springs;
+                SCOPED_TRACE(std::string(flow_name(flow)) + (implicit ? " implicit" : " explicit") + " seed " +
+                             std::to_string(seed));
+                auto scene = test_support::reference_scene(flow, 0.05);
+                scene.numerics.contact_integrator = integrator;
+                scene.numerics.solver = model::Solver::direct;
+                scene.numerics.fixed_dt = 1e-5;
+                scene.physics.mu_static = scene.physics.mu_dynamic = 0.2;
+                auto sim = test_support::make_simulation(scene, random_cluster(25, seed, -0.05, 0.02));
+                sim->world.integrator.next_stop = 1e300;
+                for (int k = 0; k < 10; ++k) sim->program->step(sim->world);
+                sim->program->evaluate(sim->world);
+                const ContactBalance b = contact_balance(sim->world);
+                ASSERT_GE(b.contacts, 5);
+                EXPECT_GT(b.q_h, 0.0);
+                EXPECT_GT(b.dashpot, 0.0);
+                EXPECT_NE(b.springs, 0.0);
+                const double rhs = b.q_h + b.dashpot + b.springs + b.repulsion + b.couple;
+                const double scale = std::max({std::abs(b.lhs), b.q_h, b.dashpot, std::abs(b.springs), std::abs(b.repulsion)});
+                const double err = std::abs(b.lhs - rhs) / scale;
+                std::printf("%s %s seed %d: contacts %d lhs %.6e Q_h %.3e dashpot %.3e springs %.3e repulsion %.3e couple %.3e err %.2e\n",
+                            flow_name(flow), implicit ? "implicit" : "explicit", static_cast<int>(seed), b.contacts, b.lhs, b.q_h,
+                            b.dashpot, b.springs, b.repulsion, b.couple, err);
+                EXPECT_LT(err, 1e-8);
+                EXPECT_LT(std::abs(b.couple), 1e-2 * scale) << "the overlap's couple is small";
+                worst = std::max(worst, err);
+            }
         }
     }
     RecordProperty("max_relative_error", sci(worst));
