@@ -21,11 +21,15 @@ using model::resistance::Mat3;
 using model::resistance::Vec3;
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 
+inline Block6 block(double kn_e, double kt_e, double ai, double aj, const Vec3& n, int ab);
+
 // K^{ab} for ab = ii, ij or jj (model::resistance::ii, ij, jj); K^{ji} = (K^{ij})^T.
 // With a sliding direction t, the tangential projector Q - t t^T replaces Q (blocks from
-// Bt^T (Q - t t^T) Bt, Bt = (-Q, a_i [n]x, Q, a_j [n]x)).
+// Bt^T (Q - t t^T) Bt, Bt = (-Q, a_i [n]x, Q, a_j [n]x)).  A zero t (no direction) gives the
+// block without one bit for bit, so a contact's block depends on its own state alone.
 inline Block6 block(double kn_e, double kt_e, double ai, double aj, const Vec3& n, int ab, const Vec3& t)
 {
+    if (t.isZero(0)) return block(kn_e, kt_e, ai, aj, n, ab);
     const Mat3 p = n * n.transpose();
     const Mat3 q = Mat3::Identity() - p - t * t.transpose();
     const Mat3 nx = model::resistance::cross_matrix(n);

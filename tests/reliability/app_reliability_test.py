@@ -191,8 +191,8 @@ def test_refuse(root):
 
 
 def test_determinism(root):
-    # Shear to 1.8 is about 2400 steps; extension crosses the remap at 1.925, about 3000 steps.
-    for flow, strain in (("shear", 1.8), ("extension", 2.0)):
+    # Shear to 2.2 is about 2300 steps; extension crosses the remap at 1.925, about 2400 steps.
+    for flow, strain in (("shear", 2.2), ("extension", 2.0)):
         outs = []
         for k, threads in enumerate((1, 2, 2)):
             out = os.path.join(root, f"{flow}_t{threads}_{k}")

@@ -75,10 +75,11 @@ TEST(StickSlip, SlidingStiffnessIsTheDerivativeOfTheForceAtTheConesEdge)
     EXPECT_LT((systems::stiffness::block(kn_e, k_across, ai, aj, n, ii, t) - pn - k.topLeftCorner<6, 6>()).norm(), 1e-14);
     EXPECT_LT((systems::stiffness::block(kn_e, k_across, ai, aj, n, jj, t) - pn - k.bottomRightCorner<6, 6>()).norm(), 1e-14);
     EXPECT_LT((systems::stiffness::block(kn_e, k_across, ai, aj, n, ij, t) + pn - k.topRightCorner<6, 6>()).norm(), 1e-14);
-    // With no direction the general blocks are the sticking ones.
+    // With no direction the general blocks are the sticking ones, bit for bit (a contact's block
+    // depends on its own state alone: the re-solves assemble only the contacts that changed).
     for (const int ab : {ii, ij, jj})
-        EXPECT_LT((systems::stiffness::block(kn_e, 0.8, ai, aj, n, ab, Vec3::Zero()) -
-                   systems::stiffness::block(kn_e, 0.8, ai, aj, n, ab)).norm(), 1e-14);
+        EXPECT_TRUE((systems::stiffness::block(kn_e, 0.8, ai, aj, n, ab, Vec3::Zero()).array() ==
+                     systems::stiffness::block(kn_e, 0.8, ai, aj, n, ab).array()).all());
 }
 
 namespace {
