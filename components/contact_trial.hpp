@@ -17,6 +17,10 @@ struct ContactTrial {
                                          // linearisation's base; sliding: about the cone's edge)
     Eigen::Matrix3Xd direction;          // per pair: a sliding contact's direction (unit, tangent), else 0
     std::vector<double> stiffness;       // per pair: a sliding contact's stiffness across its direction
+    // Per pair: the last pass changed what the contact forces take from the trial (its state, spring,
+    // or as it slides its direction and stiffness), so its loads and blocks change; no other pair's do.
+    std::vector<std::uint8_t> touched;
+    bool partial = false;                // the next contact forces and assembly redo the touched pairs only
     // Cumulative over the run: re-solves, and contacts whose state changed between two solves.
     std::uint64_t resolves = 0, changes = 0;
 };

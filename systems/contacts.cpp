@@ -26,8 +26,12 @@ void Contacts::operator()(components::World& world) const
     const auto& springs = trial.active ? trial.spring : pairs.xi;
     const auto& sliding = trial.active ? trial.sliding : pairs.sliding;
 
+    // A re-solve of the iteration redoes the contacts its last pass touched; the others' loads stand.
+    const bool partial = trial.active && trial.partial;
+
     if (implicit_springs) out.has_direction = trial.active;
     for_each_pair(n, [&](std::size_t p) {
+        if (partial && !trial.touched[p]) return;
         const auto c = static_cast<Eigen::Index>(p);
         if (!pairs.contact[p]) {
             out.load_contact.col(c).setZero();

@@ -169,6 +169,7 @@ private:
             if (changes == 0) break;
             counts.changes += changes;
             ++counts.resolves;
+            counts.partial = true;   // the pass's touched contacts alone change their forces
             (stage == 1 ? corrector_contacts_ : contacts_)(world_);
             solve_.solve(world_, columns, stage);
         }

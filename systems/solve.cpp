@@ -124,6 +124,7 @@ void Solve::build_pattern(components::World& world)
     lin.solution.setZero(static_cast<Eigen::Index>(dofs), 3);
     built_version_ = lin.pattern_version;
     if (uses_jacobi() || keeps_factor()) blocks_.build(lin);   // the iterative paths' mat-vec
+    blocks_copy_ = BlocksCopy::stale;
     // Block-Jacobi first: analysis only if a solve falls back, or once for the cost model's inputs
     // (the latest analysis serves the patterns after it: they differ by a few pairs).
     if (!uses_jacobi() || (switch_by_cost() && lin.factor_flops == 0)) analyse(world);
@@ -152,8 +153,8 @@ void Solve::analyse(components::World& world)
 void Solve::assemble(components::World& world, int stage)
 {
     blocks_current_ = false;
-    if (built_version_ != world.linear.pattern_version || world.linear.pair_rank.size() != world.pairs.size())
-        build_pattern(world);
+    const bool rebuild = built_version_ != world.linear.pattern_version || world.linear.pair_rank.size() != world.pairs.size();
+    if (rebuild) build_pattern(world);
     const auto& pairs = world.pairs;
     const auto& inter = world.interactions;
     const auto& radius = world.particles.radius;
@@ -179,53 +180,108 @@ void Solve::assemble(components::World& world, int stage)
                                 radius[pairs.j[p]], pairs.normal.col(col), ab);
     };
 
+    // The off-diagonal block of pair p in column k = j: R^{ij}, with c K^{ij} for a contact.
+    const auto off_diagonal = [&](std::size_t k, std::size_t p) {
+        components::Block6 stiffened;
+        const bool springs = c > 0 && pairs.contact[p];
+        if (springs) stiffened = inter.block_ij[p] + c * spring_block(p, model::resistance::ij);
+        const auto& blk = springs ? stiffened : inter.block_ij[p];
+        const int rank = lin.pair_rank[p];
+        for (int b = 0; b < d; ++b) {
+            double* col = lin.values.data() + lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] + d * rank;
+            for (int a = 0; a < d; ++a) col[a] = blk(a, b);
+        }
+    };
+    // Particle k's diagonal block: drag plus R^{ii} / R^{jj} of every pair of k, in pair order;
+    // its right-hand sides gathered the same way.
+    const auto diagonal = [&](std::size_t k) {
+        components::Block6 diag = components::Block6::Zero();
+        const double ak = radius[static_cast<Eigen::Index>(k)];
+        for (int a = 0; a < 3; ++a) {
+            diag(a, a) = drag * ak;
+            diag(a + 3, a + 3) = drag * 4.0 / 3.0 * ak * ak * ak;
+        }
+        Eigen::Matrix<double, 6, 3> load = Eigen::Matrix<double, 6, 3>::Zero();
+        for (int q = pp.start[k]; q < pp.start[k + 1]; ++q) {
+            const auto p = static_cast<std::size_t>(pp.pair[static_cast<std::size_t>(q)]);
+            const auto col = static_cast<Eigen::Index>(p);
+            const bool second = pp.second[static_cast<std::size_t>(q)] != 0;
+            const int off = second ? 6 : 0;
+            // A pair neither lubricated nor in contact has zero blocks (lubrication writes them from
+            // zeta and ell): skipping them saves their memory traffic, a third to a half of the pairs.
+            if (pairs.contact[p] || inter.zeta[p] != 0 || inter.ell[p] != 0) diag += second ? inter.block_jj[p] : inter.block_ii[p];
+            load.col(0) += inter.load_strain.col(col).segment<6>(off);
+            if (has_contact) load.col(1) += inter.load_contact.col(col).segment<6>(off);
+            if (c > 0 && pairs.contact[p]) {
+                diag += c * spring_block(p, second ? model::resistance::jj : model::resistance::ii);
+                load.col(1) -= c * inter.stiffness_load.col(col).segment<6>(off);
+            }
+            if (has_repulsion)
+                load.col(2).head<3>() -= (second ? -inter.repulsion[p] : inter.repulsion[p]) * pairs.normal.col(col);
+        }
+        for (int b = 0; b < d; ++b) {
+            double* col = lin.values.data() + lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] + d * lin.upper_count[k];
+            for (int a = 0; a <= b; ++a) col[a] = diag(a, b);
+        }
+        lin.rhs.block(static_cast<Eigen::Index>(k) * d, 0, d, 3) = load.topRows(d);
+    };
+
+    // A re-solve of the stick-slip iteration: only the touched contacts' loads and blocks changed
+    // since the stage's last assembly, so only their blocks and their particles' columns change.
+    const auto& trial = world.contact_trial;
+    if (!rebuild && trial.active && trial.partial && trial.touched.size() == pairs.size()) {
+        touched_pairs_.clear();
+        touched_particles_.clear();
+        particle_touched_.assign(n, 0);
+        for (std::size_t p = 0; p < pairs.size(); ++p) {
+            if (!trial.touched[p]) continue;
+            touched_pairs_.push_back(static_cast<std::int32_t>(p));
+            for (const int k : {pairs.i[p], pairs.j[p]})
+                if (!particle_touched_[static_cast<std::size_t>(k)]) {
+                    particle_touched_[static_cast<std::size_t>(k)] = 1;
+                    touched_particles_.push_back(k);
+                }
+        }
+        tbb::parallel_for(std::size_t{0}, touched_pairs_.size(), [&](std::size_t q) {
+            const auto p = static_cast<std::size_t>(touched_pairs_[q]);
+            off_diagonal(static_cast<std::size_t>(pairs.j[p]), p);
+        });
+        tbb::parallel_for(std::size_t{0}, touched_particles_.size(),
+                          [&](std::size_t q) { diagonal(static_cast<std::size_t>(touched_particles_[q])); });
+        // What the mat-vec's copy must take again.
+        refill_.clear();
+        for (const std::int32_t p : touched_pairs_) {
+            const auto k = static_cast<std::size_t>(pairs.j[static_cast<std::size_t>(p)]);
+            for (int b = 0; b < d; ++b)
+                refill_.emplace_back(lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] +
+                                         d * lin.pair_rank[static_cast<std::size_t>(p)], d);
+        }
+        for (const std::int32_t k : touched_particles_)
+            for (int b = 0; b < d; ++b)
+                refill_.emplace_back(lin.col_ptr[static_cast<std::size_t>(k) * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] +
+                                         d * lin.upper_count[static_cast<std::size_t>(k)], b + 1);
+        blocks_copy_ = blocks_copy_ == BlocksCopy::synced ? BlocksCopy::refill_pending : BlocksCopy::stale;
+        return;
+    }
+
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t k = range.begin(); k != range.end(); ++k) {
-            // Off-diagonal blocks of column k: R^{ij} of each pair (i, k).
-            for (int q = column_pairs_start_[k]; q < column_pairs_start_[k + 1]; ++q) {
-                const auto p = static_cast<std::size_t>(column_pairs_[static_cast<std::size_t>(q)]);
-                components::Block6 stiffened;
-                const bool springs = c > 0 && pairs.contact[p];
-                if (springs) stiffened = inter.block_ij[p] + c * spring_block(p, model::resistance::ij);
-                const auto& blk = springs ? stiffened : inter.block_ij[p];
-                const int rank = lin.pair_rank[p];
-                for (int b = 0; b < d; ++b) {
-                    double* col = lin.values.data() + lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] + d * rank;
-                    for (int a = 0; a < d; ++a) col[a] = blk(a, b);
-                }
-            }
-
-            // Diagonal block: drag plus R^{ii} / R^{jj} of every pair of k, in pair order;
-            // right-hand sides gathered the same way.
-            components::Block6 diag = components::Block6::Zero();
-            const double ak = radius[static_cast<Eigen::Index>(k)];
-            for (int a = 0; a < 3; ++a) {
-                diag(a, a) = drag * ak;
-                diag(a + 3, a + 3) = drag * 4.0 / 3.0 * ak * ak * ak;
-            }
-            Eigen::Matrix<double, 6, 3> load = Eigen::Matrix<double, 6, 3>::Zero();
-            for (int q = pp.start[k]; q < pp.start[k + 1]; ++q) {
-                const auto p = static_cast<std::size_t>(pp.pair[static_cast<std::size_t>(q)]);
-                const auto col = static_cast<Eigen::Index>(p);
-                const bool second = pp.second[static_cast<std::size_t>(q)] != 0;
-                diag += second ? inter.block_jj[p] : inter.block_ii[p];
-                const int off = second ? 6 : 0;
-                load.col(0) += inter.load_strain.col(col).segment<6>(off);
-                if (has_contact) load.col(1) += inter.load_contact.col(col).segment<6>(off);
-                if (c > 0 && pairs.contact[p]) {
-                    diag += c * spring_block(p, second ? model::resistance::jj : model::resistance::ii);
-                    load.col(1) -= c * inter.stiffness_load.col(col).segment<6>(off);
-                }
-                if (has_repulsion)
-                    load.col(2).head<3>() -= (second ? -inter.repulsion[p] : inter.repulsion[p]) * pairs.normal.col(col);
-            }
-            for (int b = 0; b < d; ++b) {
-                double* col = lin.values.data() + lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] + d * lin.upper_count[k];
-                for (int a = 0; a <= b; ++a) col[a] = diag(a, b);
-            }
-            lin.rhs.block(static_cast<Eigen::Index>(k) * d, 0, d, 3) = load.topRows(d);
+            for (int q = column_pairs_start_[k]; q < column_pairs_start_[k + 1]; ++q)
+                off_diagonal(k, static_cast<std::size_t>(column_pairs_[static_cast<std::size_t>(q)]));
+            diagonal(k);
         }
     });
+    blocks_copy_ = BlocksCopy::stale;
+}
+
+// The mat-vec's blocks from the matrix's values: the entries a partial assembly wrote, or all.
+void Solve::copy_blocks(const components::Linear& lin)
+{
+    if (blocks_copy_ == BlocksCopy::refill_pending && blocks_.version() == lin.pattern_version)
+        blocks_.fill_ranges(lin, refill_);
+    else
+        blocks_.fill(lin);
+    blocks_copy_ = BlocksCopy::synced;
 }
 
 namespace {
@@ -284,6 +340,7 @@ void Solve::restore(components::World& world)
     const Eigen::MatrixXd solution = lin.solution;
     factor_current_ = false;
     incomplete_current_ = false;   // recomputed from lin.preconditioner_values at the next solve
+    blocks_copy_ = BlocksCopy::stale;
     built_version_ = ~std::uint64_t{0};
     analysed_version_ = ~std::uint64_t{0};
     const bool kept = keeps_factor() && !lin.factored_values.empty() &&
@@ -522,7 +579,7 @@ void Solve::solve_iteratively(components::World& world, const Eigen::MatrixXd& b
     auto t0 = std::chrono::steady_clock::now();
     const double solve_before = lin.seconds_solve;
     jacobi_now_ = jacobi;
-    blocks_.fill(lin);   // both preconditioners iterate with the block mat-vec (no zero blocks)
+    copy_blocks(lin);   // both preconditioners iterate with the block mat-vec (no zero blocks)
     blocks_current_ = true;
     if (jacobi) {
         if (switch_by_cost()) {

@@ -18,7 +18,10 @@
 // pattern, or of the latest pattern that took the factor path), kept in checkpoints, so the
 // decision depends on the run's matrices only and a resumed run repeats it.
 // With implicit springs the matrix is R + c K and the contact load b_C - c K (V_aff - V_ref), with
-// c = dt (stage 0) or dt / 2 (stage 1, the corrector) (physics.md 8.5).
+// c = dt (stage 0) or dt / 2 (stage 1, the corrector) (physics.md 8.5).  A re-solve of the
+// stick-slip iteration (ContactTrial::partial) writes again only the blocks and loads of the
+// contacts its last pass touched and of their particles, and copies only those into the
+// mat-vec's blocks: the other values are those the stage's last assembly wrote, bit for bit.
 // Reads pair list and geometry, resistance, loads, radii, the step; writes the linear system and the velocities.
 #pragma once
 
@@ -29,6 +32,8 @@
 #include "systems/shared/block_jacobi.hpp"
 
 #include <memory>
+#include <utility>
+#include <vector>
 #include <string_view>
 
 namespace systems {
@@ -61,7 +66,8 @@ public:
     {
         using F = runtime::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
-                 F::radius, F::integrator_state, F::rate, F::clock},   // clock: named in a failure
+                 F::radius, F::integrator_state, F::rate, F::clock,   // clock: named in a failure
+                 F::contact_trial},                                    // the re-solves' touched contacts
                 {F::linear_system, F::velocity}};
     }
 
@@ -121,6 +127,13 @@ private:
     bool jacobi_now_ = false;         // the solve under way is a block-Jacobi one
     double common_norm_ = 0;          // > 0: every column's residual target is relative to this norm
     bool blocks_current_ = false;     // blocks_ holds the values of the latest assembly
+    // How blocks_ stands to the matrix's values: a copy of them, a copy but for the entries in
+    // refill_ (a partial assembly since the copy), or neither.
+    enum class BlocksCopy { stale, synced, refill_pending } blocks_copy_ = BlocksCopy::stale;
+    std::vector<std::pair<int, int>> refill_;   // (first entry, count) of the values a partial assembly wrote
+    std::vector<std::int32_t> touched_pairs_, touched_particles_;
+    std::vector<std::uint8_t> particle_touched_;
+    void copy_blocks(const components::Linear& lin);
     bool keeps_factor() const { return options_.solver == model::Solver::pcg || options_.solver == model::Solver::automatic; }
     // The iterative paths without a factor (block-Jacobi, incomplete Cholesky, auto's first solves).
     bool uses_jacobi() const

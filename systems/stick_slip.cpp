@@ -24,11 +24,13 @@ std::size_t StickSlip::operator()(components::World& world) const
     const auto& flow = world.flow;
     auto& trial = world.contact_trial;
     const std::size_t n_pairs = pairs.size();
+    const bool first = !trial.active;   // the forces so far took the pair state: no direction, no stiffness
     if (!trial.active) {
         trial.sliding = pairs.sliding;
         trial.spring = pairs.xi;
         trial.direction.setZero(3, static_cast<Eigen::Index>(n_pairs));
         trial.stiffness.assign(n_pairs, 0.0);
+        trial.touched.assign(n_pairs, 0);
         for (std::size_t p = 0; p < n_pairs; ++p) {   // a sliding spring points along its force
             const auto c = static_cast<Eigen::Index>(p);
             const double length = pairs.xi.col(c).norm();
@@ -44,6 +46,7 @@ std::size_t StickSlip::operator()(components::World& world) const
 
     // The evaluator returns whether the pair's state changed.
     return count_pairs(n_pairs, [&](std::size_t p) {
+        trial.touched[p] = 0;
         if (!pairs.contact[p]) return false;
         const auto i = pairs.i[p], j = pairs.j[p];
         const auto c = static_cast<Eigen::Index>(p);
@@ -90,6 +93,8 @@ std::size_t StickSlip::operator()(components::World& world) const
         // the next solve, with the spring's stiffness, decides whether it holds.
         const bool through = assumed && xi.dot(trial.direction.col(c)) < 0;
         const bool sliding = ft > limit && !through;
+        const Vec3 spring_before = trial.spring.col(c), direction_before = trial.direction.col(c);
+        const double stiffness_before = trial.stiffness[p];
         bool changed = false;
         if (sliding) {
             // The force at the edge along the trial, linearised about the velocities found:
@@ -109,6 +114,9 @@ std::size_t StickSlip::operator()(components::World& world) const
             trial.direction.col(c).setZero();
             trial.stiffness[p] = 0;
         }
+        trial.touched[p] = sliding != assumed || trial.spring.col(c) != spring_before ||
+                           (sliding && (first || trial.direction.col(c) != direction_before ||
+                                        trial.stiffness[p] != stiffness_before));
         trial.sliding[p] = sliding;
         return changed;
     });

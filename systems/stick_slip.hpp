@@ -3,9 +3,10 @@
 // as the pair update will find it (the trial), and the Coulomb law decides whether it sticks or
 // slides there.  Where that differs from what the solve assumed, the contact takes the trial's
 // state for the next solve: a sliding contact the force at the cone's edge along the trial spring
-// (and no tangential stiffness), a sticking one its spring's stiffness about the linearisation's
-// base.  Returns how many contacts changed state (or turned a sliding force by more than the
-// tolerance); 0 means the solve's velocities are consistent with the law.
+// (with a stiffness across its direction only), a sticking one its spring's stiffness about the
+// linearisation's base.  Returns how many contacts changed state (or turned a sliding force by
+// more than the tolerance); 0 means the solve's velocities are consistent with the law.  Marks
+// the contacts whose forces change (ContactTrial::touched), for the re-solve's partial assembly.
 // Reads pair geometry/state, velocities, radii, the flow, the step's start and the trial; writes the trial.
 #pragma once
 
@@ -35,6 +36,10 @@ struct StickSlip {
 };
 
 // Leave the iteration: the contact law reads the pair state again.
-inline void end_stick_slip(components::World& world) { world.contact_trial.active = false; }
+inline void end_stick_slip(components::World& world)
+{
+    world.contact_trial.active = false;
+    world.contact_trial.partial = false;
+}
 
 }  // namespace systems

@@ -32,6 +32,7 @@ suspflow_test_binary(systems_tests
     systems/implicit_springs_test.cpp
     systems/stick_slip_test.cpp
     systems/pair_loop_test.cpp
+    systems/solve_partial_assembly_test.cpp
     systems/contact_census_test.cpp
     systems/determinism_test.cpp
     systems/energy_balance_test.cpp

@@ -61,10 +61,36 @@ void SymmetricBlocks::fill(const components::Linear& lin)
             if (mirror_[k] >= 0) val_[static_cast<std::size_t>(mirror_[k])] = v;
         }
     });
-    // The pattern holds every listed pair, also those beyond the lubrication range and out of
-    // contact (the shell between 2 + lub_max_gap and the list cutoff: at uniform density a
-    // third of the pairs with skin 0.2, half with 0.4): their blocks are zero and the mat-vec
-    // skips them, which changes no bit of the product (adding an exact 0 to a sum).
+    find_live();
+}
+
+void SymmetricBlocks::fill_ranges(const components::Linear& lin, const std::vector<std::pair<int, int>>& ranges)
+{
+    const std::size_t dd = static_cast<std::size_t>(d_ * d_);
+    const auto nonzero = [&](std::size_t q) {
+        const double* b = val_.data() + q * dd;
+        return std::any_of(b, b + dd, [](double v) { return v != 0; });
+    };
+    bool live_changed = false;
+    for (const auto& [first, count] : ranges) {
+        const auto q = static_cast<std::size_t>(direct_[static_cast<std::size_t>(first)]) / dd;
+        const bool before = nonzero(q);
+        for (auto k = static_cast<std::size_t>(first); k < static_cast<std::size_t>(first + count); ++k) {
+            const double v = lin.values[k];
+            val_[static_cast<std::size_t>(direct_[k])] = v;
+            if (mirror_[k] >= 0) val_[static_cast<std::size_t>(mirror_[k])] = v;
+        }
+        live_changed = live_changed || nonzero(q) != before;
+    }
+    if (live_changed) find_live();
+}
+
+// The pattern holds every listed pair, also those beyond the lubrication range and out of
+// contact (the shell between 2 + lub_max_gap and the list cutoff: at uniform density a
+// third of the pairs with skin 0.2, half with 0.4): their blocks are zero and the mat-vec
+// skips them, which changes no bit of the product (adding an exact 0 to a sum).
+void SymmetricBlocks::find_live()
+{
     const std::size_t n = block_ptr_.size() - 1;
     const std::size_t dd = static_cast<std::size_t>(d_ * d_);
     live_ptr_.assign(n + 1, 0);

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace systems {
@@ -20,6 +21,9 @@ public:
     void build(const components::Linear& linear);
     // Copy the current values (every solve).
     void fill(const components::Linear& linear);
+    // Copy the values of the upper triangle's entries [first, first + count) of each range only,
+    // each range within one block (the rest are as the last fill left them).
+    void fill_ranges(const components::Linear& linear, const std::vector<std::pair<int, int>>& ranges);
     // y = R x, column by column of x.
     void multiply(const Eigen::MatrixXd& x, Eigen::MatrixXd& y) const;
     std::uint64_t version() const { return version_; }
@@ -41,6 +45,7 @@ private:
     std::vector<int> live_ptr_, live_;   // per block column: its off-diagonal blocks that are not zero (fill)
     mutable Eigen::MatrixXd partial_[chunks];
     std::uint64_t version_ = ~std::uint64_t{0};
+    void find_live();
     template <int D>
     void multiply_blocks(const Eigen::MatrixXd& x, Eigen::MatrixXd& y) const;
 };
