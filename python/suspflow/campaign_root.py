@@ -15,6 +15,8 @@ import shutil
 import subprocess
 import tempfile
 import time
+import urllib.parse
+from importlib import metadata
 
 from . import campaign_origins
 from . import commands
@@ -47,14 +49,42 @@ def resumable(code):
 
 # ---------------------------------------------------------------- the apps
 
+def has_apps(folder):
+    return all(os.access(os.path.join(folder, f"suspflow-{flow}"), os.X_OK) for flow in spec.FLOWS)
+
+
+def installed_from_build():
+    """The apps of the build an installed package came from: pip records the folder it installed
+    (build/python) in the package's direct_url.json (PEP 610), and the apps are beside it."""
+    try:
+        text = metadata.distribution("suspflow").read_text("direct_url.json")
+        url = json.loads(text)["url"] if text else ""
+    except (metadata.PackageNotFoundError, ValueError, KeyError):
+        return None
+    if not url.startswith("file://"):
+        return None
+    return os.path.join(os.path.dirname(urllib.parse.unquote(url[len("file://"):]).rstrip("/")), "apps")
+
+
 def find_bin(explicit=None):
-    """The folder of suspflow-shear/-extension: --bin, $SUSPFLOW_BIN, or the repo's build."""
-    folder = explicit or os.environ.get("SUSPFLOW_BIN") or os.path.join(REPO, "build", "apps")
-    folder = os.path.abspath(folder)
-    for flow in spec.FLOWS:
-        if not os.access(os.path.join(folder, f"suspflow-{flow}"), os.X_OK):
-            raise RootError(f"{folder}: no suspflow-{flow}; build the apps (cmake --build build) or pass --bin")
-    return folder
+    """The folder of suspflow-shear/-extension: --bin, $SUSPFLOW_BIN, the source tree's build
+    when the package is read from it, the build an installed package came from, or the folder
+    of suspflow-shear on PATH, the first that is given or has the apps."""
+    given = explicit or os.environ.get("SUSPFLOW_BIN")
+    if given:
+        folder = os.path.abspath(given)
+        if not has_apps(folder):
+            raise RootError(f"{folder}: no suspflow-shear/-extension/-mixed there; build the apps "
+                            "(cmake --build build) or pass --bin")
+        return folder
+    on_path = shutil.which("suspflow-shear")
+    candidates = [os.path.join(REPO, "build", "apps"), installed_from_build(),
+                  os.path.dirname(on_path) if on_path else None]
+    for folder in candidates:
+        if folder and has_apps(folder):
+            return os.path.abspath(folder)
+    raise RootError(f"no suspflow-shear/-extension/-mixed in {os.path.join(REPO, 'build', 'apps')}, in the build "
+                    "the package was installed from, or on PATH; build the apps (cmake --build build) or pass --bin")
 
 
 def app(bin_dir, flow):

@@ -6,9 +6,11 @@
 A venv made from Debian's interpreter with --system-site-packages takes `pip install
 --no-index --no-build-isolation BUILD_DIR/python`; its console scripts suspflow-campaign,
 suspflow-analyze, suspflow-figures and suspflow-export answer --help; suspflow-analyze reads the
-stored run folders; and, from outside the source tree, the installed package imports (its
-engine too) and runs a scene into a run folder.
+stored run folders; the installed suspflow-campaign finds the apps of the build it came from
+without --bin; and, from outside the source tree, the installed package imports (its engine
+too) and runs a scene into a run folder.
 """
+import json
 import os
 import subprocess
 import sys
@@ -41,6 +43,14 @@ with tempfile.TemporaryDirectory() as tmp:
     a = run(os.path.join(venv, "bin", "suspflow-analyze"), os.path.join(ROOT, "tests", "data", "runs"), cwd=tmp)
     check(a.returncode == 0 and "kappa" in a.stdout, "the installed suspflow-analyze reads stored run folders" +
           ("" if a.returncode == 0 else ": " + a.stderr[-300:]))
+    # The installed suspflow-campaign finds the apps of the build it came from, without --bin.
+    smoke = os.path.join(tmp, "smoke")
+    e = run(os.path.join(venv, "bin", "suspflow-campaign"), "expand", os.path.join(ROOT, "campaigns", "smoke.toml"),
+            "--root", smoke, cwd=tmp)
+    meta = os.path.join(smoke, "campaign.json")
+    found = json.load(open(meta)).get("bin") if os.path.exists(meta) else None
+    check(e.returncode == 0 and found == os.path.join(BUILD, "apps"),
+          f"the installed suspflow-campaign finds the build's apps without --bin: {found} {e.stderr[-300:]}")
     code = ("import suspflow, os\n"
             "assert os.path.dirname(suspflow.__file__).startswith(os.environ['VENV']), suspflow.__file__\n"
             "sim = suspflow.Simulation({'run': {'flow': 'shear', 'rate': 0.05, 'strain': 0.02},\n"
