@@ -53,15 +53,7 @@ void PairUpdate::operator()(components::World& world) const
         } else if (stage == PairStage::corrector) {
             was_contact = pairs.contact[p] != 0;
             if (was_contact && law.friction) {
-                // Averaged velocities; the image velocity averages L s(t) and L s(t+dt),
-                // i.e. the relative affine velocity is L (r(X) + r(X')) / 2.
-                const Vec3 n = pairs.normal.col(c);
-                const Vec3 du = 0.5 * flow.grad_u * (start.pair_r_start.col(c) + pairs.r.col(c)) +
-                                0.5 * (start.velocity_pred.col(j) + particles.velocity_na.col(j)) -
-                                0.5 * (start.velocity_pred.col(i) + particles.velocity_na.col(i));
-                const Vec3 oi = flow.omega_inf + 0.5 * (start.omega_pred.col(i) + particles.omega_na.col(i));
-                const Vec3 oj = flow.omega_inf + 0.5 * (start.omega_pred.col(j) + particles.omega_na.col(j));
-                const Vec3 v = slip_velocity(n, du, oi, oj, ai, aj);
+                const Vec3 v = corrector_slip_velocity(world, c, i, j, ai, aj);
                 slip = v.norm();
                 if (start.contact_start[p]) base = start.xi_start.col(c);
                 xi = base + v * dt;

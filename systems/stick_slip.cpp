@@ -67,13 +67,8 @@ std::size_t StickSlip::operator()(components::World& world) const
             xi = pairs.xi.col(c) + carried;
             was_sliding = pairs.sliding[p] != 0;
         } else {
-            const Vec3 du = 0.5 * flow.grad_u * (start.pair_r_start.col(c) + pairs.r.col(c)) +
-                            0.5 * (start.velocity_pred.col(j) + particles.velocity_na.col(j)) -
-                            0.5 * (start.velocity_pred.col(i) + particles.velocity_na.col(i));
-            const Vec3 oi = flow.omega_inf + 0.5 * (start.omega_pred.col(i) + particles.omega_na.col(i));
-            const Vec3 oj = flow.omega_inf + 0.5 * (start.omega_pred.col(j) + particles.omega_na.col(j));
             const Vec3 base = start.contact_start[p] ? Vec3(start.xi_start.col(c)) : Vec3::Zero();
-            xi = base + dt * slip_velocity(n, du, oi, oj, ai, aj);
+            xi = base + dt * corrector_slip_velocity(world, c, i, j, ai, aj);
             const Vec3 dv = flow.grad_u * (pairs.r.col(c) - start.pair_r_start.col(c)) +
                             (particles.velocity_na.col(j) - start.velocity_pred.col(j)) -
                             (particles.velocity_na.col(i) - start.velocity_pred.col(i));
