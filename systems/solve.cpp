@@ -180,15 +180,20 @@ void Solve::assemble(components::World& world, int stage)
                                 radius[pairs.j[p]], pairs.normal.col(col), ab);
     };
 
+    // Where column b of particle k's block column holds pair p's off-diagonal block, and where
+    // it holds k's diagonal block (its upper triangle).
+    const auto column = [&](std::size_t k, int b) { return lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)]; };
+    const auto off_diagonal_start = [&](std::size_t k, std::size_t p, int b) { return column(k, b) + d * lin.pair_rank[p]; };
+    const auto diagonal_start = [&](std::size_t k, int b) { return column(k, b) + d * lin.upper_count[k]; };
+
     // The off-diagonal block of pair p in column k = j: R^{ij}, with c K^{ij} for a contact.
     const auto off_diagonal = [&](std::size_t k, std::size_t p) {
         components::Block6 stiffened;
         const bool springs = c > 0 && pairs.contact[p];
         if (springs) stiffened = inter.block_ij[p] + c * spring_block(p, model::resistance::ij);
         const auto& blk = springs ? stiffened : inter.block_ij[p];
-        const int rank = lin.pair_rank[p];
         for (int b = 0; b < d; ++b) {
-            double* col = lin.values.data() + lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] + d * rank;
+            double* col = lin.values.data() + off_diagonal_start(k, p, b);
             for (int a = 0; a < d; ++a) col[a] = blk(a, b);
         }
     };
@@ -220,7 +225,7 @@ void Solve::assemble(components::World& world, int stage)
                 load.col(2).head<3>() -= (second ? -inter.repulsion[p] : inter.repulsion[p]) * pairs.normal.col(col);
         }
         for (int b = 0; b < d; ++b) {
-            double* col = lin.values.data() + lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] + d * lin.upper_count[k];
+            double* col = lin.values.data() + diagonal_start(k, b);
             for (int a = 0; a <= b; ++a) col[a] = diag(a, b);
         }
         lin.rhs.block(static_cast<Eigen::Index>(k) * d, 0, d, 3) = load.topRows(d);
@@ -251,15 +256,11 @@ void Solve::assemble(components::World& world, int stage)
         // What the mat-vec's copy must take again.
         refill_.clear();
         for (const std::int32_t p : touched_pairs_) {
-            const auto k = static_cast<std::size_t>(pairs.j[static_cast<std::size_t>(p)]);
-            for (int b = 0; b < d; ++b)
-                refill_.emplace_back(lin.col_ptr[k * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] +
-                                         d * lin.pair_rank[static_cast<std::size_t>(p)], d);
+            const auto pair = static_cast<std::size_t>(p);
+            for (int b = 0; b < d; ++b) refill_.emplace_back(off_diagonal_start(static_cast<std::size_t>(pairs.j[pair]), pair, b), d);
         }
         for (const std::int32_t k : touched_particles_)
-            for (int b = 0; b < d; ++b)
-                refill_.emplace_back(lin.col_ptr[static_cast<std::size_t>(k) * static_cast<std::size_t>(d) + static_cast<std::size_t>(b)] +
-                                         d * lin.upper_count[static_cast<std::size_t>(k)], b + 1);
+            for (int b = 0; b < d; ++b) refill_.emplace_back(diagonal_start(static_cast<std::size_t>(k), b), b + 1);
         blocks_copy_ = blocks_copy_ == BlocksCopy::synced ? BlocksCopy::refill_pending : BlocksCopy::stale;
         return;
     }
