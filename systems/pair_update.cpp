@@ -38,6 +38,7 @@ void PairUpdate::operator()(components::World& world) const
         double slip = 0;   // its speed, for the step's bound
         bool was_contact = false;
         Vec3 xi = Vec3::Zero(), base = Vec3::Zero();   // the spring after and before the advance
+        double linear_overlap = 0;   // the predictor's overlap linearised from the start (times abar)
         if (stage == PairStage::predictor || stage == PairStage::euler) {
             was_contact = start.contact_start[p] != 0;
             if (was_contact && law.friction) {
@@ -49,6 +50,7 @@ void PairUpdate::operator()(components::World& world) const
                 slip = v.norm();
                 base = start.xi_start.col(c);
                 xi = base + v * dt;
+                linear_overlap = ai + aj - start.pair_r_start.col(c).norm() - dt * n.dot(du);
             }
         } else if (stage == PairStage::corrector) {
             was_contact = pairs.contact[p] != 0;
@@ -85,8 +87,15 @@ void PairUpdate::operator()(components::World& world) const
         //    new tangent plane, then the Coulomb law rescales a sliding spring.  Under the
         //    critical-load law a contact at or below F_CL is frictionless: no spring, and
         //    counted with the sliding ones (no tangential stiffness in the solve).
+        // The predictor decides stick or slip with the normal force linearised from the step's
+        // start, as its solve saw it: at the predicted positions the chord's O(dt^2) opening of a
+        // turning pair, times a stiff spring, would make a sticking spring slide.  A sliding
+        // spring's length still follows the predicted positions' force, which the corrector's
+        // trapezoidal weight needs for its second order.
         std::uint8_t sliding = 0;
         const double fn = law.kn * abar * abar * (-h);
+        const bool linear = stage == PairStage::predictor && was_contact && law.friction;
+        const double fn_test = linear ? std::max(0.0, law.kn * abar * linear_overlap) : fn;
         if (!contact || !law.friction) {
             xi.setZero();
         } else if (critical && fn <= critical_force) {
@@ -101,7 +110,7 @@ void PairUpdate::operator()(components::World& world) const
             const double ft = law.kt * abar * xi.norm();
             const bool was_sliding = start.sliding_start[p] != 0;
             const double limit =
-                law.tangential_limit(was_sliding ? law.mu_dynamic : law.mu_static, fn, critical_force, bound);
+                law.tangential_limit(was_sliding ? law.mu_dynamic : law.mu_static, fn_test, critical_force, bound);
             const double sliding_limit = law.tangential_limit(law.mu_dynamic, fn, critical_force, bound);
             if (ft > limit && law.restick_on_reversal && was_sliding && (xi - base).dot(base) < 0) {
                 // The slip turned against the sliding spring: it sticks at the cone's edge and

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 namespace systems {
@@ -52,18 +53,22 @@ std::size_t StickSlip::operator()(components::World& world) const
         const auto c = static_cast<Eigen::Index>(p);
         const double ai = particles.radius[i], aj = particles.radius[j];
         const double abar = 0.5 * (ai + aj);
-        const double fn = law.kn * abar * abar * (-pairs.gap[p]);
-        if (critical && fn <= critical_force) return false;   // frictionless: nothing to decide
         const Vec3 n = pairs.normal.col(c);
 
         // The trial spring at the step's end, as the stage's pair update advances it, and
         // the part of it the solve's stiffness carries: c Bt (V - V_ref) at the velocities found.
+        // The normal spring's force at the step's end is linearised the same way: the stage's
+        // force less kn abar times the approach the solve carries.  At the stage's own positions
+        // it would miss the chord's O(dt^2) opening of a turning pair, which a stiff spring
+        // turns into an O(1) error in the Coulomb limit.
         Vec3 xi, carried;
+        double opening;
         bool was_sliding;
         if (!corrector) {
             const Vec3 du = flow.grad_u * pairs.r.col(c) + particles.velocity_na.col(j) - particles.velocity_na.col(i);
             carried = dt * slip_velocity(n, du, flow.omega_inf + particles.omega_na.col(i),
                                 flow.omega_inf + particles.omega_na.col(j), ai, aj);
+            opening = dt * n.dot(du);
             xi = pairs.xi.col(c) + carried;
             was_sliding = pairs.sliding[p] != 0;
         } else {
@@ -74,9 +79,12 @@ std::size_t StickSlip::operator()(components::World& world) const
                             (particles.velocity_na.col(i) - start.velocity_pred.col(i));
             carried = 0.5 * dt * slip_velocity(n, dv, particles.omega_na.col(i) - start.omega_pred.col(i),
                                       particles.omega_na.col(j) - start.omega_pred.col(j), ai, aj);
+            opening = 0.5 * dt * n.dot(dv);
             was_sliding = start.sliding_start[p] != 0;
         }
         xi -= xi.dot(n) * n;
+        const double fn = std::max(0.0, law.kn * abar * (-abar * pairs.gap[p] - opening));   // an opening contact holds nothing
+        if (critical && fn <= critical_force) return false;   // frictionless: nothing to decide
 
         const double kt_e = law.kt * abar;
         const double ft = kt_e * xi.norm();

@@ -4,7 +4,7 @@
 // - one pass of the iteration on a single contact: a trial inside the cone sticks, one beyond it
 //   slides along the trial, one that passed through the cone from a sliding spring sticks first;
 // - a doublet in shear that sticks, turns and starts to slide where the rigid doublet's
-//   tangential force reaches mu times its normal one, at kt M_t dt = 10 and 100; sliding, its
+//   tangential force reaches mu times its normal one, at kt M_t dt = 10, 100 and 1000; sliding, its
 //   spring force is mu f_n along the rigid force and its slip that of the drag alone;
 // - the step's order: that doublet's pair vector and spring direction at strain 0.8 against dt,
 //   second order with and without the iteration.
@@ -167,14 +167,14 @@ double rigid_ratio(const test_support::Doublet& d)
 
 // In shear a doublet at 144 degrees (ratio 0.19) turns with the vorticity through the compressional
 // axis; the rigid ratio (4/7)|cot 2 theta| reaches mu = 0.3 at 121 degrees, where it must start to
-// slide.  With the iteration, at kt M_t dt = 10 and 100 (dt = 1e-3): sticking, the spring is the
+// slide.  With the iteration, at kt M_t dt = 10, 100 and 1000 (dt = 1e-3): sticking, the spring is the
 // rigid force; the state is the rigid doublet's wherever the ratio is 5 % from mu; sliding, the
 // spring force is mu f_n along the rigid force and the relative slip that of the drag alone,
 // s_inf - (7/2) f_t (physics.md 8.5: M_t = 7/2 without the dashpot's tangential part).
 TEST(StickSlip, ADoubletSticksThenSlidesWhereTheRigidForceReachesTheCoulombLimit)
 {
     const double mu = 0.3;
-    for (const double z : {10.0, 100.0}) {
+    for (const double z : {10.0, 100.0, 1000.0}) {
         SCOPED_TRACE("kt M_t dt = " + std::to_string(z));
         test_support::Doublet d(FlowType::shear, 0.8 * M_PI, z, 1e-3, model::ContactIntegrator::implicit_springs,
                                 [mu](io::Scene& s) {
@@ -261,7 +261,7 @@ double order_of(const std::vector<double>& dts, const std::vector<double>& error
 // The step's order, measured: the doublet's pair vector and spring at strain 0.8 (stuck, turned,
 // then sliding) against a step 32 times finer than the finest, for kt M_t dt from 40 down to 5.
 // The pair vector and the spring's direction converge at second order with the iteration and
-// without it (measured 2.24 without, 2.34 with).  The spring's length, mu f_n / kt while it slides,
+// without it (measured 2.07 without, 2.08 with).  The spring's length, mu f_n / kt while it slides,
 // follows the overlap, whose stiff normal spring (kn M_n dt >> 1) the corrector's trapezoidal
 // weight relaxes without an order in this range: it stays within 4e-4 of the reference's.
 TEST(StickSlip, TheStepIsSecondOrderInDtThroughStickAndSlip)
