@@ -23,10 +23,11 @@ struct Linear {
     std::vector<int> upper_count;     // per particle: number of upper neighbours
     std::uint64_t pattern_version = 0;  // bumped whenever the pattern changes
 
-    // Right-hand sides by origin (columns: strain, contact, repulsion) and their solutions.
+    // Right-hand sides by origin (columns: strain, contact, repulsion, and with Brownian forces the
+    // thermal force) and their solutions.
     // A solve without the split (no stress wanted) leaves the total in column 0, zeros elsewhere.
-    Eigen::MatrixXd rhs;              // n x 3
-    Eigen::MatrixXd solution;         // n x 3; total velocity = row sum
+    Eigen::MatrixXd rhs;              // n x 3 (4)
+    Eigen::MatrixXd solution;         // n x 3 (4); total velocity = row sum
 
     // What the pcg path carries from solve to solve (saved in checkpoints, so that a resumed run
     // repeats the same iterations): the matrix the stored factor was computed from and its

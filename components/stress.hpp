@@ -15,7 +15,17 @@ struct Stress {
     Eigen::Matrix3d hydrodynamic = Eigen::Matrix3d::Zero();  // solvent + strain-driven
     Eigen::Matrix3d contact = Eigen::Matrix3d::Zero();
     Eigen::Matrix3d repulsive = Eigen::Matrix3d::Zero();
-    Eigen::Matrix3d total() const { return hydrodynamic + contact + repulsive; }
+    // Brownian forces only (physics.md 16): the thermal part, -kT div(R_SU R_FU^-1), from the
+    // stresslets that the step's thermal force drives at its start and at its predicted state.
+    Eigen::Matrix3d brownian = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d brownian_start = Eigen::Matrix3d::Zero();   // the start's stresslet (F_H a, summed)
+    bool has_brownian = false;
+    Eigen::Matrix3d total() const
+    {
+        Eigen::Matrix3d t = hydrodynamic + contact + repulsive;
+        if (has_brownian) t += brownian;
+        return t;
+    }
     // Stress control only: the share of `contact` that the repulsion-driven velocities give (the
     // dashpots' resistance to them); with `repulsive` it is the part that does not scale with the rate.
     Eigen::Matrix3d contact_of_repulsion = Eigen::Matrix3d::Zero();

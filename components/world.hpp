@@ -1,6 +1,7 @@
 // world.hpp: components::World owns every component of one simulation (design.md 1).
 #pragma once
 
+#include "components/brownian.hpp"
 #include "components/cell.hpp"
 #include "components/clock.hpp"
 #include "components/contact_trial.hpp"
@@ -51,6 +52,7 @@ struct World {
     components::IntegratorState integrator;
     NeighbourBookkeeping neighbours;
     StressRequest stress_request;
+    components::Brownian brownian;
     components::RateControl control;   // the rate; F_R(0) / F_H = 1 / rate (physics.md 1)
 };
 

@@ -5,7 +5,7 @@ set -eu
 
 packages="build-essential cmake pkg-config git ca-certificates \
 libeigen3-dev libtbb-dev libsuitesparse-dev libopenblas0-pthread libopenblas-dev \
-libgtest-dev googletest libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev \
+librandom123-dev libgtest-dev googletest libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev \
 python3 python3-venv python3-pip python3-numpy python3-matplotlib parallel \
 python3-ase python3-gsd python3-mdanalysis python3-pytest python3-dev pybind11-dev"
 

@@ -1,4 +1,6 @@
 add_library(suspflow_systems
+    brownian_force.cpp
+    brownian_stress.cpp
     contacts.cpp
     deform.cpp
     integrate.cpp
@@ -10,6 +12,7 @@ add_library(suspflow_systems
     schedule.cpp
     shared/block_incomplete_cholesky.cpp
     shared/block_jacobi.cpp
+    shared/column_stresslet.cpp
     shared/solution_velocities.cpp
     stick_slip.cpp
     solve.cpp

@@ -13,7 +13,7 @@ void Repulsion::operator()(components::World& world) const
     auto& out = world.interactions;
     const std::size_t n = pairs.size();
     model::RepulsionLaw at = law;
-    at.scale = 1.0 / world.control.rate;   // F_R(0) / F_H in the units of the state's rate
+    at.scale = strength / world.control.rate;   // F_R(0) / F_H in the units of the state's rate
     if (out.repulsion.size() != n) out.resize_repulsion(n);
     for_each_pair(n, [&](std::size_t p) {
         if (!pairs.tracked[p]) {

@@ -18,7 +18,8 @@ struct Repulsion {
         using F = runtime::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::radius, F::rate}, {F::repulsion_load}};
     }
-    model::RepulsionLaw law;   // its scale is replaced by 1 / World::control.rate
+    model::RepulsionLaw law;   // its scale is replaced by strength / World::control.rate
+    double strength = 1.0;     // F_R(0) / F_0
     void operator()(components::World& world) const;
 };
 

@@ -2,6 +2,8 @@
 
 #include "engine/runtime/pipeline.hpp"
 #include "engine/model/stiffness.hpp"
+#include "systems/brownian_force.hpp"
+#include "systems/brownian_stress.hpp"
 #include "systems/contacts.hpp"
 #include "systems/deform.hpp"
 #include "systems/integrate.hpp"
@@ -57,6 +59,7 @@ public:
         take_stiffness(world.stiffness);
         repulsion_.law.length = o.repulsion_length;
         repulsion_.law.prefactor = o.repulsion_prefactor;
+        repulsion_.strength = o.repulsion_strength;
         with_repulsion_ = o.repulsion;
         with_contacts_ = o.contacts;
 
@@ -70,6 +73,12 @@ public:
         so.refactor_iterations = o.refactor_iterations;
         so.switch_iterations = o.switch_iterations;
         so.implicit_springs = implicit_;
+        brownian_ = o.brownian;
+        so.brownian = brownian_;
+        world.brownian.on = brownian_;
+        world.brownian.seed = o.brownian_seed;
+        brownian_force_.drag = so.drag;
+        brownian_stress_.volume = world.cell.volume();
         solve_ = Solve(so);
 
         stress_.volume = world.cell.volume();
@@ -133,6 +142,9 @@ private:
     Contacts contacts_, corrector_contacts_;
     Repulsion repulsion_;
     Solve solve_;
+    BrownianForce brownian_force_;
+    BrownianStress brownian_stress_;
+    bool brownian_ = false;
     Stress stress_;
     StepControl control_;
     bool with_repulsion_ = true, with_contacts_ = true, euler_ = false, implicit_ = false;
@@ -311,13 +323,21 @@ private:
         const NodeId solve = p.add(solve_name, solve_stage_access(), [this] {
             solve_stage(stress_requested_ ? Columns::origin : controlling() ? Columns::rate_free : Columns::total, 0);
         });
-        if (implicit_) {
+        // Implicit springs and the thermal force need dt before the solve: it comes from the last one.
+        const bool size_first = implicit_ || brownian_;
+        if (size_first) {
             const NodeId size = p.add("step_size", StepSize::access(), [this] { StepSize{control_}(world_); });
-            p.after(size, solve);
+            if (brownian_) {
+                const NodeId thermal = p.add_system(brownian_force_, world_);
+                p.after(size, thermal);
+                p.after(thermal, solve);
+            } else {
+                p.after(size, solve);
+            }
         }
         const NodeId stress = p.add_system(stress_, world_);
         const NodeId start =
-            p.add("step_start", StepStart::access(), [this] { StepStart{control_, !implicit_}(world_); });
+            p.add("step_start", StepStart::access(), [size_first, this] { StepStart{control_, !size_first}(world_); });
         p.after(solve, stress);
         if (!stress_control_) {
             p.after(solve, start);
@@ -340,9 +360,13 @@ private:
         const NodeId update_pred = add_stage(p, PairStage::predictor);
         p.after({deform, move_pred, stress}, update_pred);
         const auto forces_pred = add_forces(p, update_pred, true);
+        // With the thermal force split out where the step's stress is wanted (BrownianStress).
         const NodeId solve_corr =
             p.add("solve_corrector", solve_stage_access(), [this] {
-                solve_stage(controlling() ? Columns::rate_free : Columns::total, 1);
+                solve_stage(controlling()                                  ? Columns::rate_free
+                            : brownian_ && world_.stress_request.head ? Columns::origin
+                                                                      : Columns::total,
+                            1);
             });
         for (NodeId f : forces_pred) p.after(f, solve_corr);
         const NodeId move_corr = p.add("corrector_move", CorrectorMove::access(), [this] { CorrectorMove{}(world_); });
@@ -360,6 +384,11 @@ private:
         }
         const NodeId update_corr = add_stage(p, PairStage::corrector);
         p.after(move_corr, update_corr);
+        if (brownian_) {
+            const NodeId thermal_stress = p.add_system(brownian_stress_, world_);
+            p.after(solve_corr, thermal_stress);
+            p.after(thermal_stress, update_corr);
+        }
         const NodeId refresh = add_neighbours(p, update_corr, false);
         add_forces(p, refresh);
     }
@@ -375,6 +404,11 @@ private:
         p.after(deform, move);
         const NodeId update = add_stage(p, PairStage::euler);
         p.after({move, stress}, update);
+        if (brownian_) {   // no drift and no thermal stress but the kinetic part (tests only: the parser refuses it)
+            const NodeId thermal_stress = p.add_system(brownian_stress_, world_);
+            p.after(stress, thermal_stress);
+            p.after(thermal_stress, update);
+        }
         const NodeId refresh = add_neighbours(p, update, false);
         add_forces(p, refresh);
     }

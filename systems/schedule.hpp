@@ -28,6 +28,9 @@ struct ScheduleOptions {
     double critical_load = 1.0;                       // F_CL in the rate's force unit (critical-load laws)
     double max_tangential_force = 1.0;                // F_t,max in the rate's force unit (bounded law)
     double cohesion = 0.0;                            // F_c in the rate's force unit (contacts only)
+    bool brownian = false;                            // thermal forces, kT = F_0 a (physics.md 16)
+    std::uint64_t brownian_seed = 1;
+    double repulsion_strength = 1.0;                  // F_R(0) in F_0 (1 but with Brownian forces)
     components::ContactStiffness initial_stiffness;   // the stiffnesses the run starts from
     bool stress_control = false;                      // some stage holds the stress: rate control is wired
     // Numerics (physics.md 8-9, 14).

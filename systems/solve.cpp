@@ -120,8 +120,8 @@ void Solve::build_pattern(components::World& world)
         }
     });
     lin.values.assign(lin.row_index.size(), 0.0);
-    lin.rhs.setZero(static_cast<Eigen::Index>(dofs), 3);
-    lin.solution.setZero(static_cast<Eigen::Index>(dofs), 3);
+    lin.rhs.setZero(static_cast<Eigen::Index>(dofs), columns());
+    lin.solution.setZero(static_cast<Eigen::Index>(dofs), columns());
     built_version_ = lin.pattern_version;
     if (uses_jacobi() || keeps_factor()) blocks_.build(lin);   // the iterative paths' mat-vec
     blocks_copy_ = BlocksCopy::stale;
@@ -166,6 +166,9 @@ void Solve::assemble(components::World& world, int stage)
     // Systems a scene does not need are not built: their loads are then absent (zero).
     const bool has_contact = static_cast<std::size_t>(inter.load_contact.cols()) == pairs.size();
     const bool has_repulsion = inter.repulsion.size() == pairs.size();
+    // The step's thermal force, while one is drawn (BrownianForce; the stage solves of a step).
+    const bool brownian = options_.brownian && world.brownian.drawn;
+    if (options_.brownian && !brownian) lin.rhs.col(3).setZero();
     // Implicit springs: R + c K, and the contact load less c K (V_aff - V_ref).
     const bool stiff = options_.implicit_springs && has_contact && inter.has_stiffness(pairs.size());
     const double c = stiff ? (stage == 0 ? 1.0 : 0.5) * world.integrator.dt_pending : 0.0;
@@ -229,6 +232,7 @@ void Solve::assemble(components::World& world, int stage)
             for (int a = 0; a <= b; ++a) col[a] = diag(a, b);
         }
         lin.rhs.block(static_cast<Eigen::Index>(k) * d, 0, d, 3) = load.topRows(d);
+        if (brownian) lin.rhs.block(static_cast<Eigen::Index>(k) * d, 3, d, 1) = world.brownian.force.col(static_cast<Eigen::Index>(k)).head(d);
     };
 
     // A re-solve of the stick-slip iteration: only the touched contacts' loads and blocks changed
@@ -567,7 +571,8 @@ void Solve::solve_iteratively(components::World& world, const Eigen::MatrixXd& b
     const Eigen::VectorXd& stage_warm = lin.warm_stage[static_cast<std::size_t>(stage)];
     const Eigen::MatrixXd& rate_free_warm = lin.warm_stage_rate_free[static_cast<std::size_t>(stage)];
     if (columns == Columns::origin)
-        x = lin.warm_split.rows() == dofs ? lin.warm_split : Eigen::MatrixXd::Zero(dofs, 3);
+        x = lin.warm_split.rows() == dofs && lin.warm_split.cols() == b.cols() ? lin.warm_split
+                                                                               : Eigen::MatrixXd::Zero(dofs, b.cols());
     else if (columns == Columns::rate_free && rate_free_warm.rows() == dofs)
         x = rate_free_warm;
     else if (columns == Columns::rate_free) {
@@ -655,11 +660,11 @@ void Solve::solve(components::World& world, Columns columns, int stage)
         lin.solution = x;
         lin.warm_split = x;
     } else if (columns == Columns::rate_free) {
-        lin.solution.setZero(dofs, 3);
+        lin.solution.setZero(dofs, this->columns());
         lin.solution.col(0) = x.col(0) - x.col(1);
         lin.solution.col(2) = x.col(1);
     } else {
-        lin.solution.setZero(dofs, 3);
+        lin.solution.setZero(dofs, this->columns());
         lin.solution.col(0) = x.col(0);
     }
     take_solution(world, stage);

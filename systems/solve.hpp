@@ -51,6 +51,7 @@ struct SolveOptions {
                                        // factor serves before it is computed again from the current matrix
     int switch_iterations = 0;         // automatic: block-Jacobi beyond this factorises and goes on with pcg;
                                        // 0: beyond switch_limit, the cost model's break-even
+    bool brownian = false;             // a fourth right-hand side: the step's thermal force (physics.md 16)
     bool implicit_springs = false;     // R + c K with c = dt for a step's first solve (the force where its
                                        // velocity leads) and dt / 2 for the corrector's (physics.md 8.5)
 };
@@ -67,7 +68,8 @@ public:
         using F = runtime::Field;
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
                  F::radius, F::integrator_state, F::rate, F::clock,   // clock: named in a failure
-                 F::contact_trial},                                    // the re-solves' touched contacts
+                 F::contact_trial,                                     // the re-solves' touched contacts
+                 F::brownian},
                 {F::linear_system, F::velocity}};
     }
 
@@ -98,6 +100,8 @@ public:
     void assemble(components::World& world, int stage = 0);
 
     const SolveOptions& options() const { return options_; }
+    // Right-hand sides by origin: strain, contact, repulsion, and the thermal force when there is one.
+    int columns() const { return options_.brownian ? 4 : 3; }
 
     // The cost model of the automatic switch: the block-Jacobi iterations per solve above which
     // the factor path (a factorisation every few solves, a few iterations preconditioned by it)

@@ -1,6 +1,7 @@
 #include "systems/stress.hpp"
 
 #include "engine/model/units.hpp"
+#include "systems/shared/column_stresslet.hpp"
 #include "systems/shared/contact_stiffness.hpp"
 #include "systems/shared/pair_loop.hpp"
 #include "engine/model/resistance_functions.hpp"
@@ -113,6 +114,11 @@ void Stress::operator()(components::World& world) const
     });
 
     auto& out = world.*into;
+    // The thermal force's column (a step's split head solve): its stresslet at the step's start,
+    // which the corrector's completes (BrownianStress).
+    out.has_brownian = sol.cols() == 4;
+    out.brownian.setZero();
+    out.brownian_start = out.has_brownian ? column_stresslet(world, 3) : Eigen::Matrix3d::Zero();
     out.hydrodynamic = 2.0 * e / (6.0 * model::pi) + sums.hydro / volume;
     out.contact = sums.contact / volume;
     out.repulsive = sums.repulsive / volume;

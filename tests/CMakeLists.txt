@@ -28,6 +28,7 @@ suspflow_test_binary(engine_tests
 
 suspflow_test_binary(systems_tests
     systems/affine_motion_test.cpp
+    systems/brownian_test.cpp
     systems/contacts_test.cpp
     systems/implicit_springs_test.cpp
     systems/stick_slip_test.cpp

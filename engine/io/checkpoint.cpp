@@ -104,6 +104,13 @@ std::string with_friction_law(const std::string& key)
                             "friction = \"coulomb\"\ncritical_load = 1.0\nmax_tangential_force = 1.0\ncohesion = 0.0");
 }
 
+// The scene of a checkpoint from a build without Brownian forces: none, at the defaults.
+std::string with_brownian(const std::string& key)
+{
+    if (key.find("\nbrownian = ") != std::string::npos) return key;
+    return with_lines_after(key, "cohesion = ", "brownian = false\nbrownian_seed = 1\nrepulsion_strength = 1.0");
+}
+
 // The scene of a checkpoint from a build without the stiffness feedback: kn = "auto" was the
 // rate rule there, so the key reads auto_stiffness = "rate" (a resume passes that setting).
 std::string with_auto_stiffness(const std::string& key)
@@ -252,8 +259,8 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
     std::string stored =
-        with_run_folder_configuration(
-            with_friction_law(with_auto_stiffness(with_stick_slip_iterations(with_contact_integrator(without_comment_lines(r.get_string()))))));
+        with_run_folder_configuration(with_brownian(
+            with_friction_law(with_auto_stiffness(with_stick_slip_iterations(with_contact_integrator(without_comment_lines(r.get_string())))))));
     std::string wanted = without_comment_lines(scene_key);
     if (numerics_may_differ) {
         stored = without_numerics(stored);

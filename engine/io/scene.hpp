@@ -46,6 +46,9 @@ struct PhysicsSpec {
     double critical_load = 1.0;        // F_CL in the rate's force unit F_0 (physics.md 1, 5.5), > 0
     double max_tangential_force = 1.0; // bounded: F_t,max in the rate's force unit F_0 (physics.md 5.6), > 0
     double cohesion = 0.0;             // F_c, adhesive normal force at contact, in F_0 (physics.md 5.7), >= 0
+    bool brownian = false;             // thermal forces; then F_0 = kT / a and the rate is the Peclet number (physics.md 16)
+    std::uint64_t brownian_seed = 1;   // the thermal forces' random streams
+    double repulsion_strength = 1.0;   // F_R(0) in F_0: 1 (the unit) unless Brownian forces set it, > 0
     std::optional<double> kn;          // F_H; unset = automatic from the rate (auto_kn)
     std::optional<double> kt;          // F_H; unset = kn / 2
     std::optional<std::string> stiffness_table;  // kn, kt above came from this file's row of the rate

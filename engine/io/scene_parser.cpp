@@ -661,7 +661,7 @@ void read_physics(const Context& ctx, Scene& s)
     auto& ph = s.physics;
     p.allow({"lubrication", "lub_regularisation", "lub_max_gap", "drag", "repulsion", "repulsion_length",
              "repulsion_prefactor", "contacts", "mu", "mu_static", "mu_dynamic", "friction", "critical_load",
-             "max_tangential_force", "cohesion", "kn", "kt",
+             "max_tangential_force", "cohesion", "brownian", "brownian_seed", "repulsion_strength", "kn", "kt",
              "stiffness_table", "auto_stiffness", "overlap_target", "stretch_target", "stiffness_window",
              "contact_relaxation_time"});
     set_if(p.choice("lubrication", lubrication_names), ph.lubrication);
@@ -695,6 +695,18 @@ void read_physics(const Context& ctx, Scene& s)
     if (ph.cohesion > 0 && (s.control == model::Control::stress || !s.stages.empty()))
         p.fail("cohesion", "physics.cohesion > 0 needs run.control = \"rate\" and no [[run.stage]]: stress "
                            "control does not rescale the cohesive force with the rate");
+
+    set_if(p.boolean("brownian"), ph.brownian);
+    if (const auto seed = p.integer("brownian_seed", {0})) ph.brownian_seed = static_cast<std::uint64_t>(*seed);
+    // kT is 1 / rate in the solve's units at every step, so stages of several rates (Peclet numbers)
+    // need nothing more; stress control changes the rate inside a step, after the force is drawn.
+    set_if(p.number("repulsion_strength", gt(0)), ph.repulsion_strength);
+    if (p.has("repulsion_strength") && !ph.brownian && ph.repulsion_strength != 1.0)
+        p.fail("repulsion_strength", "physics.repulsion_strength needs physics.brownian = true: without thermal "
+                                     "forces F_R(0) is the force unit itself");
+    if (ph.brownian && s.control == model::Control::stress)
+        p.fail("brownian", "physics.brownian = true needs run.control = \"rate\": the thermal force is drawn "
+                           "at the step's rate, which stress control changes within the step");
 
     if (const auto* kn = p.node("kn")) {
         const std::string expected = "\"auto\" or a number > 0";
@@ -805,6 +817,25 @@ void read_numerics(const Context& ctx, Scene& s)
     }
     set_if(n.boolean("elide"), nu.elide);
     set_if(n.number("max_overlap", open_closed(0, 1)), nu.max_overlap);
+
+    // Brownian forces (physics.md 16): the predictor-corrector's second solve with the same thermal
+    // force gives the drift kT div(R^-1); Euler has none.  The covariance 2 kT R / dt is that of the
+    // resistance alone, which implicit springs would stiffen in the solve: the springs are explicit.
+    if (s.physics.brownian) {
+        if (nu.integrator == model::Integrator::euler)
+            n.fail("integrator", "numerics.integrator = \"euler\" has no Brownian drift; physics.brownian = true "
+                                 "needs \"predictor-corrector\"");
+        if (s.physics.contacts && n.has("contact_integrator") &&
+            nu.contact_integrator == model::ContactIntegrator::implicit_springs)
+            n.fail("contact_integrator", "numerics.contact_integrator = \"implicit\" is not allowed with "
+                                         "physics.brownian = true; expected \"explicit\"");
+        nu.contact_integrator = model::ContactIntegrator::explicit_springs;
+        // The displacement rule would see the thermal velocities, whose displacement over a step
+        // goes as sqrt(dt): it would shrink the step without end.
+        if (!nu.fixed_dt)
+            n.fail("fixed_dt", "physics.brownian = true needs numerics.fixed_dt (the step in strain, chosen by a "
+                               "convergence study): the displacement rule would follow the thermal velocities");
+    }
 }
 
 void read_output(const Context& ctx, Scene& s)
@@ -1004,6 +1035,9 @@ std::string scene_to_toml(const Scene& s)
     o << "critical_load = " << number17(p.critical_load) << "\n";
     o << "max_tangential_force = " << number17(p.max_tangential_force) << "\n";
     o << "cohesion = " << number17(p.cohesion) << "\n";
+    o << "brownian = " << boolean(p.brownian) << "\n";
+    o << "brownian_seed = " << p.brownian_seed << "\n";
+    o << "repulsion_strength = " << number17(p.repulsion_strength) << "\n";
     if (p.stiffness_table) o << "# kn, kt from the stiffness table " << *p.stiffness_table << "\n";
     o << "kn = " << (p.kn ? number17(*p.kn) : str("auto")) << "\n";
     if (p.kt) o << "kt = " << number17(*p.kt) << "\n";

@@ -7,7 +7,7 @@ namespace io {
 
 namespace {
 
-constexpr std::array<SchemaKey, 66> keys{{
+constexpr std::array<SchemaKey, 69> keys{{
     {"run.flow", "string", "", "one of shear, extension, mixed",
      "shear | extension | mixed (required; mixed also needs beta3, 0 <= beta3 < 1)"},
     {"run.rate", "number", "", "rate > 0",
@@ -72,6 +72,12 @@ constexpr std::array<SchemaKey, 66> keys{{
      "bounded: F_t,max in the rate's force unit (physics.md 5.6), > 0"},
     {"physics.cohesion", "number", "0.0", "cohesion >= 0",
      "F_c, adhesive normal force at contact, in the rate's force unit (physics.md 5.7), >= 0"},
+    {"physics.brownian", "boolean", "false", "true or false",
+     "thermal forces; the force unit F_0 is then kT / a and the rate the Peclet number (physics.md 16)"},
+    {"physics.brownian_seed", "integer", "1", "an integer >= 0",
+     "the thermal forces' random streams (physics.md 16), >= 0"},
+    {"physics.repulsion_strength", "number", "1.0", "repulsion_strength > 0",
+     "Brownian only: F_R(0) in F_0 = kT / a (physics.md 16), > 0"},
     {"physics.kn", "number or \"auto\"", "\"auto\"", "\"auto\" or a number > 0",
      "\"auto\" (physics.md 8.6) or a number > 0"},
     {"physics.kt", "number", "", "kt > 0",

@@ -7,4 +7,4 @@ add_library(suspflow_model
     units.cpp
 )
 target_include_directories(suspflow_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(suspflow_model PUBLIC suspflow_components)
+target_link_libraries(suspflow_model PUBLIC suspflow_components Random123::Random123)

@@ -16,6 +16,7 @@ enum class Field {
     rate,              // the rate of the state and what holds it (World::control)
     stress_request,    // which stresses a step computes (World::stress_request): set between steps
     contact_trial,     // the stick-slip iteration's contact states inside one solve stage (World::contact_trial)
+    brownian,          // the step's thermal force and its stresslet at the step's start (World::brownian)
 };
 
 std::string_view field_name(Field f);

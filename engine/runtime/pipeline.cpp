@@ -32,6 +32,7 @@ std::string_view field_name(Field f)
     case Field::rate: return "rate";
     case Field::stress_request: return "stress_request";
     case Field::contact_trial: return "contact_trial";
+    case Field::brownian: return "brownian";
     }
     return "?";
 }

@@ -19,6 +19,9 @@ systems::ScheduleOptions schedule_options(const io::Scene& scene)
     o.critical_load = ph.critical_load;
     o.max_tangential_force = ph.max_tangential_force;
     o.cohesion = ph.cohesion;
+    o.brownian = ph.brownian;
+    o.brownian_seed = ph.brownian_seed;
+    o.repulsion_strength = ph.repulsion_strength;
     o.initial_stiffness = io::initial_stiffness(scene);
     for (const io::Stage& stage : io::run_stages(scene))
         o.stress_control = o.stress_control || stage.control == model::Control::stress;

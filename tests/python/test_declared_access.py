@@ -47,7 +47,7 @@ FIELDS = {
     ("linear", None): "linear_system", ("stress", None): "stress", ("corrector_stress", None): "stress",
     ("integrator", None): "integrator_state", ("neighbours", None): "neighbour_state",
     ("control", None): "rate", ("stress_request", None): "stress_request",
-    ("contact_trial", None): "contact_trial",
+    ("contact_trial", None): "contact_trial", ("brownian", None): "brownian",
 }
 # Not pipeline nodes: the run loop calls Observe outside the step; schedule builds the graph.
 SKIP = {"schedule.cpp", "microstructure.cpp"}

@@ -89,6 +89,9 @@ void expect_same_scene(const Scene& a, const Scene& b)
     EXPECT_EQ(p.critical_load, q.critical_load);
     EXPECT_EQ(p.max_tangential_force, q.max_tangential_force);
     EXPECT_EQ(p.cohesion, q.cohesion);
+    EXPECT_EQ(p.brownian, q.brownian);
+    EXPECT_EQ(p.brownian_seed, q.brownian_seed);
+    EXPECT_EQ(p.repulsion_strength, q.repulsion_strength);
     EXPECT_EQ(p.kn, q.kn);
     EXPECT_EQ(p.kt, q.kt);
     EXPECT_EQ(p.contact_relaxation_time, q.contact_relaxation_time);
@@ -131,7 +134,8 @@ TEST(SceneParser, UnknownKeyNamesTheLineAndTheAllowedKeys)
     EXPECT_EQ(error_of(base + "[physics]\nfriction_model = 1\n"),
               "scene.toml:7: unknown key physics.friction_model (allowed in [physics]: lubrication, "
               "lub_regularisation, lub_max_gap, drag, repulsion, repulsion_length, repulsion_prefactor, "
-              "contacts, mu, mu_static, mu_dynamic, friction, critical_load, max_tangential_force, cohesion, kn, kt, "
+              "contacts, mu, mu_static, mu_dynamic, friction, critical_load, max_tangential_force, cohesion, "
+                                                       "brownian, brownian_seed, repulsion_strength, kn, kt, "
               "stiffness_table, auto_stiffness, overlap_target, "
               "stretch_target, stiffness_window, contact_relaxation_time)");
     // The first unknown key in file order, not in alphabetical order.
@@ -779,6 +783,35 @@ TEST(SceneParser, ContactLawKeysTakeTheirNamesAndRanges)
               "scene.toml:7: physics.cohesion = -1 is out of range; expected cohesion >= 0");
     EXPECT_NE(error_of("[run]\nflow = \"shear\"\ncontrol = \"stress\"\nstress = 0.1\n[particles.generator]\nn = 100\n[physics]\ncohesion = 1\n")
                   .find("physics.cohesion > 0 needs run.control = \"rate\""),
+              std::string::npos);
+}
+
+// Brownian forces (physics.md 16): their keys round-trip; a Brownian scene takes explicit springs,
+// and each setting the thermal force cannot run with is refused, naming its key.
+TEST(SceneParser, BrownianScenesTakeExplicitSpringsAFixedStepAndRefuseWhatHasNoDrift)
+{
+    const std::string brownian = base + "[physics]\nbrownian = true\nbrownian_seed = 9\nrepulsion_strength = 50\n";
+    const Scene b = io::parse_scene_text(brownian + "[numerics]\nfixed_dt = 1e-4\n", "s");
+    EXPECT_TRUE(b.physics.brownian);
+    EXPECT_EQ(b.physics.brownian_seed, 9u);
+    EXPECT_EQ(b.physics.repulsion_strength, 50);
+    EXPECT_EQ(b.numerics.contact_integrator, model::ContactIntegrator::explicit_springs);
+    const Scene echo = io::parse_scene_text(io::scene_to_toml(b), "echo.toml");
+    EXPECT_TRUE(echo.physics.brownian);
+    EXPECT_EQ(echo.physics.brownian_seed, 9u);
+    EXPECT_EQ(echo.physics.repulsion_strength, 50);
+    EXPECT_NE(error_of(brownian).find("physics.brownian = true needs numerics.fixed_dt"), std::string::npos);
+    EXPECT_NE(error_of(brownian + "[numerics]\nfixed_dt = 1e-4\nintegrator = \"euler\"\n")
+                  .find("numerics.integrator = \"euler\" has no Brownian drift"),
+              std::string::npos);
+    EXPECT_NE(error_of(brownian + "[numerics]\nfixed_dt = 1e-4\ncontact_integrator = \"implicit\"\n")
+                  .find("numerics.contact_integrator = \"implicit\" is not allowed with physics.brownian = true"),
+              std::string::npos);
+    EXPECT_NE(error_of("[run]\nflow = \"shear\"\ncontrol = \"stress\"\nstress = 0.1\n[particles.generator]\nn = 100\n"
+                       "[physics]\nbrownian = true\n")
+                  .find("physics.brownian = true needs run.control = \"rate\""),
+              std::string::npos);
+    EXPECT_NE(error_of(base + "[physics]\nrepulsion_strength = 5\n").find("needs physics.brownian = true"),
               std::string::npos);
 }
 

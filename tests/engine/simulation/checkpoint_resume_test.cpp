@@ -156,6 +156,18 @@ TEST(CheckpointResume, ShearWithTheStickSlipIterationInterruptedAtARandomStepRep
                     [](io::Scene& s) { s.numerics.stick_slip_iterations = 5; });
 }
 
+// The thermal forces' random numbers are addressed by the step: a resumed run draws the same ones.
+TEST(CheckpointResume, BrownianShearInterruptedAtARandomStepRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 10, 0.1, "resume_brownian", 0.1, model::Solver::pcg, 50, 0.1, 0.0,
+                    [](io::Scene& s) {
+                        s.physics.brownian = true;
+                        s.physics.repulsion_strength = 10;
+                        s.numerics.contact_integrator = model::ContactIntegrator::explicit_springs;
+                        s.numerics.fixed_dt = 2e-4;
+                    });
+}
+
 TEST(CheckpointResume, ExtensionInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
 {
     expect_same_run(FlowType::extension, 0.02, 2.0, "resume_extension", 1.85);
@@ -236,13 +248,14 @@ struct OldRun {
 const std::vector<std::string> before_version_five = {"numerics.contact_integrator=explicit",
                                                       "numerics.spring_dt_bound=0", "physics.auto_stiffness=rate"};
 
-// The scene key as a build before physics.friction and numerics.stick_slip_iterations wrote it:
-// without the lines that the loader adds to such a key (the Coulomb law, the only one it had, and
-// no stick-slip iteration).
+// The scene key as a build before physics.friction, numerics.stick_slip_iterations and
+// physics.brownian wrote it: without the lines that the loader adds to such a key (the Coulomb
+// law, the only one it had, no stick-slip iteration, no thermal forces).
 std::string without_added_lines(std::string key)
 {
     for (const std::string line : {"friction = \"coulomb\"\n", "critical_load = 1.0\n", "max_tangential_force = 1.0\n",
-                                   "cohesion = 0.0\n", "stick_slip_iterations = 0\n"}) {
+                                   "cohesion = 0.0\n", "stick_slip_iterations = 0\n", "brownian = false\n",
+                                   "brownian_seed = 1\n", "repulsion_strength = 1.0\n"}) {
         const auto at = key.find("\n" + line);
         if (at != std::string::npos) key.erase(at + 1, line.size());
     }
