@@ -159,7 +159,7 @@ TEST(CheckpointResume, ShearWithTheStickSlipIterationInterruptedAtARandomStepRep
 // The thermal forces' random numbers are addressed by the step: a resumed run draws the same ones.
 TEST(CheckpointResume, BrownianShearInterruptedAtARandomStepRepeatsTheRunBitwise)
 {
-    expect_same_run(FlowType::shear, 10, 0.1, "resume_brownian", 0.1, model::Solver::pcg, 50, 0.1, 0.0,
+    expect_same_run(FlowType::shear, 10, 0.1, "resume_brownian", 0.1, model::Solver::pcg, 50, 0.03, 0.0,
                     [](io::Scene& s) {
                         s.physics.brownian = true;
                         s.physics.repulsion_strength = 10;
