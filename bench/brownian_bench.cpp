@@ -34,9 +34,7 @@ void brownian_step(benchmark::State& state)
     simulation::Simulation sim(scene, bench_support::packing(n), 1);
     components::World& world = sim.world();
     runtime::StepProgram* program = &sim.program();
-    program->initialise(world);
-    world.integrator.next_stop = 1e300;
-    for (int k = 0; k < 3; ++k) program->step(world);   // warm up: first analysis, allocations
+    bench_support::warm_up(sim);
     const auto before = program->step_timings();
     for (auto _ : state) program->step(world);
     const double steps = static_cast<double>(state.iterations());

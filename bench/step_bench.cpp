@@ -53,9 +53,7 @@ void run_steps(benchmark::State& state, int n, bool shear, model::Solver solver)
     simulation::Simulation sim(scene, bench_support::packing(n), blas_threads());
     components::World& world = sim.world();
     runtime::StepProgram* program = &sim.program();
-    program->initialise(world);
-    world.integrator.next_stop = 1e300;
-    for (int k = 0; k < 3; ++k) program->step(world);   // warm up: first analysis, allocations
+    bench_support::warm_up(sim);
 
     const auto before = program->step_timings();
     const auto lin0 = world.linear;
