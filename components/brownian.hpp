@@ -9,9 +9,8 @@
 namespace components {
 
 struct Brownian {
-    bool on = false;              // the scene asks for Brownian forces
     std::uint64_t seed = 1;       // the run's random streams (model::RandomNumbers)
-    // Per particle (F, T) in F_H and F_H a, 6 x n; zero while no step has drawn one.
+    // Per particle (F, T) in F_H and F_H a, 6 x n; empty until a step draws one.
     Eigen::Matrix<double, 6, Eigen::Dynamic> force;
     bool drawn = false;           // force is the current step's: its solves take it (the state's own solves do not)
     // Per pair the 12-vector its resistance block contributes (scratch of the draw, gathered per particle).

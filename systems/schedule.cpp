@@ -75,7 +75,6 @@ public:
         so.implicit_springs = implicit_;
         brownian_ = o.brownian;
         so.brownian = brownian_;
-        world.brownian.on = brownian_;
         world.brownian.seed = o.brownian_seed;
         brownian_force_.drag = so.drag;
         brownian_stress_.volume = world.cell.volume();
