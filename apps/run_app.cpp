@@ -3,7 +3,9 @@
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/configuration.hpp"
 #include "engine/model/error.hpp"
+#include "engine/model/number_text.hpp"
 #include "engine/runtime/interrupt.hpp"
+#include "engine/simulation/extension.hpp"
 #include "engine/simulation/run.hpp"
 #include "engine/io/run_configuration.hpp"
 #include "engine/io/run_lock.hpp"
@@ -27,6 +29,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace apps {
@@ -46,10 +49,11 @@ std::string toml_string(const std::string& s)
 template <class T>
 std::string number(T v)
 {
-    std::ostringstream s;
-    s.precision(17);
-    s << v;
-    return s.str();
+    if constexpr (std::is_floating_point_v<T>) {
+        return model::shortest_text(v);
+    } else {
+        return std::to_string(v);
+    }
 }
 
 // CHOLMOD's OpenMP loops ask for 4 threads and OpenBLAS may start its own: on top of TBB they
@@ -141,8 +145,8 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
     cli.add_option("--set", sets, "override any scene key: --set physics.mu=0.5 (repeatable)")->allow_extra_args(false);
     cli.add_flag("--overwrite", overwrite, "allow writing into a non-empty run folder");
     cli.add_flag("--resume", resume,
-                 "continue the run in its folder from checkpoint.bin (nothing to do if summary.json exists; "
-                 "starts afresh there if it has no checkpoint)");
+                 "continue the run in its folder from checkpoint.bin (nothing to do if summary.json exists, "
+                 "unless --strain is longer: then the complete run goes on; starts afresh there if it has no checkpoint)");
     cli.add_flag("--retune", retune,
                  "with --resume: continue under the scene's [numerics] where they differ from the checkpoint's "
                  "(run it on a copy of the run folder to compare numerical settings from one state; the run is no "
@@ -236,7 +240,19 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
         std::cerr << program_name << ": --retune needs --resume\n";
         return 2;
     }
+    // A resume under a longer strain than the run was made for continues it (extension.hpp).
+    std::optional<simulation::Continuation> longer;
+    if (resume) {
+        try {
+            longer = simulation::continuation(scene);
+        } catch (const model::Error& e) {
+            std::cerr << program_name << ": " << e.what() << '\n';
+            return 2;
+        }
+    }
+    const std::string checkpoint_key = longer ? longer->checkpoint_key : io::checkpoint_scene_key(scene);
     const std::string summary = scene.output.dir + "/summary.json";
+    const bool complete = resume && !longer && std::filesystem::exists(summary);
     if (check) {
         try {
             simulation::check_scene_configuration(scene);
@@ -248,7 +264,7 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
             if (resume && io::has_checkpoint(scene.output.dir)) {
                 components::World scratch;
                 io::LoopState loop;
-                io::load_checkpoint(scene.output.dir, io::checkpoint_scene_key(scene), scratch, loop, retune);
+                io::load_checkpoint(scene.output.dir, checkpoint_key, scratch, loop, retune);
             }
         } catch (const model::Error& e) {
             std::cerr << program_name << ": " << e.what() << '\n';
@@ -258,7 +274,7 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
                     scene.strain, scene.output.dir.c_str());
         return 0;
     }
-    if (resume && std::filesystem::exists(summary)) {
+    if (complete) {
         std::printf("%s: complete already (%s exists)\n", scene.output.dir.c_str(), summary.c_str());
         return 0;
     }
@@ -291,7 +307,7 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
         std::cerr << program_name << ": " << e.what() << '\n';
         return 3;
     }
-    if (resume && std::filesystem::exists(summary)) {   // again under the lock: the holder may just have finished
+    if (resume && !longer && std::filesystem::exists(summary)) {   // again under the lock: the holder may just have finished
         std::printf("%s: complete already (%s exists)\n", scene.output.dir.c_str(), summary.c_str());
         return 0;
     }
@@ -318,6 +334,12 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
         simulation::RunOptions options;
         options.resume = resume;
         options.retune = retune;
+        if (longer) {
+            options.resume_key = longer->checkpoint_key;
+            std::cerr << program_name << ": continuing the run of strain " << model::shortest_text(longer->from_strain)
+                      << " to strain " << model::shortest_text(scene.strain) << ", averaging from strain "
+                      << model::shortest_text(*scene.output.transient) << '\n';
+        }
         const auto result = sim->run(std::cerr, options);
         if (result.status == simulation::RunStatus::interrupted) return runtime::run_interrupted_status;
         std::printf("%s: kappa/eta0 = %.4g +- %s (strain %.3g, %ld steps, %.1f s) -> %s/summary.json\n", flow_name,

@@ -18,6 +18,7 @@ suspflow_test_binary(engine_tests
     engine/model/response_functions_test.cpp
     engine/model/stiffness_feedback_test.cpp
     engine/io/configuration_test.cpp
+    engine/io/gsd_snapshot_test.cpp
     engine/io/scene_parser_test.cpp
     engine/io/scene_schema_test.cpp
     engine/packing/packing_test.cpp
@@ -56,6 +57,7 @@ suspflow_test_binary(systems_tests
 # Checkpoints, exact resume and loud, safe failures.
 suspflow_test_binary(reliability_tests
     engine/simulation/checkpoint_resume_test.cpp
+    engine/simulation/extension_test.cpp
     engine/simulation/run_faults_test.cpp
 )
 

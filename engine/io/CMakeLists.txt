@@ -3,6 +3,8 @@ add_library(suspflow_io
     checkpoint.cpp
     configuration.cpp
     file_io.cpp
+    gsd_file.cpp
+    gsd_snapshot.cpp
     microstructure_output.cpp
     run_configuration.cpp
     run_lock.cpp

@@ -3,6 +3,7 @@
 #include "engine/io/binary_stream.hpp"
 #include "engine/io/checkpoint_layout.hpp"
 #include "engine/model/cell_geometry.hpp"
+#include "engine/model/number_text.hpp"
 #include "engine/io/file_io.hpp"
 #include "engine/io/run_configuration.hpp"
 #include "engine/io/scene_parser.hpp"
@@ -11,7 +12,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -111,6 +115,13 @@ std::string with_brownian(const std::string& key)
     return with_lines_after(key, "cohesion = ", "brownian = false\nbrownian_seed = 1\nrepulsion_strength = 1.0");
 }
 
+// The scene of a checkpoint from a build without output.gsd, which had no GSD output.
+std::string with_gsd(const std::string& key)
+{
+    if (key.find("\ngsd = ") != std::string::npos) return key;
+    return with_lines_after(key, "snapshot_interval = ", "gsd = false");
+}
+
 // The scene of a checkpoint from a build without the stiffness feedback: kn = "auto" was the
 // rate rule there, so the key reads auto_stiffness = "rate" (a resume passes that setting).
 std::string with_auto_stiffness(const std::string& key)
@@ -134,6 +145,39 @@ std::string with_run_folder_configuration(const std::string& key)
     std::string out = key;
     out.replace(at + 1, (end == std::string::npos ? out.size() : end) - at - 1,
                 std::string("config = \"") + run_configuration_name + "\"");
+    return out;
+}
+
+// Keys written before scene files took each number's shortest text (they wrote 0.54 as
+// 0.54000000000000004): every float outside a string read and written shortest again.
+std::string with_shortest_numbers(const std::string& key)
+{
+    std::string out;
+    out.reserve(key.size());
+    bool in_string = false;
+    for (std::size_t k = 0; k < key.size();) {
+        const char c = key[k];
+        const bool starts_number = !in_string && (std::isdigit(static_cast<unsigned char>(c)) ||
+                                                  (c == '-' && k + 1 < key.size() && std::isdigit(static_cast<unsigned char>(key[k + 1])))) &&
+                                   (k == 0 || !(std::isalnum(static_cast<unsigned char>(key[k - 1])) || key[k - 1] == '_' || key[k - 1] == '.'));
+        if (!starts_number) {
+            if (c == '"') in_string = !in_string;
+            out += c;
+            ++k;
+            continue;
+        }
+        std::size_t end = k + 1;
+        while (end < key.size() && (std::isdigit(static_cast<unsigned char>(key[end])) || std::strchr(".eE+-", key[end]) != nullptr)) ++end;
+        const std::string token = key.substr(k, end - k);
+        if (token.find_first_of(".eE") == std::string::npos) {
+            out += token;
+        } else {
+            std::string text = model::shortest_text(std::strtod(token.c_str(), nullptr));
+            if (text.find_first_of(".eEni") == std::string::npos) text += ".0";
+            out += text;
+        }
+        k = end;
+    }
     return out;
 }
 
@@ -259,8 +303,8 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
     std::string stored =
-        with_run_folder_configuration(with_brownian(
-            with_friction_law(with_auto_stiffness(with_stick_slip_iterations(with_contact_integrator(without_comment_lines(r.get_string())))))));
+        with_shortest_numbers(with_gsd(with_run_folder_configuration(with_brownian(
+            with_friction_law(with_auto_stiffness(with_stick_slip_iterations(with_contact_integrator(without_comment_lines(r.get_string())))))))));
     std::string wanted = without_comment_lines(scene_key);
     if (numerics_may_differ) {
         stored = without_numerics(stored);
@@ -276,23 +320,43 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     if (!r.done()) r.fail("bytes after the end marker");
 }
 
+Configuration checkpoint_configuration_of(const std::string& bytes, const std::string& source)
+{
+    Configuration config;
+    const Verified v = verify(bytes, source);
+    BinaryReader r(v.payload, v.size, source);
+    r.expect_tag("SCEN");
+    r.get_string();
+    checkpoint_layout::Loader ar(r, v.version);
+    components::World scratch;
+    checkpoint_layout::configuration_sections(ar, scratch, {v.n, v.n_pairs});
+    config.radius = scratch.particles.radius;
+    config.lx = scratch.cell.lx;
+    config.ly = scratch.cell.ly;
+    config.lz = scratch.cell.lz;
+    config.position.setZero(3, static_cast<Eigen::Index>(v.n));   // placeholders: the load overwrites them
+    return config;
+}
+
+std::string checkpoint_scene_record_of(const std::string& bytes, const std::string& source)
+{
+    const Verified v = verify(bytes, source);
+    BinaryReader r(v.payload, v.size, source);
+    r.expect_tag("SCEN");
+    return r.get_string();
+}
+
+std::string checkpoint_scene_record(const std::string& dir)
+{
+    std::string key;
+    with_loadable_checkpoint(dir, [&](const std::string& bytes, const std::string& path) { key = checkpoint_scene_record_of(bytes, path); });
+    return key;
+}
+
 Configuration checkpoint_configuration(const std::string& dir)
 {
     Configuration config;
-    with_loadable_checkpoint(dir, [&](const std::string& bytes, const std::string& path) {
-        const Verified v = verify(bytes, path);
-        BinaryReader r(v.payload, v.size, path);
-        r.expect_tag("SCEN");
-        r.get_string();
-        checkpoint_layout::Loader ar(r, v.version);
-        components::World scratch;
-        checkpoint_layout::configuration_sections(ar, scratch, {v.n, v.n_pairs});
-        config.radius = scratch.particles.radius;
-        config.lx = scratch.cell.lx;
-        config.ly = scratch.cell.ly;
-        config.lz = scratch.cell.lz;
-        config.position.setZero(3, static_cast<Eigen::Index>(v.n));   // placeholders: the load overwrites them
-    });
+    with_loadable_checkpoint(dir, [&](const std::string& bytes, const std::string& path) { config = checkpoint_configuration_of(bytes, path); });
     return config;
 }
 

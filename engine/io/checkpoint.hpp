@@ -74,9 +74,15 @@ bool has_checkpoint(const std::string& dir);
 std::string load_checkpoint(const std::string& dir, const std::string& scene_key, components::World& world, LoopState& loop,
                             bool numerics_may_differ = false);
 
+// The scene key the newest loadable checkpoint in `dir` was written under, as stored; the same
+// of a checkpoint's bytes (`source` names them in messages).
+std::string checkpoint_scene_record(const std::string& dir);
+std::string checkpoint_scene_record_of(const std::string& bytes, const std::string& source);
+
 // The box and radii of the newest loadable checkpoint in `dir` as a configuration (positions
 // are placeholders), so a resumed run builds its World without regenerating the packing.
 Configuration checkpoint_configuration(const std::string& dir);
+Configuration checkpoint_configuration_of(const std::string& bytes, const std::string& source);
 
 // Parses one checkpoint file's bytes into world and loop (tests; `source` names it in errors).
 void parse_checkpoint(const std::string& bytes, const std::string& source, const std::string& scene_key, components::World& world,

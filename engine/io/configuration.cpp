@@ -5,6 +5,7 @@
 
 #include "engine/model/box_cell_list.hpp"
 #include "engine/model/error.hpp"
+#include "engine/model/number_text.hpp"
 
 #include <algorithm>
 #include <array>
@@ -31,14 +32,6 @@ constexpr std::size_t max_line_length = 4096;
 constexpr double box_tolerance = 1e-9;     // relative to the box edge
 constexpr double max_box_edge = 1e6;       // keeps positions resolved to ~1e-10 a (doubles)
 constexpr double radius_tolerance = 1e-9;  // on the smallest radius being 1
-
-// A number as it should appear in a message (shortest round-trip form).
-std::string number(double v)
-{
-    std::array<char, 32> buf{};
-    const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-    return std::string(buf.data(), res.ptr);
-}
 
 // A token from the file, quoted, with bytes outside printable ASCII escaped and the length
 // capped so that a binary line cannot flood the message.
@@ -246,7 +239,7 @@ using Opener = std::function<std::unique_ptr<std::istream>()>;
 Configuration read_lines(const Opener& open, const std::string& path, double max_overlap)
 {
     if (!(max_overlap >= 0) || !std::isfinite(max_overlap))
-        throw model::Error(path + ": max_overlap = " + number(max_overlap) +
+        throw model::Error(path + ": max_overlap = " + model::shortest_text(max_overlap) +
                     " is out of range; expected a finite max_overlap >= 0");
 
     // Pass 1: the structure (text only, line lengths) and the number of data lines, so that
@@ -305,7 +298,7 @@ Configuration read_lines(const Opener& open, const std::string& path, double max
                                 " is out of range; expected " + box_names[d] + " > 0");
                 if (box[d] > max_box_edge)
                     throw model::Error(where() + ": " + box_names[d] + " = " + std::string(tokens[d]) +
-                                " is out of range; expected " + box_names[d] + " <= " + number(max_box_edge) +
+                                " is out of range; expected " + box_names[d] + " <= " + model::shortest_text(max_box_edge) +
                                 " (positions would lose their resolution)");
             }
             have_box = true;
@@ -326,7 +319,7 @@ Configuration read_lines(const Opener& open, const std::string& path, double max
                 throw model::Error(where() + ": particle " + std::to_string(index) + ": " +
                             particle_names[d] + " = " + std::string(tokens[d]) +
                             " is outside the box; expected 0 <= " + particle_names[d] + " < " +
-                            box_names[d] + " = " + number(box[d]));
+                            box_names[d] + " = " + model::shortest_text(box[d]));
         }
         const auto c = static_cast<Eigen::Index>(index);
         config.position.col(c) << v[0], v[1], v[2];
@@ -354,15 +347,15 @@ Configuration read_lines(const Opener& open, const std::string& path, double max
     const double a_max = config.radius.maxCoeff(&i_max);
     if (std::abs(a_min - 1.0) > radius_tolerance)
         throw model::Error(at(path, line_of(static_cast<std::size_t>(i_min))) +
-                    ": the smallest radius is " + number(a_min) + " (particle " +
+                    ": the smallest radius is " + model::shortest_text(a_min) + " (particle " +
                     std::to_string(i_min) +
                     "); expected 1, since lengths are in units of the smaller radius a");
 
     // A particle must not overlap its own periodic image.
     for (int d = 0; d < 3; ++d)
         if (box[d] < 2.0 * a_max)
-            throw model::Error(path + ": " + box_names[d] + " = " + number(box[d]) +
-                        " is smaller than the largest diameter " + number(2.0 * a_max) +
+            throw model::Error(path + ": " + box_names[d] + " = " + model::shortest_text(box[d]) +
+                        " is smaller than the largest diameter " + model::shortest_text(2.0 * a_max) +
                         " (particle " + std::to_string(i_max) + ", line " +
                         std::to_string(line_of(static_cast<std::size_t>(i_max))) +
                         "); expected " + box_names[d] + " >= 2 * max radius");
@@ -388,9 +381,9 @@ Configuration read_lines(const Opener& open, const std::string& path, double max
     if (too_deep > 0) {
         std::ostringstream msg;
         msg << path << ": particles " << worst_i << " (line " << line_of(worst_i) << ") and "
-            << worst_j << " (line " << line_of(worst_j) << ") overlap by " << number(worst_overlap)
-            << " a = " << number(worst) << " x the smaller radius; expected at most max_overlap = "
-            << number(max_overlap) << " x the smaller radius (" << too_deep
+            << worst_j << " (line " << line_of(worst_j) << ") overlap by " << model::shortest_text(worst_overlap)
+            << " a = " << model::shortest_text(worst) << " x the smaller radius; expected at most max_overlap = "
+            << model::shortest_text(max_overlap) << " x the smaller radius (" << too_deep
             << (too_deep == 1 ? " pair exceeds it)" : " pairs exceed it)");
         throw model::Error(msg.str());
     }

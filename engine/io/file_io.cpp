@@ -9,6 +9,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 namespace io {
 
@@ -46,6 +48,16 @@ void write_durably(const std::string& path, const std::string& bytes)
         ::unlink(path.c_str());
         throw model::Error(failure);
     }
+}
+
+std::string file_bytes(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw model::Error(path + ": cannot open for reading");
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (in.bad()) throw model::Error(path + ": read failed: " + system_reason());
+    return bytes.str();
 }
 
 void write_file_atomically(const std::string& path, const std::string& text)

@@ -18,6 +18,9 @@ void write_all(int fd, const char* data, std::size_t size, const std::string& pa
 // path written whole and fsync'ed; on failure it is removed and model::Error names the reason.
 void write_durably(const std::string& path, const std::string& bytes);
 
+// The whole file; throws model::Error naming path and the reason.
+std::string file_bytes(const std::string& path);
+
 // path.tmp written durably, then renamed to path.
 void write_file_atomically(const std::string& path, const std::string& text);
 

@@ -13,16 +13,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string file_bytes(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw model::Error(path + ": cannot open for reading");
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    if (in.bad()) throw model::Error(path + ": read failed: " + system_reason());
-    return bytes.str();
-}
-
 bool same_file(const fs::path& a, const fs::path& b)
 {
     std::error_code ec;

@@ -1,5 +1,7 @@
 #include "engine/io/run_output.hpp"
 
+#include "engine/io/gsd_snapshot.hpp"
+
 #include "engine/model/error.hpp"
 #include "engine/io/file_io.hpp"
 #include "engine/io/run_configuration.hpp"
@@ -9,9 +11,12 @@
 
 #include <unistd.h>
 
+#include <Eigen/LU>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -134,6 +139,19 @@ void cut_back(const std::string& path, std::uint64_t size)
     if (ec) throw model::Error("cannot truncate " + path + ": " + ec.message());
 }
 
+// The frames of an extended XYZ file: its first line's particle count sets the frame length.
+long xyz_frames(const std::string& path)
+{
+    std::ifstream in(path);
+    std::string line;
+    long lines = 0, n = -1;
+    while (std::getline(in, line)) {
+        if (n < 0) n = std::stol(line);
+        ++lines;
+    }
+    return n < 0 ? 0 : lines / (n + 2);
+}
+
 }  // namespace
 
 RunOutput::RunOutput(const Scene& scene, const std::string& dir, const std::vector<Sample>* resume_samples,
@@ -150,6 +168,9 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir, const std::vect
             cut_back(snapshots, snapshot_bytes);
             snapshots_.open(snapshots, false);
         }
+        if (scene.output.gsd)
+            gsd_ = std::make_unique<GsdFile>(dir + "/snapshots.gsd", gsd_snapshot_names(), "hoomd", gsd_hoomd_schema,
+                                             xyz_frames(snapshots));
         return;
     }
     series_.open(series, true);
@@ -180,6 +201,7 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir, const std::vect
             << "\trate\tstress\n";
     series_.append(header.str());
     if (scene.output.snapshot_interval > 0) snapshots_.open(snapshots, true);
+    if (scene.output.gsd) gsd_ = std::make_unique<GsdFile>(dir + "/snapshots.gsd", gsd_snapshot_names(), "hoomd", gsd_hoomd_schema);
 }
 
 std::uint64_t RunOutput::series_bytes() const
@@ -216,6 +238,7 @@ void RunOutput::write_snapshot(const components::World& world)
 {
     if (!snapshots_.is_open()) return;
     const auto& b = world.cell.basis;
+    const Eigen::Matrix3d inverse = b.inverse();
     std::ostringstream out;
     out << std::setprecision(12) << world.particles.size() << "\nLattice=\"";
     for (int c = 0; c < 3; ++c)
@@ -224,11 +247,12 @@ void RunOutput::write_snapshot(const components::World& world)
     out << "\" Origin=\"0 0 0\" Properties=type:S:1:pos:R:3:radius:R:1 strain=" << world.clock.time << "\n";
     for (std::size_t k = 0; k < world.particles.size(); ++k) {
         const auto c = static_cast<Eigen::Index>(k);
-        const auto& x = world.particles.position;
-        out << (world.particles.species[k] ? "B " : "A ") << x(0, c) << ' ' << x(1, c) << ' ' << x(2, c) << ' '
+        const Eigen::Vector3d x = into_cell(b, inverse, world.particles.position.col(c), 0.0);   // inside the Lattice's cell
+        out << (world.particles.species[k] ? "B " : "A ") << x[0] << ' ' << x[1] << ' ' << x[2] << ' '
             << world.particles.radius[c] << '\n';
     }
     snapshots_.append(out.str());
+    if (gsd_) gsd_->append(gsd_snapshot(world));
 }
 
 namespace {

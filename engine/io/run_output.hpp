@@ -7,9 +7,11 @@
 
 #include "components/stress.hpp"
 #include "engine/io/file_io.hpp"
+#include "engine/io/gsd_file.hpp"
 #include "engine/io/scene.hpp"
 #include "components/world.hpp"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -61,7 +63,8 @@ class RunOutput {
 public:
     // A new run: creates the files.  Resuming (`resume` holds the samples written and the
     // file sizes at the checkpoint): cuts timeseries.tsv and snapshots.xyz back to those sizes,
-    // dropping rows written after the checkpoint (and a torn last line), and appends.
+    // dropping rows written after the checkpoint (and a torn last line), and snapshots.gsd back
+    // to as many frames as snapshots.xyz then holds, and appends.
     RunOutput(const Scene& scene, const std::string& dir, const std::vector<Sample>* resume_samples = nullptr,
               std::uint64_t series_bytes = 0, std::uint64_t snapshot_bytes = 0);
     void write_sample(const Sample& s);
@@ -81,6 +84,7 @@ private:
     const Scene& scene_;
     std::string dir_;
     AppendFile series_, snapshots_;
+    std::unique_ptr<GsdFile> gsd_;   // output.gsd: the snapshots as HOOMD-blue frames
     std::vector<Sample> samples_;
 };
 

@@ -91,6 +91,7 @@ struct OutputSpec {
     std::string dir = "run";           // run folder
     double interval = 0.01;            // time-series cadence (strain)
     double snapshot_interval = 1.0;    // extended XYZ cadence (strain); 0 = none
+    bool gsd = false;                  // the snapshots also as snapshots.gsd (HOOMD-blue's schema)
     std::optional<double> transient;   // strain discarded before averaging; unset = half the run
     bool overwrite = false;
     bool microstructure = true;        // g(r1, r2), g_c(theta) over the averaging window (physics.md 11)

@@ -6,6 +6,7 @@
 #include "engine/io/stiffness_table.hpp"
 
 #include "engine/model/error.hpp"
+#include "engine/model/number_text.hpp"
 #include "engine/model/units.hpp"
 #include "engine/io/toml_text_check.hpp"
 
@@ -63,15 +64,6 @@ std::string toml_quoted(std::string_view s)
 }
 
 // Shortest text that reads back to the same double: what the user typed, usually.
-std::string short_number(double x)
-{
-    if (std::isnan(x)) return "nan";
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    char buf[64];
-    const auto res = std::to_chars(buf, buf + sizeof buf, x);
-    return std::string(buf, res.ptr);
-}
-
 // A TOML float literal: keeps a '.' or exponent so that the value stays a float on reparse.
 std::string float_literal(std::string text)
 {
@@ -99,7 +91,7 @@ std::string render(const toml::node& node)
 {
     if (const auto* s = node.as_string()) return toml_quoted(s->get());
     if (const auto* i = node.as_integer()) return std::to_string(i->get());
-    if (const auto* f = node.as_floating_point()) return float_literal(short_number(f->get()));
+    if (const auto* f = node.as_floating_point()) return float_literal(model::shortest_text(f->get()));
     if (const auto* b = node.as_boolean()) return b->get() ? "true" : "false";
     if (const auto* a = node.as_array()) {
         std::string out = "[";
@@ -135,10 +127,10 @@ struct Range {
         const std::string n(name);
         const bool has_lo = lo > -inf, has_hi = hi < inf;
         if (has_lo && has_hi)
-            return short_number(lo) + (lo_open ? " < " : " <= ") + n + (hi_open ? " < " : " <= ")
-                   + short_number(hi);
-        if (has_lo) return n + (lo_open ? " > " : " >= ") + short_number(lo);
-        if (has_hi) return n + (hi_open ? " < " : " <= ") + short_number(hi);
+            return model::shortest_text(lo) + (lo_open ? " < " : " <= ") + n + (hi_open ? " < " : " <= ")
+                   + model::shortest_text(hi);
+        if (has_lo) return n + (lo_open ? " > " : " >= ") + model::shortest_text(lo);
+        if (has_hi) return n + (hi_open ? " < " : " <= ") + model::shortest_text(hi);
         return "a finite " + n;
     }
     // what a type or missing-key message expects: "a number > 0", "a number with 0 < phi < 1"
@@ -554,7 +546,7 @@ Stage read_stage(const Context& ctx, const toml::node& node, std::size_t index)
     stage.value = stress ? *stress : *rate;
     stage.transient = st.number("transient", ge(0));
     if (stage.transient && *stage.transient >= stage.strain)
-        st.out_of_range("transient", "0 <= transient < strain (" + short_number(stage.strain) + ")");
+        st.out_of_range("transient", "0 <= transient < strain (" + model::shortest_text(stage.strain) + ")");
     return stage;
 }
 
@@ -684,7 +676,7 @@ void read_physics(const Context& ctx, Scene& s)
     if (const auto md = p.number("mu_dynamic", ge(0))) {
         ph.mu_dynamic = *md;
         if (ph.mu_dynamic > ph.mu_static)
-            p.out_of_range("mu_dynamic", "mu_dynamic <= mu_static (" + short_number(ph.mu_static) + ")");
+            p.out_of_range("mu_dynamic", "mu_dynamic <= mu_static (" + model::shortest_text(ph.mu_static) + ")");
     }
     set_if(p.choice("friction", friction_names), ph.friction);
     set_if(p.number("critical_load", gt(0)), ph.critical_load);
@@ -757,7 +749,7 @@ void check_stiffness_window(const Context& ctx, Scene& s)
     }
     if (kn_feedback(s))
         p.out_of_range("stiffness_window",
-                       "stiffness_window >= output.interval (" + short_number(s.output.interval) + ")");
+                       "stiffness_window >= output.interval (" + model::shortest_text(s.output.interval) + ")");
 }
 
 // Stage ends are output times, so each stage's last row is its end state.
@@ -772,9 +764,9 @@ void check_stage_strains(const Context& ctx, const Scene& s)
         const auto* table = list ? list->get(k)->as_table() : nullptr;
         const auto* node = table ? table->get("strain") : nullptr;
         ctx.fail(path, node ? &node->source() : nullptr,
-                 path + ".strain = " + short_number(s.stages[k].strain) +
+                 path + ".strain = " + model::shortest_text(s.stages[k].strain) +
                      " is not allowed; expected a whole number of output.interval (" +
-                     short_number(s.output.interval) + ")");
+                     model::shortest_text(s.output.interval) + ")");
     }
 }
 
@@ -799,7 +791,7 @@ void read_numerics(const Context& ctx, Scene& s)
     set_if(n.number("dt_min", ge(0)), nu.dt_min);
     set_if(n.number("dt_max", ge(0)), nu.dt_max);
     if (nu.dt_min > 0 && nu.dt_max > 0 && nu.dt_min > nu.dt_max)
-        n.out_of_range("dt_min", "dt_min <= dt_max (" + short_number(nu.dt_max) + ")");
+        n.out_of_range("dt_min", "dt_min <= dt_max (" + model::shortest_text(nu.dt_max) + ")");
     nu.fixed_dt = n.number("fixed_dt", gt(0));
     set_if(n.number("skin", open_closed(0, 2)), nu.skin);
     if (const auto t = n.integer("threads", {0, 4096})) nu.threads = static_cast<int>(*t);
@@ -842,19 +834,22 @@ void read_output(const Context& ctx, Scene& s)
 {
     const Section o(ctx, ctx.root.get_as<toml::table>("output"), "output");
     auto& out = s.output;
-    o.allow({"dir", "interval", "snapshot_interval", "transient", "overwrite", "microstructure", "gr_bin", "gr_range",
-             "checkpoint_interval"});
+    o.allow({"dir", "interval", "snapshot_interval", "gsd", "transient", "overwrite", "microstructure", "gr_bin",
+             "gr_range", "checkpoint_interval"});
     set_if(o.text("dir", "the run folder"), out.dir);
     set_if(o.number("interval", gt(0)), out.interval);
     set_if(o.number("snapshot_interval", ge(0)), out.snapshot_interval);
+    set_if(o.boolean("gsd"), out.gsd);
+    if (out.gsd && out.snapshot_interval == 0)
+        o.fail("gsd", "output.gsd = true writes the snapshots; expected output.snapshot_interval > 0");
     out.transient = o.number("transient", ge(0));
     if (out.transient && *out.transient >= s.strain)
-        o.out_of_range("transient", "0 <= transient < strain (" + short_number(s.strain) + ")");
+        o.out_of_range("transient", "0 <= transient < strain (" + model::shortest_text(s.strain) + ")");
     set_if(o.boolean("overwrite"), out.overwrite);
     set_if(o.boolean("microstructure"), out.microstructure);
     set_if(o.number("gr_bin", open_closed(0, 1)), out.gr_bin);
     set_if(o.number("gr_range", open_closed(0, 50)), out.gr_range);
-    if (out.gr_bin > out.gr_range) o.out_of_range("gr_bin", "gr_bin <= gr_range (" + short_number(out.gr_range) + ")");
+    if (out.gr_bin > out.gr_range) o.out_of_range("gr_bin", "gr_bin <= gr_range (" + model::shortest_text(out.gr_range) + ")");
     set_if(o.number("checkpoint_interval", ge(0)), out.checkpoint_interval);
 }
 
@@ -917,13 +912,9 @@ Scene parse(const std::string& text, const std::string& source, std::optional<st
 
 // ---------------------------------------------------------------- writing
 
-std::string number17(double x)
+std::string float_text(double x)
 {
-    if (std::isnan(x)) return "nan";
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    return float_literal(buf);
+    return float_literal(model::shortest_text(x));
 }
 
 }  // namespace
@@ -974,9 +965,9 @@ std::string stiffness_feedback_lines(const PhysicsSpec& p)
 {
     std::ostringstream o;
     o << "auto_stiffness = " << toml_quoted(name_of(auto_stiffness_names, p.auto_stiffness)) << "\n";
-    o << "overlap_target = " << number17(p.overlap_target) << "\n";
-    o << "stretch_target = " << number17(p.stretch_target) << "\n";
-    o << "stiffness_window = " << number17(p.stiffness_window) << "\n";
+    o << "overlap_target = " << float_text(p.overlap_target) << "\n";
+    o << "stretch_target = " << float_text(p.stretch_target) << "\n";
+    o << "stiffness_window = " << float_text(p.stiffness_window) << "\n";
     return o.str();
 }
 
@@ -993,17 +984,17 @@ std::string scene_to_toml(const Scene& s)
     o << "flow = " << str(name_of(flow_names, s.flow)) << "\n";
     if (s.stages.empty()) {
         if (s.control == model::Control::stress)
-            o << "control = \"stress\"\nstress = " << number17(s.stress) << "\n";
+            o << "control = \"stress\"\nstress = " << float_text(s.stress) << "\n";
         else
-            o << "rate = " << number17(s.rate) << "\n";
-        o << "strain = " << number17(s.strain) << "\n";
+            o << "rate = " << float_text(s.rate) << "\n";
+        o << "strain = " << float_text(s.strain) << "\n";
     }
-    if (s.flow == model::FlowType::mixed) o << "beta3 = " << number17(s.beta3) << "\n";
+    if (s.flow == model::FlowType::mixed) o << "beta3 = " << float_text(s.beta3) << "\n";
     for (const Stage& st : s.stages) {
         o << "\n[[run.stage]]\n";
-        o << (st.control == model::Control::stress ? "stress = " : "rate = ") << number17(st.value) << "\n";
-        o << "strain = " << number17(st.strain) << "\n";
-        if (st.transient) o << "transient = " << number17(*st.transient) << "\n";
+        o << (st.control == model::Control::stress ? "stress = " : "rate = ") << float_text(st.value) << "\n";
+        o << "strain = " << float_text(st.strain) << "\n";
+        if (st.transient) o << "transient = " << float_text(*st.transient) << "\n";
     }
 
     o << "\n[particles]\n";
@@ -1011,70 +1002,71 @@ std::string scene_to_toml(const Scene& s)
     if (const auto& g = s.particles.generator) {
         o << "\n[particles.generator]\n";
         o << "n = " << g->n << "\n";
-        o << "phi = " << number17(g->phi) << "\n";
-        o << "size_ratio = " << number17(g->size_ratio) << "\n";
-        o << "large_volume_fraction = " << number17(g->large_volume_fraction) << "\n";
-        o << "aspect = [" << number17(g->aspect[0]) << ", " << number17(g->aspect[1]) << ", "
-          << number17(g->aspect[2]) << "]\n";
+        o << "phi = " << float_text(g->phi) << "\n";
+        o << "size_ratio = " << float_text(g->size_ratio) << "\n";
+        o << "large_volume_fraction = " << float_text(g->large_volume_fraction) << "\n";
+        o << "aspect = [" << float_text(g->aspect[0]) << ", " << float_text(g->aspect[1]) << ", "
+          << float_text(g->aspect[2]) << "]\n";
         o << "seed = " << g->seed << "\n";
     }
 
     const auto& p = s.physics;
     o << "\n[physics]\n";
     o << "lubrication = " << str(name_of(lubrication_names, p.lubrication)) << "\n";
-    o << "lub_regularisation = " << number17(p.lub_regularisation) << "\n";
-    o << "lub_max_gap = " << number17(p.lub_max_gap) << "\n";
-    o << "drag = " << number17(p.drag) << "\n";
+    o << "lub_regularisation = " << float_text(p.lub_regularisation) << "\n";
+    o << "lub_max_gap = " << float_text(p.lub_max_gap) << "\n";
+    o << "drag = " << float_text(p.drag) << "\n";
     o << "repulsion = " << boolean(p.repulsion) << "\n";
-    o << "repulsion_length = " << number17(p.repulsion_length) << "\n";
+    o << "repulsion_length = " << float_text(p.repulsion_length) << "\n";
     o << "repulsion_prefactor = " << str(name_of(prefactor_names, p.repulsion_prefactor)) << "\n";
     o << "contacts = " << boolean(p.contacts) << "\n";
-    o << "mu_static = " << number17(p.mu_static) << "\n";
-    o << "mu_dynamic = " << number17(p.mu_dynamic) << "\n";
+    o << "mu_static = " << float_text(p.mu_static) << "\n";
+    o << "mu_dynamic = " << float_text(p.mu_dynamic) << "\n";
     o << "friction = " << str(name_of(friction_names, p.friction)) << "\n";
-    o << "critical_load = " << number17(p.critical_load) << "\n";
-    o << "max_tangential_force = " << number17(p.max_tangential_force) << "\n";
-    o << "cohesion = " << number17(p.cohesion) << "\n";
+    o << "critical_load = " << float_text(p.critical_load) << "\n";
+    o << "max_tangential_force = " << float_text(p.max_tangential_force) << "\n";
+    o << "cohesion = " << float_text(p.cohesion) << "\n";
     o << "brownian = " << boolean(p.brownian) << "\n";
     o << "brownian_seed = " << p.brownian_seed << "\n";
-    o << "repulsion_strength = " << number17(p.repulsion_strength) << "\n";
+    o << "repulsion_strength = " << float_text(p.repulsion_strength) << "\n";
     if (p.stiffness_table) o << "# kn, kt from the stiffness table " << *p.stiffness_table << "\n";
-    o << "kn = " << (p.kn ? number17(*p.kn) : str("auto")) << "\n";
-    if (p.kt) o << "kt = " << number17(*p.kt) << "\n";
+    o << "kn = " << (p.kn ? float_text(*p.kn) : str("auto")) << "\n";
+    if (p.kt) o << "kt = " << float_text(*p.kt) << "\n";
     o << stiffness_feedback_lines(p);
-    o << "contact_relaxation_time = " << number17(p.contact_relaxation_time) << "\n";
+    o << "contact_relaxation_time = " << float_text(p.contact_relaxation_time) << "\n";
 
     const auto& n = s.numerics;
     o << "\n[numerics]\n";
     o << "integrator = " << str(name_of(integrator_names, n.integrator)) << "\n";
     o << "contact_integrator = " << str(name_of(contact_integrator_names, n.contact_integrator)) << "\n";
-    o << "spring_dt_bound = " << (n.spring_dt_bound ? number17(*n.spring_dt_bound) : str("auto")) << "\n";
+    o << "spring_dt_bound = " << (n.spring_dt_bound ? float_text(*n.spring_dt_bound) : str("auto")) << "\n";
     o << "stick_slip_iterations = " << n.stick_slip_iterations << "\n";
-    o << "disp_max = " << number17(n.disp_max) << "\n";
-    o << "dt_min = " << number17(n.dt_min) << "\n";
-    o << "dt_max = " << number17(n.dt_max) << "\n";
-    if (n.fixed_dt) o << "fixed_dt = " << number17(*n.fixed_dt) << "\n";
-    o << "skin = " << number17(n.skin) << "\n";
+    o << "disp_max = " << float_text(n.disp_max) << "\n";
+    o << "dt_min = " << float_text(n.dt_min) << "\n";
+    o << "dt_max = " << float_text(n.dt_max) << "\n";
+    if (n.fixed_dt) o << "fixed_dt = " << float_text(*n.fixed_dt) << "\n";
+    o << "skin = " << float_text(n.skin) << "\n";
     o << "threads = " << n.threads << "\n";
     o << "ordering = " << str(name_of(ordering_names, n.ordering)) << "\n";
     o << "solver = " << str(name_of(solver_names, n.solver)) << "\n";
-    o << "solver_tolerance = " << number17(n.solver_tolerance) << "\n";
+    o << "solver_tolerance = " << float_text(n.solver_tolerance) << "\n";
     o << "refactor_iterations = " << n.refactor_iterations << "\n";
     o << "switch_iterations = " << (n.switch_iterations > 0 ? std::to_string(n.switch_iterations) : str("auto")) << "\n";
     o << "elide = " << (n.elide ? "true" : "false") << "\n";
-    o << "max_overlap = " << number17(n.max_overlap) << "\n";
+    o << "max_overlap = " << float_text(n.max_overlap) << "\n";
 
     const auto& out = s.output;
     o << "\n[output]\n";
     o << "dir = " << str(out.dir) << "\n";
-    o << "interval = " << number17(out.interval) << "\n";
-    o << "snapshot_interval = " << number17(out.snapshot_interval) << "\n";
-    if (out.transient) o << "transient = " << number17(*out.transient) << "\n";
+    o << "interval = " << float_text(out.interval) << "\n";
+    o << "snapshot_interval = " << float_text(out.snapshot_interval) << "\n";
+    o << "gsd = " << boolean(out.gsd) << "\n";
+    if (out.transient) o << "transient = " << float_text(*out.transient) << "\n";
     o << "overwrite = " << boolean(out.overwrite) << "\n";
     o << "microstructure = " << boolean(out.microstructure) << "\n";
-    o << "gr_bin = " << number17(out.gr_bin) << "\n";
-    o << "gr_range = " << number17(out.gr_range) << "\n";
-    o << "checkpoint_interval = " << number17(out.checkpoint_interval) << "\n";
+    o << "gr_bin = " << float_text(out.gr_bin) << "\n";
+    o << "gr_range = " << float_text(out.gr_range) << "\n";
+    o << "checkpoint_interval = " << float_text(out.checkpoint_interval) << "\n";
     return o.str();
 }
 

@@ -7,7 +7,7 @@ namespace io {
 
 namespace {
 
-constexpr std::array<SchemaKey, 69> keys{{
+constexpr std::array<SchemaKey, 70> keys{{
     {"run.flow", "string", "", "one of shear, extension, mixed",
      "shear | extension | mixed (required; mixed also needs beta3, 0 <= beta3 < 1)"},
     {"run.rate", "number", "", "rate > 0",
@@ -134,6 +134,8 @@ constexpr std::array<SchemaKey, 69> keys{{
      "time-series cadence (strain) > 0"},
     {"output.snapshot_interval", "number", "1.0", "snapshot_interval >= 0",
      "snapshot cadence (strain) >= 0; 0 = none"},
+    {"output.gsd", "boolean", "false", "true or false",
+     "the snapshots also as snapshots.gsd (HOOMD-blue's schema; needs snapshot_interval > 0)"},
     {"output.transient", "number", "", "transient >= 0",
      "strain discarded before averaging, 0 <= transient < strain; unset = half the strain"},
     {"output.overwrite", "boolean", "false", "true or false",

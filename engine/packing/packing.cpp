@@ -7,6 +7,7 @@
 
 #include "engine/model/box_cell_list.hpp"
 #include "engine/model/error.hpp"
+#include "engine/model/number_text.hpp"
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -40,13 +41,6 @@ std::string fmt(double v, int digits = 6)
     return buf;
 }
 
-std::string shortest(double v)
-{
-    std::array<char, 32> buf{};
-    const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-    return std::string(buf.data(), res.ptr);
-}
-
 std::string aspect_text(const std::array<double, 3>& a, const char* sep)
 {
     return fmt(a[0]) + sep + fmt(a[1]) + sep + fmt(a[2]);
@@ -75,17 +69,17 @@ void validate(const io::GeneratorSpec& s, double interaction_range)
     auto bad = [](const std::string& what) { throw model::Error("particle generator: " + what); };
     if (s.n < 2) bad("n = " + std::to_string(s.n) + " is out of range; expected n >= 2");
     if (!(s.phi > 0 && s.phi < 0.74))
-        bad("phi = " + shortest(s.phi) + " is out of range; expected 0 < phi < 0.74");
+        bad("phi = " + model::shortest_text(s.phi) + " is out of range; expected 0 < phi < 0.74");
     if (!(s.size_ratio >= 1) || !std::isfinite(s.size_ratio))
-        bad("size_ratio = " + shortest(s.size_ratio) + " is out of range; expected size_ratio >= 1");
+        bad("size_ratio = " + model::shortest_text(s.size_ratio) + " is out of range; expected size_ratio >= 1");
     if (!(s.large_volume_fraction >= 0 && s.large_volume_fraction <= 1))
-        bad("large_volume_fraction = " + shortest(s.large_volume_fraction) +
+        bad("large_volume_fraction = " + model::shortest_text(s.large_volume_fraction) +
             " is out of range; expected 0 <= large_volume_fraction <= 1");
     for (double a : s.aspect)
         if (!(a > 0) || !std::isfinite(a))
             bad("aspect = " + aspect_text(s.aspect, ":") + " is out of range; expected entries > 0");
     if (!(interaction_range >= 0) || !std::isfinite(interaction_range))
-        bad("interaction range = " + shortest(interaction_range) + " is out of range; expected >= 0");
+        bad("interaction range = " + model::shortest_text(interaction_range) + " is out of range; expected >= 0");
 }
 
 // The aspect that works: raise the thin entries to a common value c on a grid of round numbers
@@ -111,7 +105,7 @@ std::string thin_box_text(const io::GeneratorSpec& s, const std::array<double, 3
 {
     std::ostringstream msg;
     msg << "box " << fmt(edges[0], 3) << " x " << fmt(edges[1], 3) << " x " << fmt(edges[2], 3)
-        << " a (N = " << s.n << ", phi = " << shortest(s.phi) << ", aspect "
+        << " a (N = " << s.n << ", phi = " << model::shortest_text(s.phi) << ", aspect "
         << aspect_text(s.aspect, ":") << ") is thinner than twice the interaction range "
         << fmt(interaction_range, 3) << " a";
     return msg.str();
@@ -358,8 +352,8 @@ SpeciesCounts species_counts(const io::GeneratorSpec& spec)
     }
     if (counts.small == 0)
         throw model::Error("particle generator: large_volume_fraction = " +
-                    shortest(spec.large_volume_fraction) + " leaves no small particles (N = " +
-                    std::to_string(spec.n) + ", size ratio " + shortest(beta) +
+                    model::shortest_text(spec.large_volume_fraction) + " leaves no small particles (N = " +
+                    std::to_string(spec.n) + ", size ratio " + model::shortest_text(beta) +
                     "); lengths are in units of the small radius, so expected at least one");
     return counts;
 }
@@ -429,7 +423,7 @@ io::Configuration generate_packing(const io::GeneratorSpec& spec, double interac
     const double tolerance = 0.5 * inflation / (1 + inflation);
     if (!relax.relax(tolerance, max_fire_steps))
         throw model::Error("particle generator: no overlap-free packing of N = " + std::to_string(n) +
-                    " at phi = " + shortest(spec.phi) + " (size ratio " + shortest(beta) +
+                    " at phi = " + model::shortest_text(spec.phi) + " (size ratio " + model::shortest_text(beta) +
                     ") after " + std::to_string(relax.steps()) + " relaxation steps (overlaps of about " +
                     fmt(relax.max_excess() * 2, 3) + " a remain); random packings jam near "
                     "phi = 0.64-0.65, so expected a lower phi");
@@ -471,9 +465,9 @@ io::Configuration generate_packing(const io::GeneratorSpec& spec, double interac
             " (FIRE relaxation of harmonic overlaps, radii inflated by " + fmt(inflation) +
             " while relaxing)",
         "N = " + std::to_string(n) + ", N1 = " + std::to_string(n1) + " (radius 1), N2 = " +
-            std::to_string(n2) + " (radius " + shortest(beta) + "), phi = " + shortest(spec.phi) +
-            ", size ratio = " + shortest(beta) + ", large volume fraction = " +
-            shortest(spec.large_volume_fraction),
+            std::to_string(n2) + " (radius " + model::shortest_text(beta) + "), phi = " + model::shortest_text(spec.phi) +
+            ", size ratio = " + model::shortest_text(beta) + ", large volume fraction = " +
+            model::shortest_text(spec.large_volume_fraction),
         "aspect = " + aspect_text(spec.aspect, ":") + ", seed = " + std::to_string(spec.seed) +
             ", relaxation steps = " + std::to_string(relax.steps()),
         "max surface overlap = " + fmt(overlap, 3) +

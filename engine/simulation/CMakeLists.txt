@@ -1,6 +1,8 @@
 # A simulation from a scene: the World at t = 0, the step program of the scene's choices,
 # the run loop with its outputs, feedback, checkpoints and state checks.
 add_library(suspflow_simulation
+    extension.cpp
+    particle_loads.cpp
     program.cpp
     run.cpp
     simulation.cpp

@@ -2,6 +2,7 @@
 
 #include "engine/io/checkpoint.hpp"
 #include "engine/model/error.hpp"
+#include "engine/model/number_text.hpp"
 #include "engine/runtime/interrupt.hpp"
 #include "engine/io/run_output.hpp"
 #include "engine/simulation/state_checks.hpp"
@@ -72,6 +73,12 @@ void remove_checkpoints(const std::string& dir)
         std::filesystem::remove(dir + name, ec);
 }
 
+void remove_previous_checkpoints(const std::string& dir)
+{
+    std::error_code ec;
+    for (const char* name : {"/checkpoint.prev.bin", "/checkpoint.bin.tmp"}) std::filesystem::remove(dir + name, ec);
+}
+
 }  // namespace
 
 namespace {
@@ -133,7 +140,12 @@ RunResult run(const io::Scene& scene, components::World& world, runtime::StepPro
     io::LoopState loop;
     const bool resumed = options.resume && io::has_checkpoint(dir);
     if (resumed) {
-        const std::string path = io::load_checkpoint(dir, scene_key, world, loop, options.retune);
+        const std::string path =
+            io::load_checkpoint(dir, options.resume_key.empty() ? scene_key : options.resume_key, world, loop, options.retune);
+        if (world.clock.time > total + 1e-12)
+            throw model::Error("run.strain = " + model::shortest_text(total) + ": " + path + " is at strain " +
+                               model::shortest_text(world.clock.time) + " already; expected strain >= " +
+                               model::shortest_text(world.clock.time));
         program.restore(world);
         result.resumed_from = world.clock.time;
         log << "resuming from " << path << " at strain " << world.clock.time << ", step " << world.clock.step
@@ -147,13 +159,18 @@ RunResult run(const io::Scene& scene, components::World& world, runtime::StepPro
     const bool observe = scene.output.microstructure;
     auto in_window = [&] { return world.clock.time >= transient - 1e-12; };
     if (!resumed) {
-        program.initialise(world);
+        // A run from a state already stepped (Python's step(), then run()) keeps it: its first
+        // row is a solve at that state, and the outputs follow on the strain grid from there.
+        if (!options.from_state) program.initialise(world);
         program.evaluate(world);
         program.observe(world, observe && in_window());
         out.write_sample(io::make_sample(world, scene, 0.0));
         out.write_snapshot(world);
-        loop.next_snapshot = snap_interval;
-        loop.next_checkpoint = checkpoint_interval;
+        const double t = world.clock.time;
+        const auto after = [t](double every) { return every > 0 ? (std::floor(t / every + 1e-9) + 1) * every : every; };
+        loop.output_index = static_cast<long>(std::floor(t / interval + 1e-9));
+        loop.next_snapshot = after(snap_interval);
+        loop.next_checkpoint = after(checkpoint_interval);
     }
     const double wall_before = loop.wall_seconds;
     auto snapshot_of_state = [&](std::string& bytes) {
@@ -178,7 +195,38 @@ RunResult run(const io::Scene& scene, components::World& world, runtime::StepPro
         loop.dt_since_output = 0;
         loop.steps_since_output = 0;
     };
+    // A step landed on the next output time: the row's stress comes with the next step, a stage
+    // may end, a snapshot or checkpoint may be due.
+    auto reached_output_time = [&] {
+        ++loop.output_index;
+        loop.pending_sample = true;
+        program.observe(world, observe && in_window());
+        const auto ended = std::find(stage_ends.begin(), stage_ends.end() - 1, loop.output_index);
+        if (ended != stage_ends.end() - 1) {
+            // A stage ends here: its last row is this state under its own control, as at
+            // the end of a run; then the next stage takes over.
+            program.evaluate(world);
+            check_state(world, scene);
+            write_output_row();
+            hold(world, stages[static_cast<std::size_t>(ended - stage_ends.begin()) + 1]);
+            program.control_changed(world);
+        }
+        if (snap_interval > 0 && world.clock.time >= loop.next_snapshot - 1e-12) {
+            out.write_snapshot(world);
+            loop.next_snapshot += snap_interval;
+        }
+        const bool checkpoint_due = checkpoint_interval > 0 && world.clock.time >= loop.next_checkpoint - 1e-12;
+        if (checkpoint_due) loop.next_checkpoint += checkpoint_interval;
+        snapshot_of_state(last_good);
+        if (checkpoint_due) io::write_checkpoint(dir, last_good);
+    };
+    // A complete run's end state (an extension's start) that landed on its output time has not
+    // done that time's bookkeeping; one that ended a round-off short of it takes the step there.
+    if (resumed && world.integrator.landed_on_stop && world.clock.time < total - 1e-12 &&
+        world.clock.time > static_cast<double>(loop.output_index) * interval + 1e-12)
+        reached_output_time();
     Progress progress(log, total, world.clock.time, options.terminal_progress);
+    std::string end_state;
     try {
         while (world.clock.time < total - 1e-12) {
             if (stop_requested()) {
@@ -201,32 +249,12 @@ RunResult run(const io::Scene& scene, components::World& world, runtime::StepPro
             if (loop.pending_sample) write_output_row();
             loop.dt_since_output += world.clock.dt;
             ++loop.steps_since_output;
-            if (world.integrator.landed_on_stop && world.clock.time < total - 1e-12) {
-                ++loop.output_index;
-                loop.pending_sample = true;
-                program.observe(world, observe && in_window());
-                const auto ended = std::find(stage_ends.begin(), stage_ends.end() - 1, loop.output_index);
-                if (ended != stage_ends.end() - 1) {
-                    // A stage ends here: its last row is this state under its own control, as at
-                    // the end of a run; then the next stage takes over.
-                    program.evaluate(world);
-                    check_state(world, scene);
-                    write_output_row();
-                    hold(world, stages[static_cast<std::size_t>(ended - stage_ends.begin()) + 1]);
-                    program.control_changed(world);
-                }
-                if (snap_interval > 0 && world.clock.time >= loop.next_snapshot - 1e-12) {
-                    out.write_snapshot(world);
-                    loop.next_snapshot += snap_interval;
-                }
-                const bool checkpoint_due =
-                    checkpoint_interval > 0 && world.clock.time >= loop.next_checkpoint - 1e-12;
-                if (checkpoint_due) loop.next_checkpoint += checkpoint_interval;
-                snapshot_of_state(last_good);
-                if (checkpoint_due) io::write_checkpoint(dir, last_good);
-            }
+            if (world.integrator.landed_on_stop && world.clock.time < total - 1e-12) reached_output_time();
             progress.update(world.clock.time);
         }
+        // The state a longer run holds here, before its bookkeeping of this output time: kept as
+        // the complete run's checkpoint, from which a resume to a longer strain continues.
+        snapshot_of_state(end_state);
         // Final state: one more solve at t = total.
         program.evaluate(world);
         check_state(world, scene);
@@ -243,13 +271,14 @@ RunResult run(const io::Scene& scene, components::World& world, runtime::StepPro
 
     result.steps = world.clock.step;
     result.wall_seconds = wall_before + seconds_since(t0);
-    // Completion is the last write: every other output first, then summary.json, and only then
-    // are the checkpoints removed.  A failure before it leaves the latest checkpoint and no
-    // summary, so --resume finishes the run.
+    // Completion is the last write: every other output and the end state (checkpoint.bin) first,
+    // then summary.json, and only then is the previous checkpoint removed.  A failure before it
+    // leaves a checkpoint and no summary, so --resume finishes the run.
     if (observe) out.write_microstructure(world);
+    io::write_checkpoint(dir, end_state);
     out.write_summary(transient, result.steps, result.wall_seconds, world,
                       scene.stages.empty() ? std::vector<io::StageWindow>{} : stage_windows(stages));
-    remove_checkpoints(dir);
+    remove_previous_checkpoints(dir);
     std::vector<double> kappas;
     for (const auto& s : out.samples()) {
         if (s.strain >= transient - 1e-12) kappas.push_back(s.total.kappa);

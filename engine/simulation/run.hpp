@@ -9,6 +9,7 @@
 #include "components/world.hpp"
 
 #include <functional>
+#include <string>
 #include <iosfwd>
 
 namespace simulation {
@@ -16,6 +17,8 @@ namespace simulation {
 struct RunOptions {
     bool resume = false;                        // continue from the run folder's checkpoint if it has one
     bool retune = false;                        // resume: the scene's [numerics] may differ from the checkpoint's
+    std::string resume_key;                     // resume to a longer strain: the checkpoint's key (extension.hpp)
+    bool from_state = false;                    // a fresh run from the world's stepped state, not from t = 0
     std::function<bool()> stop_requested;       // checked between steps (default: a signal arrived)
     std::function<void(components::World&)> after_step;     // tests: inject faults after each step; Python: progress, Ctrl-C
     bool terminal_progress = true;              // a terminal on stderr shows a progress line (else: the log)

@@ -9,6 +9,8 @@
 
 #include <tbb/info.h>
 
+#include <filesystem>
+
 namespace simulation {
 
 int thread_count(const io::Scene& scene)
@@ -49,6 +51,10 @@ void Simulation::build(const io::Configuration& configuration, int blas_threads)
 RunResult Simulation::run(std::ostream& log, const RunOptions& options)
 {
     io::prepare_run_folder(scene_.output.dir, scene_.output.overwrite || options.resume);
+    if (options.resume && !options.resume_key.empty()) {   // an extension: complete no longer
+        std::error_code ec;
+        std::filesystem::remove(scene_.output.dir + "/summary.json", ec);
+    }
     io::keep_configuration_in_run_folder(scene_, scene_.output.dir, options.resume);
     return simulation::run(scene_, world_, *program_, log, options);
 }

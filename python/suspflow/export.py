@@ -1,7 +1,10 @@
 """suspflow_export: a run folder's snapshots in the formats other tools read.
 
     snapshots.xyz (extended XYZ, written by the apps; ASE reads it as it is)
-      -> snapshots.gsd (HOOMD-blue's GSD: gsd.hoomd, MDAnalysis, OVITO)
+      -> snapshots.gsd (HOOMD-blue's GSD: gsd.hoomd, MDAnalysis, OVITO), for a run made
+         without output.gsd (with it, the engine writes snapshots.gsd itself, in the same
+         convention, stamped with the time step)
+    mdanalysis_universe(path): a GSD file in MDAnalysis with each frame's true box
 
 GSD boxes are upper triangular (a1 along x, a2 in the xy plane): each frame's lattice
 B = [a1 a2 a3] is split as B = Q R (Q a rotation, R upper triangular with a positive
@@ -92,6 +95,33 @@ def export_gsd(run_dir, out=None):
     write_gsd(frames, tmp)
     os.replace(tmp, path)
     return path, len(frames)
+
+
+def hoomd_vectors(box):
+    """The lattice vectors a1, a2, a3 of a HOOMD box [Lx, Ly, Lz, xy, xz, yz]."""
+    lx, ly, lz, xy, xz, yz = (float(v) for v in box)
+    return [lx, 0.0, 0.0], [xy * ly, ly, 0.0], [xz * lz, yz * lz, lz]
+
+
+def mdanalysis_universe(path):
+    """An MDAnalysis Universe of a GSD file whose every frame has its true box.
+
+    MDAnalysis 2.4 (Debian 12) takes a GSD box's tilt factors xy, xz, yz for cosines of the
+    cell's angles, so the box it reads for a tilted frame is wrong (positions and types are
+    right). This reads each frame's box with gsd.hoomd and sets it as the frame's dimensions."""
+    import gsd.hoomd
+    import MDAnalysis
+    from MDAnalysis.lib.mdamath import triclinic_box
+    universe = MDAnalysis.Universe(path)
+    with gsd.hoomd.open(path, "rb") as trajectory:
+        boxes = [triclinic_box(*(np.array(v) for v in hoomd_vectors(f.configuration.box))) for f in trajectory]
+
+    def true_box(ts):
+        ts.dimensions = boxes[ts.frame]
+        return ts
+
+    universe.trajectory.add_transformations(true_box)
+    return universe
 
 
 def angles_deg(basis):

@@ -26,7 +26,7 @@ rng = np.random.default_rng(20240611)
 
 
 def scene_text(flow, rate, ratio, seed, folder):
-    # The apps write every float with 17 significant digits (0.050000000000000003).
+    # Floats with 17 significant digits (0.050000000000000003): the analysis reads any float text.
     return f"""# Resolved scene (synthetic test fixture): the keys the analysis reads.
 
 [run]

@@ -17,7 +17,9 @@ import tempfile
 BUILD = sys.argv[1]
 DOC = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "docs", "outputs.md")
 ENV = dict(os.environ, OMP_THREAD_LIMIT="1", OPENBLAS_NUM_THREADS="1")
-ONLY_WHILE_RUNNING = {"checkpoint.bin", "checkpoint.prev.bin"}
+# Files a complete folder of the apps does not hold: the previous checkpoint (removed at the end)
+# and the state a Python run from a stepped simulation starts from.
+ONLY_WHILE_RUNNING = {"checkpoint.prev.bin", "start.bin"}
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checklist import check, failures  # noqa: E402
 
@@ -49,7 +51,8 @@ with tempfile.TemporaryDirectory() as tmp:
     folders = [run("suspflow-shear", os.path.join(tmp, "shear"), "--config", conf),
                run("suspflow-extension", os.path.join(tmp, "extension"), "--stress", "0.05",
                    "--set", "particles.generator.n=100",
-                   "--set", "particles.generator.aspect=[1,1,1]", "--set", "output.snapshot_interval=0.02"),
+                   "--set", "particles.generator.aspect=[1,1,1]", "--set", "output.snapshot_interval=0.02",
+                   "--set", "output.gsd=true"),
                run("suspflow-mixed", os.path.join(tmp, "mixed"), "--beta3", "0.5", "--set", "particles.generator.n=100",
                    "--set", "particles.generator.aspect=[1,1,1]")]
     sequence = os.path.join(tmp, "sequence.toml")

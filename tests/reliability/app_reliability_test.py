@@ -297,6 +297,16 @@ def test_lock(root):
 SKIPPED = 77   # ctest SKIP_RETURN_CODE
 
 
+def last_strain(series):
+    """The strain of a time series' last row (0 without one)."""
+    try:
+        with open(series) as f:
+            rows = [line for line in f if line[:1].isdigit()]
+    except OSError:
+        return 0.0
+    return float(rows[-1].split("\t", 1)[0]) if rows else 0.0
+
+
 def mount_tmpfs(path, size):
     return subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "suspflow_test", path],
                           capture_output=True, text=True)
@@ -322,8 +332,9 @@ def test_diskfull(root):
         print(f"skipped: cannot mount a tmpfs here ({probe.stderr.strip() or 'mount failed'}); run as root to test a full disk")
         return SKIPPED
     subprocess.run(["umount", mnt], capture_output=True)
+    # checkpoint.bin is written twice: at 0.05, and as the end state after the microstructure.
     outputs = ["timeseries.tsv", "snapshots.xyz", "checkpoint.bin", "pair_distribution_lab.tsv",
-               "pair_distribution_principal.tsv", "contact_angles.tsv", "summary.json"]
+               "pair_distribution_principal.tsv", "contact_angles.tsv", "checkpoint.bin (end state)", "summary.json"]
     page = 4 << 10
     seen = {}   # size -> the file the run failed at ("complete" when it fitted)
     resumed = set()
@@ -340,6 +351,8 @@ def test_diskfull(root):
                 return "complete"
             found = re.search(r"(?:write to|cannot write|flush of) \S*?/run/([\w.]+?)(?:\.tmp)?[: ]", r.stderr)
             stage = found.group(1) if found else "?"
+            if stage == "checkpoint.bin" and last_strain(os.path.join(out, "timeseries.tsv")) >= strain - 1e-9:
+                stage += " (end state)"
             seen[size] = stage
             check(r.returncode == 3 and "No space left on device" in r.stderr and found is not None,
                   f"{size >> 10} KiB: exit 3 naming the file and the reason (rc {r.returncode}: {r.stderr.strip()[-200:]!r})")

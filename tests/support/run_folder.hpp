@@ -19,7 +19,7 @@
 namespace test_support {
 
 // N = 100 generated at phi = 0.54 in a cubic cell, friction on (mu = 1), checkpoints every
-// 0.05 strain; the folder is emptied.
+// 0.05 strain, snapshots also as GSD; the folder is emptied.
 inline io::Scene small_run_scene(model::FlowType flow, double rate, double strain, const std::string& name)
 {
     io::Scene s;
@@ -36,6 +36,7 @@ inline io::Scene small_run_scene(model::FlowType flow, double rate, double strai
     s.output.interval = 0.01;
     s.output.snapshot_interval = 0.1;
     s.output.checkpoint_interval = 0.05;
+    s.output.gsd = true;
     s.output.dir = (std::filesystem::temp_directory_path() / ("suspflow_test_" + name)).string();
     std::filesystem::remove_all(s.output.dir);
     std::filesystem::create_directories(s.output.dir);

@@ -572,6 +572,20 @@ TEST(SceneParser, RoundTripThroughSceneToToml)
     EXPECT_EQ(text.find("fixed_dt"), std::string::npos);
 }
 
+// Numbers are written as the shortest text that reads back as the same double.
+TEST(SceneParser, SceneToTomlWritesEachNumberShortest)
+{
+    Scene s = io::parse_scene_text(io::default_scene_text(), "default", {"particles.generator.phi=0.54"});
+    s.physics.mu_static = s.physics.mu_dynamic = 0.1 + 0.2;
+    std::string text = io::scene_to_toml(s);
+    EXPECT_NE(text.find("\nphi = 0.54\n"), std::string::npos) << text;
+    EXPECT_NE(text.find("\nskin = 0.2\n"), std::string::npos) << text;
+    EXPECT_NE(text.find("\nmu_static = 0.30000000000000004\n"), std::string::npos) << "0.1 + 0.2 is not 0.3";
+    expect_round_trip(s);
+    for (std::size_t at; (at = text.find("0.30000000000000004")) != std::string::npos;) text.erase(at, 19);
+    EXPECT_EQ(text.find("0000000000"), std::string::npos) << text;
+}
+
 TEST(SceneParser, StressControlAndSequencesRoundTripAndOverridesSwitchTheControl)
 {
     Scene s;

@@ -129,12 +129,12 @@ void expect_same_run(FlowType flow, double rate, double strain, const std::strin
 
     EXPECT_EQ(a.steps, b.steps);
     EXPECT_TRUE(a.state == b.state) << "final states differ (stopped at step " << stop_step << ")";
-    for (const char* f : {"timeseries.tsv", "snapshots.xyz", "pair_distribution_lab.tsv", "pair_distribution_principal.tsv",
+    for (const char* f : {"timeseries.tsv", "snapshots.xyz", "snapshots.gsd", "pair_distribution_lab.tsv", "pair_distribution_principal.tsv",
                           "contact_angles.tsv"})
         EXPECT_TRUE(read_file(whole.output.dir + "/" + f) == read_file(parts.output.dir + "/" + f)) << f;
     EXPECT_EQ(test_support::summary_without_wall_time(whole.output.dir),
               test_support::summary_without_wall_time(parts.output.dir));
-    EXPECT_FALSE(fs::exists(parts.output.dir + "/checkpoint.bin")) << "a complete run keeps no checkpoint";
+    EXPECT_FALSE(fs::exists(parts.output.dir + "/checkpoint.prev.bin")) << "a complete run keeps only its end state";
     if (flow != FlowType::shear) {
         EXPECT_GE(a.remaps, 1) << "the run must cross a Kraynik-Reinelt remap";
         EXPECT_EQ(remaps_at_stop, 0) << "interrupted before the remap (at strain " << stopped_at << ")";
@@ -248,20 +248,6 @@ struct OldRun {
 const std::vector<std::string> before_version_five = {"numerics.contact_integrator=explicit",
                                                       "numerics.spring_dt_bound=0", "physics.auto_stiffness=rate"};
 
-// The scene key as a build before physics.friction, numerics.stick_slip_iterations and
-// physics.brownian wrote it: without the lines that the loader adds to such a key (the Coulomb
-// law, the only one it had, no stick-slip iteration, no thermal forces).
-std::string without_added_lines(std::string key)
-{
-    for (const std::string line : {"friction = \"coulomb\"\n", "critical_load = 1.0\n", "max_tangential_force = 1.0\n",
-                                   "cohesion = 0.0\n", "stick_slip_iterations = 0\n", "brownian = false\n",
-                                   "brownian_seed = 1\n", "repulsion_strength = 1.0\n"}) {
-        const auto at = key.find("\n" + line);
-        if (at != std::string::npos) key.erase(at + 1, line.size());
-    }
-    return key;
-}
-
 OldRun resume_old_run(std::uint32_t version, std::vector<std::string> overrides = {})
 {
     OldRun o;
@@ -280,7 +266,8 @@ OldRun resume_old_run(std::uint32_t version, std::vector<std::string> overrides 
     o.loaded = test_support::setup_run(scene);
     io::LoopState loop;
     io::parse_checkpoint(bytes, name, io::checkpoint_scene_key(scene), o.loaded->world, loop);
-    o.rewritten = io::serialize_checkpoint(o.loaded->world, loop, without_added_lines(io::checkpoint_scene_key(scene)));
+    // The key as that build wrote it (this build adds lines and writes numbers shortest).
+    o.rewritten = io::serialize_checkpoint(o.loaded->world, loop, io::checkpoint_scene_record(o.dir.string()));
     o.bytes = bytes;
     std::tie(o.resumed, o.result) = resume_to_end(scene);
     EXPECT_TRUE(fs::exists(o.dir / "summary.json"));
