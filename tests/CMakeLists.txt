@@ -224,6 +224,10 @@ if(SUSPFLOW_PYTHON)
     add_test(NAME python_binding_runs_like_the_apps
         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python_binding.py ${PROJECT_BINARY_DIR})
     set_tests_properties(python_binding_runs_like_the_apps PROPERTIES LABELS python)
+    # The engine API: arrays in, step and run mixed, extended runs, save and load, forces by origin.
+    add_test(NAME python_engine_api
+        COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python_engine.py ${PROJECT_BINARY_DIR})
+    set_tests_properties(python_engine_api PROPERTIES LABELS python)
     # The package installs offline into a venv; its commands and engine work from there.
     add_test(NAME python_package_installs_offline
         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_package_install.py ${PROJECT_BINARY_DIR})

@@ -7,7 +7,7 @@ figures (suspflow-figures) and exports (suspflow-export).
     sim.run()                       # the run folder, exactly as suspflow-shear writes it
     kappa = suspflow.read_timeseries(sim.run_folder)["kappa"]
 
-The engine (Simulation, SceneError, NumericalFailure) loads on first use, so the analysis and
+The engine (Simulation, SceneError, EngineError, NumericalFailure) loads on first use, so the analysis and
 campaign modules work where the compiled module is not built.
 """
 import json
@@ -16,8 +16,8 @@ import os
 # The release: the project's (CMakeLists.txt) and the package's (pyproject.toml), held equal by
 # tests/python/test_package_api.py.
 __version__ = "0.4.0"
-__all__ = ["Simulation", "SceneError", "NumericalFailure", "read_timeseries", "read_summary", "__version__"]
-_ENGINE = ("Simulation", "SceneError", "NumericalFailure", "scene_text")
+__all__ = ["Simulation", "SceneError", "EngineError", "NumericalFailure", "read_timeseries", "read_summary", "__version__"]
+_ENGINE = ("Simulation", "SceneError", "EngineError", "NumericalFailure", "scene_text")
 
 
 def __getattr__(name):

@@ -16,12 +16,15 @@ from . import _core
 from .campaign_spec import _toml_value
 
 NumericalFailure = _core.NumericalFailure
+EngineError = _core.EngineError
 
 
 class SceneError(ValueError):
     """A scene, override or configuration the engine refuses: the apps' one-line message."""
 
     def __init__(self, message):
+        if message.startswith("--set "):   # the engine names an override as the apps' option
+            message = "override " + message[len("--set "):]
         super().__init__(message)
         self.message = message
         where = re.match(r"^(.*?):(\d+): ", message)
@@ -62,43 +65,99 @@ def _is_tables(v):
 
 
 class Simulation(_core.Simulation):
-    """One scene's simulation.  `scene`: a path to a TOML file, a TOML text, or a dict of tables.
-    `overrides`: {"dotted.key": value} or ["dotted.key=value", ...], applied as the apps' --set.
+    """One scene's simulation: a World at t = 0 and its step program, in the scene's units
+    (lengths in a, the smaller radius; strain; forces in F_H; stresses in eta0 eps_dot).
 
-    run(strain=None, resume=False, progress=None, verbose=False): the run of the scene (to `strain`
-    when given, as the apps' --strain) into its run folder (output.dir), the GIL released; progress(strain) is called at every output time; Ctrl-C
-    stops at the end of the step with a checkpoint and raises KeyboardInterrupt.
-    step(n): n steps without outputs.  Views (read-only, no copies): positions, velocities,
-    angular_velocities (n, 3), radii (n,), cell (3, 3; columns are the edge vectors); the pair
-    arrays pair_i, pair_j, pair_gap, pair_contact, pair_sliding are those of the current pair
-    list (read them again after a step); stress_parts, views of the stress by origin in F_H/a^2.
-    stress (3, 3) and response (kappa, lambda0, lambda3,
-    pressure, angle in degrees) are those of the latest solve, in eta0 eps_dot and eta0."""
+    Simulation(scene, overrides=None, positions=None, radii=None, box=None)
+        scene: a path to a TOML file, a TOML text, or a dict of tables.  overrides:
+        {"dotted.key": value} or ["dotted.key=value", ...], applied as the apps' --set.
+        positions (n, 3), radii (n,) and box (lx, ly, lz), given together: the particles at
+        t = 0 in the undeformed orthogonal cell (the smallest radius is 1), instead of the
+        scene's configuration or generator.  Positions are taken into the box.
+    Simulation.load(path, overrides=None): the state that save(path) wrote.
 
-    def __init__(self, scene, overrides=None):
-        sets = self._sets(overrides)
+    The state is read through read-only views (no copies; read them again after a step):
+    positions, velocities and angular_velocities (non-affine) (n, 3), radii (n,), cell (3, 3;
+    columns are the edge vectors), the pair arrays pair_i, pair_j, pair_gap, pair_contact,
+    pair_sliding.  stress and stress_parts (copies) are those of the latest solve in
+    eta0 eps_dot, so stress[0, 1] is kappa in simple shear; response holds kappa, lambda0,
+    lambda3, pressure and angle (degrees).  forces and torques give (n, 3) arrays per origin.
+    Before the first step the state at t = 0 is evaluated when first read.  Setting positions
+    before the first step or run starts the simulation from them."""
+
+    def __init__(self, scene, overrides=None, positions=None, radii=None, box=None):
+        sets = _sets(overrides)
+        arrays = {"positions": positions, "radii": radii, "box": None if box is None else [float(b) for b in box]}
         try:
             if isinstance(scene, dict):
-                super().__init__(scene_text(scene), "<dict scene>", "", sets)
+                super().__init__(scene_text(scene), "<dict scene>", "", sets, **arrays)
             elif isinstance(scene, (str, os.PathLike)) and "\n" not in str(scene) and "=" not in str(scene):
-                super().__init__("", str(scene), str(scene), sets)
+                super().__init__("", str(scene), str(scene), sets, **arrays)
             elif isinstance(scene, str):
-                super().__init__(scene, "<scene text>", "", sets)
+                super().__init__(scene, "<scene text>", "", sets, **arrays)
             else:
                 raise TypeError("scene must be a path, a TOML text or a dict")
         except _core.EngineError as e:
             raise SceneError(str(e)) from None
 
-    @staticmethod
-    def _sets(overrides):
-        if overrides is None:
-            return []
-        if isinstance(overrides, dict):
-            return [f"{k}={_toml_value(v)}" for k, v in overrides.items()]
-        return [str(o) for o in overrides]
-
-    def run(self, strain=None, resume=False, progress=None, verbose=False):
+    @classmethod
+    def load(cls, path, overrides=None):
+        """The simulation that save(path) kept, continuing bitwise as the saved one would have.
+        overrides: [numerics] and [output] keys (output.dir defaults to runs/loaded)."""
+        sim = cls.__new__(cls)
         try:
-            return super().run(0.0 if strain is None else float(strain), resume, progress, verbose)
+            _core.Simulation.__init__(sim, saved=str(path), overrides=_sets(overrides))
         except _core.EngineError as e:
             raise SceneError(str(e)) from None
+        return sim
+
+    def run(self, strain=None, resume=False, progress=None, verbose=False, callback=None, every=0):
+        """The run of the scene into its run folder (output.dir), as the apps write it, the GIL
+        released; returns {"status", "kappa", "kappa_sem", "steps", "wall_seconds"}.
+
+        strain: the strain to reach (absolute; as the apps' --strain).  From t = 0 the run is the
+        app's, bitwise.  After step() it runs from the state reached (its first row is a solve
+        there) and keeps that state as start.bin in the folder.  After a complete run, or with
+        resume=True on a complete folder, a longer strain continues it: bitwise the run made that
+        long from the start, with the first run's averaging window.  resume=True continues an
+        interrupted run from its checkpoint.  progress(strain) is called at every output time;
+        callback(sim) every `every` steps, or at every output time when every = 0, with the live
+        state (it may read and save(), not step or run).  Ctrl-C stops at the end of the step
+        with a checkpoint and raises KeyboardInterrupt."""
+        try:
+            return super().run(0.0 if strain is None else float(strain), resume, progress, verbose, callback, int(every))
+        except _core.EngineError as e:
+            raise SceneError(str(e)) from None
+
+    def step(self, n=1):
+        """n steps of the scene's integrator, no outputs; may be mixed with run()."""
+        try:
+            return super().step(int(n))
+        except _core.EngineError as e:
+            raise SceneError(str(e)) from None
+
+    @property
+    def positions(self):
+        """Particle centres (n, 3) in a, lab frame: a read-only view of the engine's memory.
+        Setting them (an (n, 3) array) before the first step or run starts from them."""
+        return _core.Simulation.positions.__get__(self)
+
+    @positions.setter
+    def positions(self, value):
+        try:
+            _core.Simulation.positions.__set__(self, value)
+        except _core.EngineError as e:
+            raise SceneError(str(e)) from None
+
+    def save(self, path):
+        """Writes the whole state (particles, pairs and their springs, cell, clock, solver state)
+        to path atomically; Simulation.load(path) continues from it."""
+        return super().save(str(path))
+
+
+def _sets(overrides):
+    if overrides is None:
+        return []
+    if isinstance(overrides, dict):
+        return [f"{k}={_toml_value(v)}" for k, v in overrides.items()]
+    return [str(o) for o in overrides]

@@ -7,7 +7,7 @@ A venv made from Debian's interpreter with --system-site-packages takes `pip ins
 --no-index --no-build-isolation BUILD_DIR/python`; its console scripts suspflow-campaign,
 suspflow-analyze, suspflow-figures and suspflow-export answer --help; suspflow-analyze reads the
 stored run folders; the installed suspflow-campaign finds the apps of the build it came from
-without --bin; and, from outside the source tree, the installed package imports (its engine
+without --bin; the install adds nothing to the tree it installs from; and, from outside the source tree, the installed package imports (its engine
 too) and runs a scene into a run folder.
 """
 import json
@@ -25,6 +25,10 @@ ENV = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
 ENV.update(OMP_THREAD_LIMIT="1", OPENBLAS_NUM_THREADS="1", MPLBACKEND="Agg")
 
 
+def tree_listing(top):
+    return {os.path.relpath(os.path.join(d, name), top) for d, dirs, files in os.walk(top) for name in dirs + files}
+
+
 def run(*cmd, cwd=None):
     return subprocess.run(list(cmd), env=ENV, cwd=cwd, capture_output=True, text=True)
 
@@ -33,9 +37,12 @@ with tempfile.TemporaryDirectory() as tmp:
     venv = os.path.join(tmp, "venv")
     r = run("/usr/bin/python3", "-m", "venv", "--system-site-packages", venv)
     check(r.returncode == 0, f"a venv from Debian's interpreter: {r.stderr[-300:]}")
-    pip = run(os.path.join(venv, "bin", "pip"), "install", "--no-index", "--no-build-isolation", "--quiet",
-              os.path.join(BUILD, "python"), cwd=tmp)
+    tree = os.path.join(BUILD, "python")
+    before = tree_listing(tree)
+    pip = run(os.path.join(venv, "bin", "pip"), "install", "--no-index", "--no-build-isolation", "--quiet", tree, cwd=tmp)
     check(pip.returncode == 0, "pip installs the package offline" + ("" if pip.returncode == 0 else ": " + pip.stderr[-600:]))
+    added = sorted(tree_listing(tree) - before)
+    check(not added, f"the install leaves the tree it installs from as it was: {added[:3]}")
     for tool in ("suspflow-campaign", "suspflow-analyze", "suspflow-figures", "suspflow-export"):
         h = run(os.path.join(venv, "bin", tool), "--help", cwd=tmp)
         check(h.returncode == 0 and "usage" in h.stdout, f"{tool} --help from the venv" +

@@ -7,13 +7,13 @@
   (wall time aside); a scene given as a dict runs like its TOML file.
 - A bad key raises SceneError with the apps' line, its file, line and key; so does a bad override.
 - Views: positions is a read-only view that follows the state across steps; the pair arrays
-  match the pair count; velocities and the cell have their shapes.
+  match the pair count; velocities and the cell have their shapes; stress and its parts are in
+  one unit.
 - The GIL is released while the engine runs: another Python thread makes progress meanwhile.
 - SIGINT (Ctrl-C) during run() leaves a checkpoint and raises KeyboardInterrupt; run(resume=True)
   in a new process finishes with the uninterrupted run's time series, bitwise.
 """
 import json
-import math
 import os
 import signal
 import subprocess
@@ -28,22 +28,9 @@ os.environ.update(OMP_THREAD_LIMIT="1", OPENBLAS_NUM_THREADS="1")
 sys.path.insert(0, os.path.join(BUILD, "python"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checklist import check, failures  # noqa: E402
+from engine_scene import SCENE, same_bytes  # noqa: E402
 import suspflow  # noqa: E402
 
-SCENE = """[run]
-flow = "shear"
-rate = 0.05
-strain = 0.06
-
-[particles.generator]
-n = 100
-phi = 0.54
-aspect = [1, 1, 1]
-seed = 5
-
-[numerics]
-threads = 1
-"""
 
 
 def summary_without_wall(folder):
@@ -51,11 +38,6 @@ def summary_without_wall(folder):
         s = json.load(f)
     s.pop("wall_seconds")
     return s
-
-
-def same_bytes(a, b):
-    with open(a, "rb") as f, open(b, "rb") as g:
-        return f.read() == g.read()
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -99,8 +81,8 @@ with tempfile.TemporaryDirectory() as tmp:
         suspflow.Simulation(path, overrides={"run.rate": -1})
         check(False, "a bad override raises")
     except suspflow.SceneError as e:
-        check(str(e) == "--set run.rate=-1: run.rate = -1 is out of range; expected rate > 0" and e.expected == "rate > 0",
-              f"a bad override raises the apps' message, with the range: {e} ({e.expected})")
+        check(str(e) == "override run.rate=-1: run.rate = -1 is out of range; expected rate > 0" and e.expected == "rate > 0"
+              and e.key == "run.rate", f"a bad override raises one line naming the override (not an app's option), with the range: {e} ({e.expected})")
 
     # Views across steps.
     stepper = suspflow.Simulation(path, overrides={"output.dir": os.path.join(tmp, "steps")})
@@ -116,9 +98,9 @@ with tempfile.TemporaryDirectory() as tmp:
           "velocities, cell and radii have their shapes")
     check(stepper.response["kappa"] > 2, f"the response of the latest solve: kappa {stepper.response['kappa']:.4g}")
     parts = stepper.stress_parts
-    total = sum(parts.values()) * 12 * math.pi   # F_H/a^2 to eta0 eps_dot (physics.md 1)
-    check(all(not v.flags.writeable for v in parts.values()) and abs(total - stepper.stress).max() < 1e-9 * abs(total).max(),
-          "stress_parts are read-only views that add up to stress")
+    total = sum(parts.values())
+    check(abs(total - stepper.stress).max() < 1e-9 * abs(total).max() and abs(stepper.stress[0, 1] - stepper.response["kappa"]) < 1e-9 * stepper.response["kappa"],
+          "stress_parts add up to stress, in the same unit (eta0 eps_dot: stress[0, 1] is kappa)")
     try:
         x[0, 0] = 1.0
         check(False, "views are read-only")
