@@ -167,8 +167,8 @@ public:
         build();
     }
 
-    // A Simulation of a state that save() wrote: the scene it holds, with `overrides` ([numerics]
-    // and [output] only), continuing bitwise as the saved simulation would have.
+    // A Simulation of a state that save() wrote: the scene it holds, with `overrides` (the keys a
+    // checkpoint's scene key leaves free, and [numerics]), continuing bitwise as the saved one would have.
     static std::unique_ptr<Simulation> load(const std::string& path, const std::vector<std::string>& overrides)
     {
         std::string bytes;

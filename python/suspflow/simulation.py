@@ -103,7 +103,8 @@ class Simulation(_core.Simulation):
     @classmethod
     def load(cls, path, overrides=None):
         """The simulation that save(path) kept, continuing bitwise as the saved one would have.
-        overrides: [numerics] and [output] keys (output.dir defaults to runs/loaded)."""
+        overrides: [numerics] keys, output.dir (default runs/loaded), output.overwrite and
+        output.checkpoint_interval; another key that differs from the saved scene is refused."""
         sim = cls.__new__(cls)
         try:
             _core.Simulation.__init__(sim, saved=str(path), overrides=_sets(overrides))

@@ -121,6 +121,11 @@ with tempfile.TemporaryDirectory() as tmp:
     b.step(30)
     check((a.positions == b.positions).all() and (a.velocities == b.velocities).all(),
           "save() then load() continues bitwise")
+    try:
+        suspflow.Simulation.load(os.path.join(tmp, "state.bin"), overrides={"physics.mu_static": 2.0})
+        check(False, "load() refuses another physics")
+    except suspflow.SceneError as e:
+        check("written for another scene" in str(e) and "mu_static" in str(e), f"load() refuses another physics in one line: {e}")
     start = suspflow.Simulation.load(os.path.join(tmp, "stepped", "start.bin"))
     check(abs(start.strain - at) < 1e-15, "start.bin loads the state the run started from")
     try:
