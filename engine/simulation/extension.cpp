@@ -38,7 +38,7 @@ std::optional<Continuation> continuation(io::Scene& scene)
     const std::string& dir = scene.output.dir;
     std::error_code ec;
     if (!io::has_checkpoint(dir)) {
-        // A complete run of an older build keeps no end state: it cannot be continued.
+        // A complete folder without an end state (checkpoint.bin) cannot be continued.
         const std::string recorded = dir + "/scene.toml";
         if (!fs::exists(dir + "/summary.json", ec) || !fs::exists(recorded, ec)) return std::nullopt;
         const auto strain = table_number(io::file_bytes(recorded), "run", "strain");
