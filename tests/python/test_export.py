@@ -139,7 +139,6 @@ class Export(unittest.TestCase):
             for flow in RUNS:
                 with self.subTest(flow=flow):
                     u = se.mdanalysis_universe(os.path.join(self.folders[flow], "snapshots.gsd"))
-                    raw = None
                     import MDAnalysis as mda
                     raw = mda.Universe(os.path.join(self.folders[flow], "snapshots.gsd"))
                     wrong = 0
