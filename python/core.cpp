@@ -210,9 +210,8 @@ public:
     void set_positions(const py::array_t<double, py::array::c_style | py::array::forcecast>& positions)
     {
         if (moved_ || ran_) throw model::Error("positions: set them before the first step or run; this simulation has moved");
-        io::Configuration c = configuration_of_arrays(positions, py::array_t<double>(py::cast(std::vector<double>(
-                                                                     start_.radius.data(), start_.radius.data() + start_.radius.size()))),
-                                                      {start_.lx, start_.ly, start_.lz}, scene_.numerics.max_overlap);
+        const py::array_t<double> radii(start_.radius.size(), start_.radius.data());   // a copy of the radii
+        io::Configuration c = configuration_of_arrays(positions, radii, {start_.lx, start_.ly, start_.lz}, scene_.numerics.max_overlap);
         start_ = std::move(c);
         from_arrays_ = true;
         build();
