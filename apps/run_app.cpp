@@ -342,6 +342,11 @@ int run_flow_app(model::FlowType flow, const char* program_name, int argc, char*
         }
         const auto result = sim->run(std::cerr, options);
         if (result.status == simulation::RunStatus::interrupted) return runtime::run_interrupted_status;
+        if (scene.rate == 0) {   // rest: no viscosity to report (physics.md 16)
+            std::printf("%s cell at rest: time %.3g (6 pi eta0 a^3/kT), %ld steps, %.1f s -> %s/summary.json\n", flow_name,
+                        world.clock.time, result.steps, result.wall_seconds, scene.output.dir.c_str());
+            return 0;
+        }
         std::printf("%s: kappa/eta0 = %.4g +- %s (strain %.3g, %ld steps, %.1f s) -> %s/summary.json\n", flow_name,
                     result.kappa_mean, two_significant(result.kappa_sem).c_str(), world.clock.time, result.steps,
                     result.wall_seconds, scene.output.dir.c_str());

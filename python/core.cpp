@@ -414,8 +414,9 @@ PYBIND11_MODULE(_core, m)
             "The strain of the state (2 eps_dot t in extension, gamma_dot t in shear).")
         .def_property_readonly("steps", [](Simulation& s) { return s.world().clock.step; },
             "Time steps taken since t = 0.")
-        .def_property_readonly("rate", [](Simulation& s) { return s.world().control.rate; },
-            "The rate of the state, eps_dot / eps_dot0 (it follows the stress under stress control).")
+        .def_property_readonly("rate", [](Simulation& s) { return s.world().flow.eps_dot > 0 ? s.world().control.rate : 0.0; },
+            "The rate of the state, eps_dot / eps_dot0 (it follows the stress under stress control); with "
+            "Brownian forces the Peclet number, 0 at rest.")
         .def_property("positions",
                       [](py::object self) { return rows_of(self.cast<Simulation&>().world().particles.position, self); },
                       [](Simulation& s, const py::array_t<double, py::array::c_style | py::array::forcecast>& x) { s.set_positions(x); },

@@ -29,8 +29,8 @@ void Lubrication::operator()(components::World& world) const
             ell = law.ell_contact;
         } else if (any && pairs.tracked[p] && h > 0 && h < law.h_max) {
             lubricated = true;
-            zeta = gap_zeta(h, law.delta);
-            ell = tangential ? gap_ell(h, law.delta) : 0.0;
+            zeta = gap_zeta(h, law.delta) - law.zeta_offset;
+            ell = tangential ? gap_ell(h, law.delta) - law.ell_offset : 0.0;
         }
         out.zeta[p] = zeta;
         out.ell[p] = ell;

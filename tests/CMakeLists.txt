@@ -1,14 +1,20 @@
 include(GoogleTest)
 
 # One gtest binary per layer keeps link time low; tests mirror the source tree.
+# LONG: the binary's tests carry the label `long` and no timeout (listed in the README).
 function(suspflow_test_binary name)
-    add_executable(${name} ${ARGN})
+    cmake_parse_arguments(PARSE_ARGV 1 arg "LONG" "" "")
+    add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
     target_link_libraries(${name} PRIVATE suspflow_simulation GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
     target_compile_definitions(${name} PRIVATE
         SUSPFLOW_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/reference"
         SUSPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+    if(arg_LONG)
+        gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 0 LABELS long)
+    else()
+        gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+    endif()
 endfunction()
 
 suspflow_test_binary(engine_tests
@@ -23,6 +29,7 @@ suspflow_test_binary(engine_tests
     engine/io/scene_schema_test.cpp
     engine/packing/packing_test.cpp
     engine/runtime/pipeline_test.cpp
+    engine/simulation/rest_run_test.cpp
     engine/simulation/smoke_run_test.cpp
     engine/simulation/stiffness_feedback_run_test.cpp
 )
@@ -39,6 +46,7 @@ suspflow_test_binary(systems_tests
     systems/determinism_test.cpp
     systems/energy_balance_test.cpp
     systems/isolated_sphere_test.cpp
+    systems/lubrication_cutoff_test.cpp
     systems/integrate_test.cpp
     systems/neighbours_test.cpp
     systems/skin_test.cpp
@@ -53,6 +61,9 @@ suspflow_test_binary(systems_tests
     systems/stress_control_test.cpp
     systems/repulsion_law_test.cpp
 )
+
+# N Brownian spheres at rest against Monte Carlo (about 20 minutes on a core).  Label `long`.
+suspflow_test_binary(brownian_equilibrium_tests LONG systems/brownian_equilibrium_test.cpp)
 
 # Checkpoints, exact resume and loud, safe failures.
 suspflow_test_binary(reliability_tests

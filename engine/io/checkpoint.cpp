@@ -108,6 +108,15 @@ std::string with_friction_law(const std::string& key)
                             "friction = \"coulomb\"\ncritical_load = 1.0\nmax_tangential_force = 1.0\ncohesion = 0.0");
 }
 
+// The scene of a checkpoint from a build without physics.lub_cutoff, which had the sharp cutoff
+// only: "auto" where that means sharp (no Brownian forces), else "sharp" itself.
+std::string with_lub_cutoff(const std::string& key)
+{
+    if (key.find("\nlub_cutoff = ") != std::string::npos) return key;
+    const bool brownian = key.find("\nbrownian = true") != std::string::npos;
+    return with_lines_after(key, "lub_max_gap = ", brownian ? "lub_cutoff = \"sharp\"" : "lub_cutoff = \"auto\"");
+}
+
 // The scene of a checkpoint from a build without Brownian forces: none, at the defaults.
 std::string with_brownian(const std::string& key)
 {
@@ -303,8 +312,8 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
     std::string stored =
-        with_shortest_numbers(with_gsd(with_run_folder_configuration(with_brownian(
-            with_friction_law(with_auto_stiffness(with_stick_slip_iterations(with_contact_integrator(without_comment_lines(r.get_string())))))))));
+        with_lub_cutoff(with_shortest_numbers(with_gsd(with_run_folder_configuration(with_brownian(with_friction_law(
+            with_auto_stiffness(with_stick_slip_iterations(with_contact_integrator(without_comment_lines(r.get_string()))))))))));
     std::string wanted = without_comment_lines(scene_key);
     if (numerics_may_differ) {
         stored = without_numerics(stored);

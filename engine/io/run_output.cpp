@@ -62,9 +62,11 @@ Sample make_sample(const components::World& world, const Scene& scene, double dt
     s.residual = world.linear.last_residual;
     s.solver_iterations = world.linear.last_iterations;
     s.order = world.microstructure.order;
-    s.rate = st.rate;
-    s.stress = model::dissipative_stress(s.total.kappa, s.rate);
-    s.sigma_repulsive_units = model::stress_in_repulsive_units(total, s.rate);
+    // At rest the solve's units are those of Pe = 1 (model::unit_rate): the stresses convert at
+    // that rate, and the row records the rate the flow has, 0.
+    s.stress = model::dissipative_stress(s.total.kappa, st.rate);
+    s.sigma_repulsive_units = model::stress_in_repulsive_units(total, st.rate);
+    s.rate = world.flow.eps_dot > 0 ? st.rate : 0.0;
     return s;
 }
 
@@ -184,6 +186,9 @@ RunOutput::RunOutput(const Scene& scene, const std::string& dir, const std::vect
         header << scene.stages.size() << " stages (summary.json lists them)";
     else if (scene.control == model::Control::stress)
         header << "stress eps_dot kappa = " << scene.stress << " F_R(0)/a^2 (the rate follows)";
+    else if (scene.rate == 0)
+        header << "at rest (Pe = 0): strain counts time in 6 pi eta0 a^3/kT, and kappa, lambda0, lambda3, pressure"
+               << " are the stress's projections in kT/(12 pi a^3)";
     else
         header << "rate eps_dot/eps_dot0 = " << scene.rate;
     header
@@ -362,10 +367,17 @@ void RunOutput::write_summary(double transient, long steps, double wall_seconds,
     critical << "F_CL/" << ph.critical_load;
     const bool repulsive_unit = ph.repulsion || !model::is_critical_load(ph.friction);
     const std::string force_unit = repulsive_unit ? "F_R(0)" : ph.critical_load == 1.0 ? "F_CL" : critical.str();
+    std::string rate_unit = "rate in eps_dot0" + (repulsive_unit ? "" : " = " + force_unit + "/(12 pi eta0 a^2)");
+    std::string stress_unit = force_unit + "/a^2";
+    if (ph.brownian) {   // F_0 = kT / a, and the rate is the Peclet number (physics.md 16)
+        rate_unit = "rate: Pe = 6 pi eta0 a^3 gamma_dot_ref/kT";
+        if (scene_.rate == 0)
+            rate_unit += " = 0, at rest: strain is time in 6 pi eta0 a^3/kT, kappa, lambda0, lambda3, pressure in kT/(12 pi a^3)";
+        stress_unit = "kT/a^3";
+    }
     j << "  \"units\": \"kappa, lambda0, lambda3" << (shear ? ", eta" : extension ? ", eta_E" : "") << " in eta0; pressure"
-      << (shear ? ", N1, N2" : "") << " in eta0 eps_dot; angle in degrees; overlap, stretch in a; kn, kt in F_H"
-      << "; rate in eps_dot0" << (repulsive_unit ? "" : " = " + force_unit + "/(12 pi eta0 a^2)")
-      << "; stress (eps_dot kappa) in " << force_unit << "/a^2\",\n";
+      << (shear ? ", N1, N2" : "") << " in eta0 eps_dot; angle in degrees; overlap, stretch in a; kn, kt in F_H; "
+      << rate_unit << "; stress (eps_dot kappa) in " << stress_unit << "\",\n";
     write_averages(j, window, samples_, scene_.flow, "  ");
     j << "  \"kn_final\": " << world.stiffness.kn << ",\n  \"kt_final\": " << world.stiffness.kt
       << ",\n  \"stiffness_adjustments\": " << world.stiffness.adjustments << ",\n";

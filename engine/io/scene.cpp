@@ -1,5 +1,7 @@
 #include "engine/io/scene.hpp"
 
+#include "engine/model/units.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -28,7 +30,7 @@ bool kt_feedback(const Scene& scene)
 
 double resolved_kn(const Scene& scene)
 {
-    return scene.physics.kn ? *scene.physics.kn : model::auto_kn(scene.rate);
+    return scene.physics.kn ? *scene.physics.kn : model::auto_kn(model::unit_rate(scene.rate));
 }
 
 double resolved_kt(const Scene& scene)
@@ -44,7 +46,11 @@ double resolved_spring_dt_bound(const Scene& scene)
 
 model::LubricationChoice lubrication_choice(const PhysicsSpec& physics)
 {
-    return {physics.lubrication, physics.lub_regularisation, physics.lub_max_gap, physics.contact_relaxation_time};
+    // A mobility that jumps at h_max gives the thermal drift a delta function there, which no
+    // fixed step resolves (physics.md 4.2, 16): Brownian scenes take the continuous cutoff by default.
+    const auto automatic = physics.brownian ? model::LubricationCutoff::continuous : model::LubricationCutoff::sharp;
+    return {physics.lubrication, physics.lub_regularisation, physics.lub_max_gap, physics.contact_relaxation_time,
+            physics.lub_cutoff.value_or(automatic)};
 }
 
 model::LubricationLaw make_lubrication_law(const PhysicsSpec& physics, double kn)

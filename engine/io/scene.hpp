@@ -35,6 +35,7 @@ struct PhysicsSpec {
     model::LubricationModel lubrication = model::LubricationModel::tangential;
     double lub_regularisation = 1e-3;  // delta > 0
     double lub_max_gap = 0.5;          // h_max > 0
+    std::optional<model::LubricationCutoff> lub_cutoff;   // unset = "auto": continuous with brownian, else sharp
     double drag = 1.0;                 // c_sd > 0
     bool repulsion = true;
     double repulsion_length = 0.02;    // lambda > 0 (a)

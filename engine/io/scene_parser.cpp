@@ -177,6 +177,9 @@ const Choices<model::FlowType> flow_names{
 const Choices<model::LubricationModel> lubrication_names{{"none", model::LubricationModel::none},
                                                   {"normal", model::LubricationModel::normal},
                                                   {"tangential", model::LubricationModel::tangential}};
+// physics.lub_cutoff: "auto" resolves by physics.brownian (io::lubrication_choice).
+const Choices<std::optional<model::LubricationCutoff>> cutoff_choices{
+        {"auto", std::nullopt}, {"sharp", model::LubricationCutoff::sharp}, {"continuous", model::LubricationCutoff::continuous}};
 const Choices<model::RepulsionPrefactor> prefactor_names{{"derjaguin", model::RepulsionPrefactor::derjaguin},
                                                   {"unit", model::RepulsionPrefactor::unit}};
 const Choices<model::FrictionLaw> friction_names{{"coulomb", model::FrictionLaw::coulomb},
@@ -587,7 +590,11 @@ void read_run(const Context& ctx, Scene& s)
         if (run.has("stress"))
             run.fail("stress", "run.stress = " + render(*run.node("stress")) +
                                    " is for run.control = \"stress\"; with run.control = \"rate\" set run.rate");
-        s.rate = *run.number("rate", gt(0), true);
+        // rate = 0 is rest (equilibrium), where only thermal forces move the particles (physics.md 16);
+        // a mistyped physics.brownian is reported by read_physics.
+        const auto* physics = ctx.root.get_as<toml::table>("physics");
+        const bool thermal = physics && physics->get_as<bool>("brownian") && physics->get_as<bool>("brownian")->get();
+        s.rate = *run.number("rate", thermal ? ge(0) : gt(0), true);
         return;
     }
     if (run.has("rate"))
@@ -651,7 +658,7 @@ void read_physics(const Context& ctx, Scene& s)
 {
     const Section p(ctx, ctx.root.get_as<toml::table>("physics"), "physics");
     auto& ph = s.physics;
-    p.allow({"lubrication", "lub_regularisation", "lub_max_gap", "drag", "repulsion", "repulsion_length",
+    p.allow({"lubrication", "lub_regularisation", "lub_max_gap", "lub_cutoff", "drag", "repulsion", "repulsion_length",
              "repulsion_prefactor", "contacts", "mu", "mu_static", "mu_dynamic", "friction", "critical_load",
              "max_tangential_force", "cohesion", "brownian", "brownian_seed", "repulsion_strength", "kn", "kt",
              "stiffness_table", "auto_stiffness", "overlap_target", "stretch_target", "stiffness_window",
@@ -659,6 +666,7 @@ void read_physics(const Context& ctx, Scene& s)
     set_if(p.choice("lubrication", lubrication_names), ph.lubrication);
     set_if(p.number("lub_regularisation", open_open(0, 1)), ph.lub_regularisation);
     set_if(p.number("lub_max_gap", open_closed(0, 2)), ph.lub_max_gap);
+    set_if(p.choice("lub_cutoff", cutoff_choices), ph.lub_cutoff);
     set_if(p.number("drag", gt(0)), ph.drag);
     set_if(p.boolean("repulsion"), ph.repulsion);
     set_if(p.number("repulsion_length", open_closed(0, 1)), ph.repulsion_length);
@@ -1015,6 +1023,7 @@ std::string scene_to_toml(const Scene& s)
     o << "lubrication = " << str(name_of(lubrication_names, p.lubrication)) << "\n";
     o << "lub_regularisation = " << float_text(p.lub_regularisation) << "\n";
     o << "lub_max_gap = " << float_text(p.lub_max_gap) << "\n";
+    o << "lub_cutoff = " << str(name_of(cutoff_choices, p.lub_cutoff)) << "\n";
     o << "drag = " << float_text(p.drag) << "\n";
     o << "repulsion = " << boolean(p.repulsion) << "\n";
     o << "repulsion_length = " << float_text(p.repulsion_length) << "\n";

@@ -7,11 +7,12 @@ namespace io {
 
 namespace {
 
-constexpr std::array<SchemaKey, 70> keys{{
+constexpr std::array<SchemaKey, 71> keys{{
     {"run.flow", "string", "", "one of shear, extension, mixed",
      "shear | extension | mixed (required; mixed also needs beta3, 0 <= beta3 < 1)"},
     {"run.rate", "number", "", "rate > 0",
-     "eps_dot / eps_dot0 > 0 (required under rate control)"},
+     "eps_dot / eps_dot0 > 0 (required under rate control); with physics.brownian the Peclet number, "
+     "0 = rest (physics.md 16)"},
     {"run.strain", "number", "1.0", "strain > 0",
      "total strain gamma = 2 eps_dot t > 0"},
     {"run.beta3", "number", "", "0 <= beta3 < 1",
@@ -48,6 +49,8 @@ constexpr std::array<SchemaKey, 70> keys{{
      "delta, 0 < delta < 1"},
     {"physics.lub_max_gap", "number", "0.5", "0 < lub_max_gap <= 2",
      "h_max, 0 < h_max <= 2"},
+    {"physics.lub_cutoff", "string", "\"auto\"", "one of auto, sharp, continuous",
+     "sharp (the lubrication jumps to 0 at h_max) | continuous (shifted to vanish there; physics.md 4.2) | auto: continuous with brownian"},
     {"physics.drag", "number", "1.0", "drag > 0",
      "Stokes drag factor c_sd > 0"},
     {"physics.repulsion", "boolean", "true", "true or false",

@@ -8,6 +8,9 @@ enum class FlowType { shear, extension, mixed };   // mixed: 0 <= beta3 < 1 (phy
 // What a run holds fixed (physics.md 8.7): the rate, or the dissipative stress eps_dot kappa.
 enum class Control { rate, stress };
 enum class LubricationModel { none, normal, tangential };
+// Where the lubrication stops at h_max (physics.md 4.2): with a jump (the paper's), or with its
+// gap functions shifted to vanish there, so the mobility is continuous (what Brownian forces need).
+enum class LubricationCutoff { sharp, continuous };
 enum class Integrator { predictor_corrector, euler };
 // How the contact springs enter a step (physics.md 8.5): their stiffness folded into the solve,
 // or forces of the step's start state only (stable while kt M_t dt < 2).

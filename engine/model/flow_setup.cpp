@@ -41,6 +41,15 @@ components::Flow make_mixed_flow(double beta3)
     return make_planar_flow(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), 0.5, beta3);
 }
 
+components::Flow at_rest(components::Flow flow)
+{
+    flow.grad_u.setZero();
+    flow.strain_rate.setZero();
+    flow.omega_inf.setZero();
+    flow.eps_dot = 0;
+    return flow;
+}
+
 components::Flow decompose_flow(const Eigen::Matrix3d& grad_u)
 {
     const Eigen::Matrix3d d = 0.5 * (grad_u + grad_u.transpose());

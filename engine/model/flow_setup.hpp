@@ -20,6 +20,10 @@ components::Flow make_extension_flow();
 // L = eps_dot [[1, beta3], [-beta3, -1]] in the flow plane; beta3 = 0 is the extension.
 components::Flow make_mixed_flow(double beta3);
 
+// The flow's frame (d1, d2, d3, beta3, which the projections of physics.md 10 and the
+// microstructure use) with no motion: rest, a Brownian suspension at Pe = 0 (physics.md 16).
+components::Flow at_rest(components::Flow flow);
+
 // The eigenframe decomposition of a planar velocity gradient (physics.md 2 sign rules).
 components::Flow decompose_flow(const Eigen::Matrix3d& grad_u);
 

@@ -1,5 +1,7 @@
 #include "engine/model/laws.hpp"
 
+#include "engine/model/resistance_functions.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -34,8 +36,14 @@ LubricationLaw lubrication_law(const LubricationChoice& choice, double kn)
     law.delta = choice.delta;
     law.h_max = choice.h_max;
     const double tc = choice.contact_relaxation_time;
-    law.zeta_contact = tc > 0 ? 4.0 * kn * tc : 1.0 / law.delta;
-    law.ell_contact = law.model == LubricationModel::tangential ? std::log(1.0 / law.delta) : 0.0;
+    const bool tangential = law.model == LubricationModel::tangential;
+    if (choice.cutoff == LubricationCutoff::continuous && law.model != LubricationModel::none) {
+        law.zeta_offset = resistance::gap_zeta(law.h_max, law.delta);
+        law.ell_offset = tangential ? resistance::gap_ell(law.h_max, law.delta) : 0.0;
+    }
+    // With t_c <= 0 the dashpot continues the lubrication at h -> 0, shifted as it is.
+    law.zeta_contact = tc > 0 ? 4.0 * kn * tc : 1.0 / law.delta - law.zeta_offset;
+    law.ell_contact = tangential ? std::log(1.0 / law.delta) - law.ell_offset : 0.0;
     return law;
 }
 

@@ -32,6 +32,8 @@ struct LubricationLaw {
     double h_max = 0.5;         // lubrication cutoff (reduced gap)
     double zeta_contact = 40;   // dashpot normal constant: 4 kn t_c, or 1/delta when t_c <= 0
     double ell_contact = 0;     // dashpot tangential constant ln(1/delta) (0 unless tangential)
+    double zeta_offset = 0;     // continuous cutoff: zeta(h_max) and ell(h_max), taken from the gap
+    double ell_offset = 0;      // functions and the dashpot constants; 0 with the sharp one
 };
 
 // What a scene chooses of lubrication and the contact dashpot (physics.md 5, 7.1); the law
@@ -41,6 +43,7 @@ struct LubricationChoice {
     double delta = 1e-3;
     double h_max = 0.5;
     double contact_relaxation_time = 1e-3;   // t_c; <= 0 selects zeta_c = 1/delta
+    LubricationCutoff cutoff = LubricationCutoff::sharp;
 };
 
 // The law of `choice` at normal stiffness kn: the dashpot's zeta_c = 4 kn t_c.

@@ -31,6 +31,14 @@ inline double dissipative_stress(double kappa, double rate)
     return rate * kappa / (12.0 * pi);
 }
 
+// The rate whose F_H is the solve's force unit: the run's rate, or at rest (a Brownian scene at
+// Pe = 0, physics.md 16) that of Pe = 1, where F_H = kT / a and the clock counts time in
+// 6 pi eta0 a^3 / kT.
+inline double unit_rate(double rate)
+{
+    return rate > 0 ? rate : 1.0;
+}
+
 // Projections of physics.md 10 for a stress given in units of eta0 eps_dot (so kappa,
 // lambda0, lambda3 come out in eta0 and p in eta0 eps_dot); angle in radians.
 components::ResponseFunctions response_functions(const Eigen::Matrix3d& sigma_over_eta0_epsdot,

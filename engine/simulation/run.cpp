@@ -7,6 +7,7 @@
 #include "engine/io/run_output.hpp"
 #include "engine/simulation/state_checks.hpp"
 #include "engine/model/stiffness.hpp"
+#include "engine/model/units.hpp"
 
 #include <unistd.h>
 
@@ -114,7 +115,7 @@ void hold(components::World& world, const io::Stage& stage)
         world.control.stress_target = stage.value;
     } else {
         world.control.stress_target = 0;
-        world.control.rate = stage.value;
+        world.control.rate = model::unit_rate(stage.value);   // rest keeps the units of Pe = 1
     }
 }
 

@@ -4,6 +4,7 @@
 #include "engine/model/error.hpp"
 #include "engine/model/flow_setup.hpp"
 #include "engine/model/pair_range.hpp"
+#include "engine/model/units.hpp"
 #include "engine/packing/packing.hpp"
 
 #include <Eigen/LU>
@@ -25,6 +26,7 @@ void setup_world(components::World& world, const io::Scene& scene, const io::Con
     world.flow = shear                                ? model::make_shear_flow()
                  : scene.flow == model::FlowType::extension ? model::make_extension_flow()
                                                      : model::make_mixed_flow(scene.beta3);
+    if (scene.rate == 0) world.flow = model::at_rest(world.flow);
     world.microstructure = components::Microstructure{};
     world.microstructure.bin = scene.output.gr_bin;
     world.microstructure.range = scene.output.gr_range;
@@ -46,7 +48,7 @@ void setup_world(components::World& world, const io::Scene& scene, const io::Con
     world.integrator = {};
     world.neighbours = {};
     world.control = {};
-    world.control.rate = scene.rate;
+    world.control.rate = model::unit_rate(scene.rate);
     world.control.stress_target = scene.control == model::Control::stress ? scene.stress : 0.0;
 }
 

@@ -30,10 +30,11 @@ using Vec3 = Eigen::Vector3d;
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 
-// A Brownian scene with drag only, at Pe = rate = 1 (kT = 1 in F_H a): D0 = 1, Dr = 3/4.
+// A Brownian scene with drag only, at rest (Pe = 0: kT = 1 in the solve's units, time in
+// 6 pi eta0 a^3 / kT): D0 = 1, Dr = 3/4.
 io::Scene free_scene(double dt)
 {
-    io::Scene s = test_support::reference_scene(model::FlowType::shear, 1.0);
+    io::Scene s = test_support::reference_scene(model::FlowType::shear, 0.0);
     s.physics.brownian = true;
     s.physics.brownian_seed = 7;
     s.physics.lubrication = model::LubricationModel::none;
@@ -45,13 +46,11 @@ io::Scene free_scene(double dt)
     return s;
 }
 
-// The suspension at rest: no imposed flow (the cell does not deform).
+// Steps without an output time to land on.
 void at_rest(components::World& w)
 {
     w.integrator.next_stop = 1e300;
-    w.flow.grad_u.setZero();
-    w.flow.strain_rate.setZero();
-    w.flow.omega_inf.setZero();
+    ASSERT_EQ(w.flow.grad_u, Eigen::Matrix3d::Zero()) << "rate 0 is rest";
 }
 
 // n spheres at volume fraction phi in a cube.
@@ -226,6 +225,9 @@ Histogram pair_histogram(model::Integrator integrator, long steps, int blocks)
     s.physics.kn = 1000;
     s.physics.contact_relaxation_time = 0;
     s.numerics.integrator = integrator;
+    // The window ends inside h_max, where the sharp cutoff's mobility is smooth too; the measured
+    // figures of physics.md 16 are this cutoff's (the continuous one: brownian_equilibrium_test).
+    s.physics.lub_cutoff = model::LubricationCutoff::sharp;
     io::Configuration config = test_support::two_spheres(Vec3(1.5, 3, 3), 1.0, Vec3(4.0, 3, 3), 1.0);
     config.lx = config.ly = config.lz = 6;
     auto sim = test_support::make_simulation(s, config);
@@ -345,6 +347,7 @@ TEST(Brownian, AtLargePecletASuspensionFollowsTheNonBrownianRun)
     io::Scene s = test_support::reference_scene(model::FlowType::shear, 1.0);
     s.numerics.fixed_dt = 1e-4;
     s.physics.mu_static = s.physics.mu_dynamic = 0.5;
+    s.physics.lub_cutoff = model::LubricationCutoff::continuous;   // the Brownian default, for both
     io::Scene b = s;
     b.rate = 1e6;
     b.physics.brownian = true;

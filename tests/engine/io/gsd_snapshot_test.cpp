@@ -42,7 +42,7 @@ TEST(GsdSnapshot, PositionsAreTakenIntoTheCell)
     Eigen::Matrix3d b;
     b << 10, 2.5, 0, 0, 5, 0, 0, 0, 4;
     const Eigen::Matrix3d inverse = b.inverse();
-    for (const Eigen::Vector3d x : {Eigen::Vector3d(-3, 7, 9), Eigen::Vector3d(12.4, -0.1, 0), Eigen::Vector3d(10, 5, 4)}) {
+    for (const Eigen::Vector3d& x : {Eigen::Vector3d(-3, 7, 9), Eigen::Vector3d(12.4, -0.1, 0), Eigen::Vector3d(10, 5, 4)}) {
         for (const double low : {0.0, -0.5}) {
             const Eigen::Vector3d y = io::into_cell(b, inverse, x, low);
             const Eigen::Vector3d f = inverse * y, d = inverse * (y - x);

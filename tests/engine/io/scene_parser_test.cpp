@@ -133,7 +133,7 @@ TEST(SceneParser, UnknownKeyNamesTheLineAndTheAllowedKeys)
               "scene.toml:3: unknown key run.rte (allowed in [run]: flow, rate, strain, beta3, control, stress, stage)");
     EXPECT_EQ(error_of(base + "[physics]\nfriction_model = 1\n"),
               "scene.toml:7: unknown key physics.friction_model (allowed in [physics]: lubrication, "
-              "lub_regularisation, lub_max_gap, drag, repulsion, repulsion_length, repulsion_prefactor, "
+              "lub_regularisation, lub_max_gap, lub_cutoff, drag, repulsion, repulsion_length, repulsion_prefactor, "
               "contacts, mu, mu_static, mu_dynamic, friction, critical_load, max_tangential_force, cohesion, "
                                                        "brownian, brownian_seed, repulsion_strength, kn, kt, "
               "stiffness_table, auto_stiffness, overlap_target, "
@@ -827,6 +827,20 @@ TEST(SceneParser, BrownianScenesTakeExplicitSpringsAFixedStepAndRefuseWhatHasNoD
               std::string::npos);
     EXPECT_NE(error_of(base + "[physics]\nrepulsion_strength = 5\n").find("needs physics.brownian = true"),
               std::string::npos);
+}
+
+// Rest (rate 0, physics.md 16) is a Brownian scene; without thermal forces nothing would move.
+TEST(SceneParser, RateZeroIsRestAndNeedsBrownianForces)
+{
+    const std::string rest = "[run]\nflow = \"shear\"\nrate = 0\n[particles.generator]\nn = 100\n"
+                             "[physics]\nbrownian = true\n[numerics]\nfixed_dt = 1e-3\n";
+    const Scene s = io::parse_scene_text(rest, "s");
+    EXPECT_EQ(s.rate, 0.0);
+    EXPECT_EQ(io::parse_scene_text(io::scene_to_toml(s), "echo.toml").rate, 0.0);
+    EXPECT_EQ(error_of("[run]\nflow = \"shear\"\nrate = -1\n[physics]\nbrownian = true\n"),
+              "scene.toml:3: run.rate = -1 is out of range; expected rate >= 0");
+    EXPECT_EQ(error_of("[run]\nflow = \"shear\"\nrate = 0\n[physics]\nbrownian = false\n"),
+              "scene.toml:3: run.rate = 0 is out of range; expected rate > 0");
 }
 
 // The stiffness feedback (physics.md 8.6): its defaults, names, ranges, and a window that holds

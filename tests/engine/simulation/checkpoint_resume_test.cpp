@@ -156,16 +156,27 @@ TEST(CheckpointResume, ShearWithTheStickSlipIterationInterruptedAtARandomStepRep
                     [](io::Scene& s) { s.numerics.stick_slip_iterations = 5; });
 }
 
+// Thermal forces at F_R(0) = 10 kT / a with explicit springs and a fixed step.
+void with_thermal_forces(io::Scene& s)
+{
+    s.physics.brownian = true;
+    s.physics.repulsion_strength = 10;
+    s.numerics.contact_integrator = model::ContactIntegrator::explicit_springs;
+    s.numerics.fixed_dt = 2e-4;
+}
+
 // The thermal forces' random numbers are addressed by the step: a resumed run draws the same ones.
 TEST(CheckpointResume, BrownianShearInterruptedAtARandomStepRepeatsTheRunBitwise)
 {
     expect_same_run(FlowType::shear, 10, 0.1, "resume_brownian", 0.1, model::Solver::pcg, 50, 0.03, 0.0,
-                    [](io::Scene& s) {
-                        s.physics.brownian = true;
-                        s.physics.repulsion_strength = 10;
-                        s.numerics.contact_integrator = model::ContactIntegrator::explicit_springs;
-                        s.numerics.fixed_dt = 2e-4;
-                    });
+                    with_thermal_forces);
+}
+
+// At rest (rate 0) the solve keeps the units of Pe = 1 across the resume.
+TEST(CheckpointResume, BrownianSuspensionAtRestInterruptedAtARandomStepRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 0, 0.05, "resume_brownian_rest", 0.05, model::Solver::pcg, 50, 0.03, 0.0,
+                    with_thermal_forces);
 }
 
 TEST(CheckpointResume, ExtensionInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
