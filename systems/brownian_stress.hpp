@@ -5,6 +5,7 @@
 // Brownian stresslet, because the displacement dt R_FU^-1 F_B is correlated with F_B.  S0 has
 // zero mean: it is there to cancel most of S1's variance.  With the particles' kinetic part
 // -n kT I the thermal stress is complete.  Then the step's force is spent (Brownian::drawn).
+// A state evaluated without a step gets the kinetic part alone.
 // Reads what the stresslet of a solution column needs and the stress request; writes the stress
 // and the Brownian state.
 #pragma once
@@ -26,6 +27,9 @@ struct BrownianStress {
                 {F::stress, F::brownian}};
     }
     double volume = 1;   // cell volume (a^3)
+    // A state evaluated without a step (a run's first row, a stage's or the run's last) has no
+    // thermal force, so no stresslet to complete: only the kinetic part.
+    bool without_step = false;
     void operator()(components::World& world) const;
 };
 

@@ -311,7 +311,14 @@ private:
         always.when = Stress::When::always;
         const NodeId stress = eval_.add("stress", Stress::access(), [always, this] { always(world_); });
         eval_.after(solve, stress);
-        if (stress_control_) add_rate_control(eval_, stress, 0);
+        NodeId last = stress;
+        if (brownian_) {
+            BrownianStress kinetic = brownian_stress_;
+            kinetic.without_step = true;
+            last = eval_.add("brownian_stress", BrownianStress::access(), [kinetic, this] { kinetic(world_); });
+            eval_.after(stress, last);
+        }
+        if (stress_control_) add_rate_control(eval_, last, 0);
     }
 
     // The head of every step: the solve at the state at t, then the (optional) stress of that

@@ -1,9 +1,8 @@
 // rest_run_test.cpp: a Brownian suspension at rest (run.rate = 0, physics.md 16) through the
 // whole run loop and its outputs.
 // - the cell does not move: no Lees-Edwards shift, no Kraynik-Reinelt stretch or remap;
-// - free spheres (drag only) carry the ideal osmotic stress -n kT I exactly at every row a step
-//   starts from (their thermal stresslet is zero): the pressure is N / V in kT / a^3 (the rows of
-//   t = 0 and of the run's end, evaluated without a step, have no thermal part);
+// - free spheres (drag only) carry the ideal osmotic stress -n kT I exactly at every row (their
+//   thermal stresslet is zero): the pressure is N / V in kT / a^3;
 // - the rows and summary.json record the rate 0 and the units of rest.
 #include "engine/model/units.hpp"
 #include "tests/support/run_folder.hpp"
@@ -46,8 +45,7 @@ void expect_rest(model::FlowType flow, const std::string& name)
     const double ideal = static_cast<double>(w.particles.size()) / w.cell.volume();   // n kT in kT / a^3
     const auto rows = test_support::read_series(scene.output.dir + "/timeseries.tsv");
     ASSERT_EQ(rows.size(), 21u);
-    // The first and the last row are evaluated without a step, so without the thermal stress.
-    for (std::size_t k = 1; k + 1 < rows.size(); ++k) {
+    for (std::size_t k = 0; k < rows.size(); ++k) {   // the first and the last without a step: kinetic part only
         const auto& row = rows[k];
         EXPECT_EQ(row.at("rate"), 0.0);
         EXPECT_NEAR(-(row.at("sxx_FR") + row.at("syy_FR") + row.at("szz_FR")) / 3.0, ideal, 1e-9 * ideal) << k;
