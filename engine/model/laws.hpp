@@ -30,8 +30,8 @@ struct LubricationLaw {
     LubricationModel model = LubricationModel::tangential;
     double delta = 1e-3;        // gap regularisation
     double h_max = 0.5;         // lubrication cutoff (reduced gap)
-    double zeta_contact = 40;   // dashpot normal constant: 4 kn t_c, or 1/delta when t_c <= 0
-    double ell_contact = 0;     // dashpot tangential constant ln(1/delta) (0 unless tangential)
+    double zeta_contact = 40;   // dashpot normal constant: 4 kn t_c, or 1/delta - zeta_offset when t_c <= 0
+    double ell_contact = 0;     // dashpot tangential constant ln(1/delta) - ell_offset (0 unless tangential)
     double zeta_offset = 0;     // continuous cutoff: zeta(h_max) and ell(h_max), taken from the gap
     double ell_offset = 0;      // functions and the dashpot constants; 0 with the sharp one
 };
