@@ -12,6 +12,7 @@
 #include "components/linear.hpp"
 #include "components/microstructure.hpp"
 #include "components/pairs.hpp"
+#include "components/rolling.hpp"
 #include "components/stiffness.hpp"
 #include "components/particles.hpp"
 #include "components/stress.hpp"
@@ -53,6 +54,7 @@ struct World {
     NeighbourBookkeeping neighbours;
     StressRequest stress_request;
     components::Brownian brownian;
+    components::Rolling rolling;           // rolling and twisting springs (empty unless the scene has them)
     components::RateControl control;   // the rate; F_R(0) / F_H = 1 / rate (physics.md 1)
 };
 

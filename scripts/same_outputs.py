@@ -5,10 +5,10 @@
     scripts/same_outputs.py compare A B      compare two such folders; exit 0 when all are the same
 
 The cases cover each flow, one and two sizes, a thickened state (implicit springs, the
-stiffness feedback), a critical-load cohesive contact law, stress control, a sequence of
-stages and a run resumed from a checkpoint written by an interrupt. compare asks for the same
-bytes in every output file (pair distributions compared decompressed) and the same
-summary.json less its wall time.
+stiffness feedback), a critical-load cohesive contact law, rolling and twisting resistance,
+stress control, a sequence of stages and a run resumed from a checkpoint written by an
+interrupt. compare asks for the same bytes in every output file (pair distributions compared
+decompressed) and the same summary.json less its wall time.
 A refactoring must pass it unchanged; where a reordering of sums is unavoidable, say so and
 compare the time series with a tolerance instead (--tolerance).
 """
@@ -36,6 +36,10 @@ CASES = {
                                      "--set", "physics.friction=critical-load",
                                      "--set", "physics.critical_load=0.05",
                                      "--set", "physics.cohesion=0.02"] + SMALL),
+    "shear_rolling": ("suspflow-shear", ["--rate", "0.05", "--strain", "0.3",
+                      "--set", "particles.generator.phi=0.56",
+                      "--set", "physics.mu_rolling=0.1",
+                      "--set", "physics.mu_twisting=0.05"] + SMALL),
 }
 SEQUENCE = """[run]
 flow = "shear"

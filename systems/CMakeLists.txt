@@ -9,6 +9,8 @@ add_library(suspflow_systems
     neighbours.cpp
     pair_update.cpp
     repulsion.cpp
+    rolling_resistance.cpp
+    rolling_update.cpp
     schedule.cpp
     shared/block_incomplete_cholesky.cpp
     shared/block_jacobi.cpp

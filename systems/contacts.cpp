@@ -134,6 +134,20 @@ SpringRate spring_rate(double ai, double aj, const model::ContactLaw& law, const
     const double abar = 0.5 * (ai + aj);
     out.tangential = law.friction ? law.kt * abar * out.mobility_t : 0.0;
     out.rate = law.contacts ? std::max(out.tangential, law.kn * abar * out.mobility_n) : 0.0;
+    if (law.contacts && law.rolling.any()) {
+        // Rows of Br (rolling) and Bw (twisting) as in rolling_stiffness.hpp.
+        const double arm = model::rolling_arm(ai, aj);
+        Eigen::Matrix<double, 4, 12> br = Eigen::Matrix<double, 4, 12>::Zero();
+        br.block<3, 3>(0, 3) = arm * nx;
+        br.block<3, 3>(0, 9) = -arm * nx;
+        br.block<1, 3>(3, 3) = -arm * n.transpose();
+        br.block<1, 3>(3, 9) = arm * n.transpose();
+        const Eigen::Matrix4d mr = br * m * br.transpose();
+        const double m_roll = Eigen::SelfAdjointEigenSolver<Mat3>(mr.topLeftCorner<3, 3>()).eigenvalues().maxCoeff();
+        out.rolling = std::max(law.rolling.rolling() ? law.rolling.kr * abar * m_roll : 0.0,
+                               law.rolling.twisting() ? law.rolling.kw * abar * mr(3, 3) : 0.0);
+        out.rate = std::max(out.rate, out.rolling);
+    }
     return out;
 }
 

@@ -34,12 +34,14 @@ struct Contacts {
 
 // The fastest relaxation rate of a contact's springs under explicit integration (physics.md 8.5):
 // max(kt abar M_t, kn abar M_n) with M_t, M_n the relative tangential and normal mobilities of the
-// two spheres in contact alone (drag and the contact dashpot).  Every other pair only adds
+// two spheres in contact alone (drag and the contact dashpot), and with rolling or twisting
+// resistance their springs' rates through the rolling and twisting mobilities.  Every other pair only adds
 // resistance, so these bound the mobilities in any suspension; the explicit scheme is stable
 // while dt times this rate stays below 2.
 struct SpringRate {
     double rate = 0;           // 1 / time
     double tangential = 0;     // kt abar M_t
+    double rolling = 0;        // the faster of kr abar M_r and kw abar M_w (rolling and twisting, physics.md 5.8)
     double mobility_t = 0, mobility_n = 0;
 };
 SpringRate spring_rate(double ai, double aj, const model::ContactLaw& law, const model::LubricationLaw& dashpot, double drag);

@@ -9,17 +9,11 @@
 #include "engine/runtime/access.hpp"
 #include "components/world.hpp"
 #include "engine/model/laws.hpp"
+#include "systems/shared/pair_stage.hpp"
 
 #include <string_view>
 
 namespace systems {
-
-enum class PairStage {
-    refresh,      // geometry only; new contacts start with xi = 0 (t = 0 and after a rebuild)
-    predictor,    // step 4: xi' = xi(t) + v_slip(V-; n(X)) dt; pairs tracked at t only
-    corrector,    // step 7: xi = xi(t) + v_slip(Vbar; n(X')) dt for contacts present after step 4
-    euler,        // 8.4: xi = xi(t) + v_slip(V; n(X)) dt
-};
 
 struct PairUpdate {
     static constexpr std::string_view name = "pair_update";

@@ -13,6 +13,8 @@
 #include "systems/pair_update.hpp"
 #include "systems/rate_control.hpp"
 #include "systems/repulsion.hpp"
+#include "systems/rolling_resistance.hpp"
+#include "systems/rolling_update.hpp"
 #include "systems/solve.hpp"
 #include "systems/stick_slip.hpp"
 #include "systems/stress.hpp"
@@ -45,6 +47,13 @@ public:
         law_.critical_load = critical ? o.critical_load : 0.0;
         law_.tangential_bound = o.friction_law == model::FrictionLaw::bounded ? o.max_tangential_force : 0.0;
         law_.cohesion = o.cohesion;
+        law_.rolling.mu_rolling = o.contacts ? o.mu_rolling : 0.0;
+        law_.rolling.mu_twisting = o.contacts ? o.mu_twisting : 0.0;
+        kr_ = o.kr;
+        kw_ = o.kw;
+        with_rolling_ = law_.rolling.any();
+        world.rolling = components::Rolling{};
+        world.rolling.enabled = with_rolling_;
 
         neighbours_.skin = o.skin;
         neighbours_.lub_max_gap = o.lubrication.h_max;
@@ -56,6 +65,8 @@ public:
         contacts_.implicit_springs = implicit_;
         corrector_contacts_.implicit_springs = implicit_;
         corrector_contacts_.corrector = true;
+        rolling_resistance_.implicit_springs = corrector_rolling_resistance_.implicit_springs = implicit_;
+        corrector_rolling_resistance_.corrector = true;
         take_stiffness(world.stiffness);
         repulsion_.law.length = o.repulsion_length;
         repulsion_.law.prefactor = o.repulsion_prefactor;
@@ -66,7 +77,8 @@ public:
         SolveOptions so;
         so.drag = o.drag;
         // With squeeze-only lubrication and no friction no torque couples to anything.
-        so.rotations = !o.elide || o.lubrication.model == model::LubricationModel::tangential || law_.friction;
+        so.rotations = !o.elide || o.lubrication.model == model::LubricationModel::tangential || law_.friction ||
+                       with_rolling_;
         so.ordering = o.ordering;
         so.solver = o.solver;
         so.tolerance = o.solver_tolerance;
@@ -139,6 +151,9 @@ private:
     Neighbours neighbours_;
     Lubrication lubrication_;
     Contacts contacts_, corrector_contacts_;
+    RollingResistance rolling_resistance_, corrector_rolling_resistance_;
+    std::optional<double> kr_, kw_;
+    bool with_rolling_ = false;
     Repulsion repulsion_;
     Solve solve_;
     BrownianForce brownian_force_;
@@ -203,8 +218,11 @@ private:
     {
         law_.kn = k.kn;
         law_.kt = k.kt;
+        law_.rolling.kr = kr_ ? *kr_ : k.kt;
+        law_.rolling.kw = kw_ ? *kw_ : k.kt;
         lubrication_.law = model::lubrication_law(lubrication_choice_, k.kn);
         contacts_.law = corrector_contacts_.law = law_;
+        rolling_resistance_.law = corrector_rolling_resistance_.law = law_;
         contacts_.dashpot = corrector_contacts_.dashpot = lubrication_.law;
     }
 
@@ -256,16 +274,27 @@ private:
         std::vector<NodeId> ids;
         ids.push_back(p.add_system(lubrication_, world_));
         if (with_contacts_) ids.push_back(p.add_system(corrector ? corrector_contacts_ : contacts_, world_));
+        if (with_rolling_)
+            ids.push_back(p.add_system(corrector ? corrector_rolling_resistance_ : rolling_resistance_, world_));
         if (with_repulsion_) ids.push_back(p.add_system(repulsion_, world_));
         for (NodeId id : ids) p.after(before, id);
         return ids;
     }
 
-    NodeId add_stage(Pipeline& p, PairStage stage)
+    // A stage's pair update, then (rolling resistance) its rolling update: the first and the last node.
+    struct StageNodes {
+        NodeId first, last;
+    };
+    StageNodes add_stage(Pipeline& p, PairStage stage)
     {
         // Built at each call: the law's stiffnesses may have moved since the graph was wired.
-        return p.add(std::string(PairUpdate::name) + "_" + stage_name(stage), PairUpdate::access(),
-                     [stage, this] { pair_update(stage)(world_); });
+        const NodeId update = p.add(std::string(PairUpdate::name) + "_" + stage_name(stage), PairUpdate::access(),
+                                    [stage, this] { pair_update(stage)(world_); });
+        if (!with_rolling_) return {update, update};
+        const NodeId rolling = p.add(std::string(RollingUpdate::name) + "_" + stage_name(stage), RollingUpdate::access(),
+                                     [stage, this] { RollingUpdate{stage, law_}(world_); });
+        p.after(update, rolling);
+        return {update, rolling};
     }
 
     static const char* stage_name(PairStage s)
@@ -288,7 +317,12 @@ private:
             if (always_refresh || world_.neighbours.rebuilt_this_step) pair_update(PairStage::refresh)(world_);
         });
         p.after(nb, rf);
-        return rf;
+        if (!with_rolling_) return rf;
+        const NodeId rolling = p.add("rolling_update_refresh", RollingUpdate::access(), [always_refresh, this] {
+            if (always_refresh || world_.neighbours.rebuilt_this_step) RollingUpdate{PairStage::refresh, law_}(world_);
+        });
+        p.after(rf, rolling);
+        return rolling;
     }
 
     void build_init()
@@ -363,9 +397,9 @@ private:
         const NodeId deform = p.add("deform", Deform::access(), [this] { Deform{}(world_); });
         const NodeId move_pred = p.add("predictor_move", PredictorMove::access(), [this] { PredictorMove{}(world_); });
         p.after(start, {deform, move_pred});
-        const NodeId update_pred = add_stage(p, PairStage::predictor);
-        p.after({deform, move_pred, stress}, update_pred);
-        const auto forces_pred = add_forces(p, update_pred, true);
+        const StageNodes update_pred = add_stage(p, PairStage::predictor);
+        p.after({deform, move_pred, stress}, update_pred.first);
+        const auto forces_pred = add_forces(p, update_pred.last, true);
         // With the thermal force split out where the step's stress is wanted (BrownianStress).
         const NodeId solve_corr =
             p.add("solve_corrector", solve_stage_access(), [this] {
@@ -388,14 +422,14 @@ private:
             p.after(solve_corr, stress_corr);
             p.after(add_rate_control(p, stress_corr, 1), move_corr);
         }
-        const NodeId update_corr = add_stage(p, PairStage::corrector);
-        p.after(move_corr, update_corr);
+        const StageNodes update_corr = add_stage(p, PairStage::corrector);
+        p.after(move_corr, update_corr.first);
         if (brownian_) {
             const NodeId thermal_stress = p.add_system(brownian_stress_, world_);
             p.after(solve_corr, thermal_stress);
-            p.after(thermal_stress, update_corr);
+            p.after(thermal_stress, update_corr.first);
         }
-        const NodeId refresh = add_neighbours(p, update_corr, false);
+        const NodeId refresh = add_neighbours(p, update_corr.last, false);
         add_forces(p, refresh);
     }
 
@@ -408,14 +442,14 @@ private:
         p.after(start, deform);
         const NodeId move = p.add("euler_move", EulerMove::access(), [this] { EulerMove{}(world_); });
         p.after(deform, move);
-        const NodeId update = add_stage(p, PairStage::euler);
-        p.after({move, stress}, update);
+        const StageNodes update = add_stage(p, PairStage::euler);
+        p.after({move, stress}, update.first);
         if (brownian_) {   // no drift and no thermal stress but the kinetic part (tests only: the parser refuses it)
             const NodeId thermal_stress = p.add_system(brownian_stress_, world_);
             p.after(stress, thermal_stress);
-            p.after(thermal_stress, update);
+            p.after(thermal_stress, update.first);
         }
-        const NodeId refresh = add_neighbours(p, update, false);
+        const NodeId refresh = add_neighbours(p, update.last, false);
         add_forces(p, refresh);
     }
 };

@@ -28,6 +28,8 @@ struct ScheduleOptions {
     double critical_load = 1.0;                       // F_CL in the rate's force unit (critical-load laws)
     double max_tangential_force = 1.0;                // F_t,max in the rate's force unit (bounded law)
     double cohesion = 0.0;                            // F_c in the rate's force unit (contacts only)
+    double mu_rolling = 0.0, mu_twisting = 0.0;       // rolling and twisting resistance (physics.md 5.8), 0 = none
+    std::optional<double> kr, kw;                     // their stiffnesses; none: the kt in use
     bool brownian = false;                            // thermal forces, kT = F_0 a (physics.md 16)
     std::uint64_t brownian_seed = 1;
     double repulsion_strength = 1.0;                  // F_R(0) in F_0 (1 but with Brownian forces)

@@ -2,6 +2,7 @@
 
 #include "engine/model/error.hpp"
 #include "systems/shared/contact_stiffness.hpp"
+#include "systems/shared/rolling_stiffness.hpp"
 #include "systems/shared/solution_velocities.hpp"
 
 #include <cholmod.h>
@@ -174,13 +175,22 @@ void Solve::assemble(components::World& world, int stage)
     const double c = stiff ? (stage == 0 ? 1.0 : 0.5) * world.integrator.dt_pending : 0.0;
     lin.spring_coefficient = c;
     const bool turned = stiff && inter.has_direction;
+    // Rolling and twisting springs (physics.md 5.8): their torques with the contact load, their
+    // stiffness on the rotations with the contact springs'.
+    const auto& rolling = world.rolling;
+    const bool has_rolling = rolling.enabled && static_cast<std::size_t>(rolling.torque.cols()) == pairs.size();
+    const bool stiff_rolling = stiff && has_rolling && rolling.stiffness_rolling.size() == pairs.size();
     const auto spring_block = [&](std::size_t p, int ab) {
         const auto col = static_cast<Eigen::Index>(p);
-        if (turned)
-            return stiffness::block(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[pairs.i[p]],
-                                    radius[pairs.j[p]], pairs.normal.col(col), ab, inter.stiffness_direction.col(col));
-        return stiffness::block(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[pairs.i[p]],
-                                radius[pairs.j[p]], pairs.normal.col(col), ab);
+        components::Block6 k =
+            turned ? stiffness::block(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[pairs.i[p]],
+                                      radius[pairs.j[p]], pairs.normal.col(col), ab, inter.stiffness_direction.col(col))
+                   : stiffness::block(inter.stiffness_normal[p], inter.stiffness_tangential[p], radius[pairs.i[p]],
+                                      radius[pairs.j[p]], pairs.normal.col(col), ab);
+        if (stiff_rolling)
+            k.bottomRightCorner<3, 3>() += rolling_stiffness::block(rolling.stiffness_rolling[p], rolling.stiffness_twisting[p],
+                                                                   pairs.normal.col(col), ab);
+        return k;
     };
 
     // Where column b of particle k's block column holds pair p's off-diagonal block, and where
@@ -220,9 +230,11 @@ void Solve::assemble(components::World& world, int stage)
             if (pairs.contact[p] || inter.zeta[p] != 0 || inter.ell[p] != 0) diag += second ? inter.block_jj[p] : inter.block_ii[p];
             load.col(0) += inter.load_strain.col(col).segment<6>(off);
             if (has_contact) load.col(1) += inter.load_contact.col(col).segment<6>(off);
+            if (has_rolling) load.col(1).tail<3>() += rolling.torque.col(col).segment<3>(off / 2);
             if (c > 0 && pairs.contact[p]) {
                 diag += c * spring_block(p, second ? model::resistance::jj : model::resistance::ii);
                 load.col(1) -= c * inter.stiffness_load.col(col).segment<6>(off);
+                if (stiff_rolling) load.col(1).tail<3>() -= c * rolling.stiffness_torque.col(col).segment<3>(off / 2);
             }
             if (has_repulsion)
                 load.col(2).head<3>() -= (second ? -inter.repulsion[p] : inter.repulsion[p]) * pairs.normal.col(col);

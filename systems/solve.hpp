@@ -69,7 +69,7 @@ public:
         return {{F::pair_list, F::pair_geometry, F::pair_state, F::resistance, F::contact_load, F::repulsion_load,
                  F::radius, F::integrator_state, F::rate, F::clock,   // clock: named in a failure
                  F::contact_trial,                                     // the re-solves' touched contacts
-                 F::brownian},
+                 F::brownian, F::rolling_load},
                 {F::linear_system, F::velocity}};
     }
 

@@ -60,6 +60,7 @@ suspflow_test_binary(systems_tests
     systems/cluster_known_answer_test.cpp
     systems/stress_control_test.cpp
     systems/repulsion_law_test.cpp
+    systems/rolling_test.cpp
 )
 
 # N Brownian spheres at rest against Monte Carlo (about 20 minutes on a core).  Label `long`.

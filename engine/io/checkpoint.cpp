@@ -117,6 +117,13 @@ std::string with_lub_cutoff(const std::string& key)
     return with_lines_after(key, "lub_max_gap = ", brownian ? "lub_cutoff = \"sharp\"" : "lub_cutoff = \"auto\"");
 }
 
+// The scene of a checkpoint from a build without rolling and twisting resistance: none.
+std::string with_rolling(const std::string& key)
+{
+    if (key.find("\nmu_rolling = ") != std::string::npos) return key;
+    return with_lines_after(key, "cohesion = ", "mu_rolling = 0.0\nkr = \"kt\"\nmu_twisting = 0.0\nkw = \"kt\"");
+}
+
 // The scene of a checkpoint from a build without Brownian forces: none, at the defaults.
 std::string with_brownian(const std::string& key)
 {
@@ -312,8 +319,8 @@ void parse_checkpoint(const std::string& bytes, const std::string& source, const
     BinaryReader r(v.payload, v.size, source);
     r.expect_tag("SCEN");
     std::string stored =
-        with_lub_cutoff(with_shortest_numbers(with_gsd(with_run_folder_configuration(with_brownian(with_friction_law(
-            with_auto_stiffness(with_stick_slip_iterations(with_contact_integrator(without_comment_lines(r.get_string()))))))))));
+        with_lub_cutoff(with_shortest_numbers(with_gsd(with_run_folder_configuration(with_rolling(with_brownian(with_friction_law(
+            with_auto_stiffness(with_stick_slip_iterations(with_contact_integrator(without_comment_lines(r.get_string())))))))))));
     std::string wanted = without_comment_lines(scene_key);
     if (numerics_may_differ) {
         stored = without_numerics(stored);

@@ -34,8 +34,9 @@ namespace io {
 // files ran at the scene's one rate); version 7 the pattern of the latest symbolic analysis (older
 // files: none, so the analyses count may exceed that of the run left alone by one); version 8 the
 // incomplete-Cholesky preconditioner's matrix and age (older files: none, so the next solve
-// computes it from the current matrix).
-inline constexpr std::uint32_t checkpoint_format_version = 8;
+// computes it from the current matrix); version 9 the rolling and twisting springs (older files:
+// none, and their scenes have no rolling resistance).
+inline constexpr std::uint32_t checkpoint_format_version = 9;
 inline constexpr std::uint32_t oldest_checkpoint_format_version = 1;
 
 // The run loop's state between two steps.

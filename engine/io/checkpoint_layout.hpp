@@ -380,6 +380,31 @@ void microstructure_section(Ar& ar, W& world)
     ar.value(m.order);
 }
 
+// Version 9 added the rolling and twisting springs (before: none, the only contacts that build had).
+template <class Ar, class W>
+void rolling_section(Ar& ar, W& world, const Counts& counts)
+{
+    if (!ar.since(9)) return;
+    auto& r = world.rolling;
+    ar.section("ROLL");
+    bool stored = r.enabled;
+    ar.flag(stored);
+    ar.require(stored == r.enabled, [&] {
+        return std::string(stored ? "rolling springs for a scene without rolling resistance"
+                                  : "no rolling springs for a scene with rolling resistance");
+    });
+    if (!stored) return;
+    const std::uint64_t n_pairs = counts.pairs;
+    ar.matrix(r.roll, 3, static_cast<std::int64_t>(n_pairs));
+    ar.array(r.twist, n_pairs);
+    ar.array(r.rolling_at_limit, n_pairs);
+    ar.array(r.twisting_at_limit, n_pairs);
+    ar.array(r.key, n_pairs);
+    ar.value(r.list_rebuilds);
+    for (std::size_t size : {r.twist.size(), r.rolling_at_limit.size(), r.twisting_at_limit.size(), r.key.size()})
+        ar.require(size == n_pairs, [&] { return "a rolling spring array of " + std::to_string(size) + " entries"; });
+}
+
 // The sections the configuration view of a checkpoint reads: the box and the particles.
 template <class Ar, class W>
 void configuration_sections(Ar& ar, W& world, const Counts& counts)
@@ -400,6 +425,7 @@ void world_sections(Ar& ar, W& world, const Counts& counts)
     stress_section(ar, world);
     control_section(ar, world);
     microstructure_section(ar, world);
+    rolling_section(ar, world, counts);
 }
 
 // The run loop's state between two steps; the samples are the averaging accumulators.

@@ -47,6 +47,10 @@ struct PhysicsSpec {
     double critical_load = 1.0;        // F_CL in the rate's force unit F_0 (physics.md 1, 5.5), > 0
     double max_tangential_force = 1.0; // bounded: F_t,max in the rate's force unit F_0 (physics.md 5.6), > 0
     double cohesion = 0.0;             // F_c, adhesive normal force at contact, in F_0 (physics.md 5.7), >= 0
+    double mu_rolling = 0.0;           // rolling resistance, held at mu_r f_n (physics.md 5.8), >= 0; 0 = none
+    std::optional<double> kr;          // its spring stiffness in the units of kt, > 0; unset = "kt", the kt in use
+    double mu_twisting = 0.0;          // twisting resistance, held at mu_w f_n (physics.md 5.8), >= 0; 0 = none
+    std::optional<double> kw;          // its spring stiffness, > 0; unset = "kt"
     bool brownian = false;             // thermal forces; then F_0 = kT / a and the rate is the Peclet number (physics.md 16)
     std::uint64_t brownian_seed = 1;   // the thermal forces' random streams
     double repulsion_strength = 1.0;   // F_R(0) in F_0: 1 (the unit) unless Brownian forces set it, > 0

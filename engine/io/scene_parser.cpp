@@ -660,7 +660,7 @@ void read_physics(const Context& ctx, Scene& s)
     auto& ph = s.physics;
     p.allow({"lubrication", "lub_regularisation", "lub_max_gap", "lub_cutoff", "drag", "repulsion", "repulsion_length",
              "repulsion_prefactor", "contacts", "mu", "mu_static", "mu_dynamic", "friction", "critical_load",
-             "max_tangential_force", "cohesion", "brownian", "brownian_seed", "repulsion_strength", "kn", "kt",
+             "max_tangential_force", "cohesion", "mu_rolling", "kr", "mu_twisting", "kw", "brownian", "brownian_seed", "repulsion_strength", "kn", "kt",
              "stiffness_table", "auto_stiffness", "overlap_target", "stretch_target", "stiffness_window",
              "contact_relaxation_time"});
     set_if(p.choice("lubrication", lubrication_names), ph.lubrication);
@@ -695,6 +695,19 @@ void read_physics(const Context& ctx, Scene& s)
     if (ph.cohesion > 0 && (s.control == model::Control::stress || !s.stages.empty()))
         p.fail("cohesion", "physics.cohesion > 0 needs run.control = \"rate\" and no [[run.stage]]: stress "
                            "control does not rescale the cohesive force with the rate");
+
+    set_if(p.number("mu_rolling", ge(0)), ph.mu_rolling);
+    set_if(p.number("mu_twisting", ge(0)), ph.mu_twisting);
+    // kr, kw: "kt" (the tangential stiffness in use, which the feedback moves) or a fixed number.
+    for (const auto& [key, target] : {std::pair{"kr", &ph.kr}, std::pair{"kw", &ph.kw}}) {
+        if (const auto* k = p.node(key); k && k->as_string()) {
+            if (k->as_string()->get() != "kt")
+                p.fail(key, p.full(key) + " = " + render(*k) + " is not allowed; expected \"kt\" or a number > 0");
+            target->reset();
+        } else {
+            *target = p.number(key, gt(0));
+        }
+    }
 
     set_if(p.boolean("brownian"), ph.brownian);
     if (const auto seed = p.integer("brownian_seed", {0})) ph.brownian_seed = static_cast<std::uint64_t>(*seed);
@@ -1035,6 +1048,10 @@ std::string scene_to_toml(const Scene& s)
     o << "critical_load = " << float_text(p.critical_load) << "\n";
     o << "max_tangential_force = " << float_text(p.max_tangential_force) << "\n";
     o << "cohesion = " << float_text(p.cohesion) << "\n";
+    o << "mu_rolling = " << float_text(p.mu_rolling) << "\n";
+    o << "kr = " << (p.kr ? float_text(*p.kr) : str("kt")) << "\n";
+    o << "mu_twisting = " << float_text(p.mu_twisting) << "\n";
+    o << "kw = " << (p.kw ? float_text(*p.kw) : str("kt")) << "\n";
     o << "brownian = " << boolean(p.brownian) << "\n";
     o << "brownian_seed = " << p.brownian_seed << "\n";
     o << "repulsion_strength = " << float_text(p.repulsion_strength) << "\n";

@@ -7,7 +7,7 @@ namespace io {
 
 namespace {
 
-constexpr std::array<SchemaKey, 71> keys{{
+constexpr std::array<SchemaKey, 75> keys{{
     {"run.flow", "string", "", "one of shear, extension, mixed",
      "shear | extension | mixed (required; mixed also needs beta3, 0 <= beta3 < 1)"},
     {"run.rate", "number", "", "rate > 0",
@@ -75,6 +75,14 @@ constexpr std::array<SchemaKey, 71> keys{{
      "bounded: F_t,max in the rate's force unit (physics.md 5.6), > 0"},
     {"physics.cohesion", "number", "0.0", "cohesion >= 0",
      "F_c, adhesive normal force at contact, in the rate's force unit (physics.md 5.7), >= 0"},
+    {"physics.mu_rolling", "number", "0.0", "mu_rolling >= 0",
+     "rolling resistance: the rolling spring held at mu_r f_n (physics.md 5.8), >= 0, 0 = none"},
+    {"physics.kr", "number or \"kt\"", "\"kt\"", "\"kt\" or a number > 0",
+     "the rolling spring's stiffness: \"kt\" (the kt in use) or a number > 0"},
+    {"physics.mu_twisting", "number", "0.0", "mu_twisting >= 0",
+     "twisting resistance: the twisting spring held at mu_w f_n (physics.md 5.8), >= 0, 0 = none"},
+    {"physics.kw", "number or \"kt\"", "\"kt\"", "\"kt\" or a number > 0",
+     "the twisting spring's stiffness: \"kt\" (the kt in use) or a number > 0"},
     {"physics.brownian", "boolean", "false", "true or false",
      "thermal forces; the force unit F_0 is then kT / a and the rate the Peclet number (physics.md 16)"},
     {"physics.brownian_seed", "integer", "1", "an integer >= 0",

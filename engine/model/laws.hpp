@@ -6,6 +6,19 @@
 
 namespace model {
 
+// Rolling and twisting resistance of a contact (physics.md 5.8): springs on the pair's relative
+// rolling and twisting displacements, their forces kr abar psi and kw abar phi held at mu_r f_n and
+// mu_w f_n, acting through the lever arm l = 2 a_i a_j / (a_i + a_j) as torques only.
+struct RollingLaw {
+    double mu_rolling = 0, kr = 0;    // kr, kw in the units of kt
+    double mu_twisting = 0, kw = 0;
+    bool rolling() const { return mu_rolling > 0; }
+    bool twisting() const { return mu_twisting > 0; }
+    bool any() const { return rolling() || twisting(); }
+};
+
+inline double rolling_arm(double ai, double aj) { return 2.0 * ai * aj / (ai + aj); }
+
 struct ContactLaw {
     bool contacts = true;     // springs/dashpots exist at all
     bool friction = true;     // tangential spring exists (mu > 0)
@@ -15,6 +28,7 @@ struct ContactLaw {
     double critical_load = 0;   // F_CL in the force unit of the rate, F_0 (F_CL / F_H = critical_load / rate)
     double tangential_bound = 0;   // bounded: F_t,max in F_0 (F_t,max / F_H = tangential_bound / rate)
     double cohesion = 0;           // F_c, the adhesive normal force of a contact, in F_0 (physics.md 5.7)
+    RollingLaw rolling;            // none unless the scene asks for it
     // Implicit springs (physics.md 8.5): a sliding contact whose slip turned against its spring
     // sticks again at the cone's edge, as it does at a resolved step, however long the step.
     bool restick_on_reversal = false;

@@ -17,6 +17,8 @@ enum class Field {
     stress_request,    // which stresses a step computes (World::stress_request): set between steps
     contact_trial,     // the stick-slip iteration's contact states inside one solve stage (World::contact_trial)
     brownian,          // the step's thermal force and its stresslet at the step's start (World::brownian)
+    rolling_state,     // the rolling and twisting springs (World::rolling: roll, twist, their limits, keys)
+    rolling_load,      // their torques and stiffnesses (World::rolling: torque, stiffness_*)
 };
 
 std::string_view field_name(Field f);

@@ -33,6 +33,8 @@ std::string_view field_name(Field f)
     case Field::stress_request: return "stress_request";
     case Field::contact_trial: return "contact_trial";
     case Field::brownian: return "brownian";
+    case Field::rolling_state: return "rolling_state";
+    case Field::rolling_load: return "rolling_load";
     }
     return "?";
 }

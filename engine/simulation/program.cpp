@@ -19,6 +19,10 @@ systems::ScheduleOptions schedule_options(const io::Scene& scene)
     o.critical_load = ph.critical_load;
     o.max_tangential_force = ph.max_tangential_force;
     o.cohesion = ph.cohesion;
+    o.mu_rolling = ph.mu_rolling;
+    o.kr = ph.kr;
+    o.mu_twisting = ph.mu_twisting;
+    o.kw = ph.kw;
     o.brownian = ph.brownian;
     o.brownian_seed = ph.brownian_seed;
     o.repulsion_strength = ph.repulsion_strength;

@@ -42,7 +42,9 @@ CAMPAIGN_SCENE = "campaign_scene.toml"
 # Scene keys that runs of older builds do not write, with the value those builds ran with: an
 # archived scene without them is the same scene as one with these values.
 KEYS_ADDED_LATER = {("physics", "friction"): "coulomb", ("physics", "critical_load"): 1.0,
-                    ("physics", "max_tangential_force"): 1.0, ("physics", "cohesion"): 0.0}
+                    ("physics", "max_tangential_force"): 1.0, ("physics", "cohesion"): 0.0,
+                    ("physics", "mu_rolling"): 0.0, ("physics", "kr"): "kt",
+                    ("physics", "mu_twisting"): 0.0, ("physics", "kw"): "kt"}
 
 
 def _copy_atomically(src, dst, compress=False, decompress=False):

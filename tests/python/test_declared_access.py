@@ -48,6 +48,9 @@ FIELDS = {
     ("integrator", None): "integrator_state", ("neighbours", None): "neighbour_state",
     ("control", None): "rate", ("stress_request", None): "stress_request",
     ("contact_trial", None): "contact_trial", ("brownian", None): "brownian",
+    ("rolling", None): "rolling_state", ("rolling", "torque"): "rolling_load",
+    ("rolling", "stiffness_rolling"): "rolling_load", ("rolling", "stiffness_twisting"): "rolling_load",
+    ("rolling", "stiffness_torque"): "rolling_load", ("rolling", "enabled"): None,
 }
 # Not pipeline nodes: the run loop calls Observe outside the step; schedule builds the graph.
 SKIP = {"schedule.cpp", "microstructure.cpp"}

@@ -1,8 +1,9 @@
 // determinism_test.cpp: the whole step program gives bitwise identical results on 1 and 2 TBB
 // threads (style.md 5): 50 adaptive predictor-corrector steps from conf_N500_contacts.txt at
 // rate 0.05 with friction, in simple shear and in planar extension, with implicit and with
-// explicit springs (physics.md 8.5), and with the stick-slip iteration; positions, velocities,
-// springs, contact states, clock, cell and the stress split compared bit for bit.
+// explicit springs (physics.md 8.5), with the stick-slip iteration, and with rolling and twisting
+// resistance; positions, velocities, springs, contact states, clock, cell
+// and the stress split compared bit for bit.
 // BLAS is limited to one thread as in the apps (TBB owns the cores).
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
@@ -19,7 +20,8 @@ namespace {
 using model::FlowType;
 
 struct Outcome {
-    Eigen::Matrix3Xd position, velocity, omega, xi;
+    Eigen::Matrix3Xd position, velocity, omega, xi, roll;
+    std::vector<double> twist;
     std::vector<std::int32_t> i, j;
     std::vector<std::uint8_t> contact, sliding;
     Eigen::Matrix3d hydrodynamic, contact_stress, repulsive;
@@ -33,13 +35,14 @@ struct Outcome {
 // N = 500 step keep the two runs per flow within a few seconds.
 constexpr int steps = 50;
 
-Outcome run(FlowType flow, int threads, model::ContactIntegrator springs, int stick_slip_iterations)
+Outcome run(FlowType flow, int threads, model::ContactIntegrator springs, int stick_slip_iterations, double mu_rolling)
 {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     const auto config = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
     auto scene = test_support::reference_scene(flow, 0.05);
     scene.numerics.contact_integrator = springs;
     scene.numerics.stick_slip_iterations = stick_slip_iterations;
+    scene.physics.mu_rolling = scene.physics.mu_twisting = mu_rolling;
     auto sim = test_support::make_simulation(scene, config);
     auto& w = sim->world;
     w.integrator.next_stop = 1e300;
@@ -62,6 +65,8 @@ Outcome run(FlowType flow, int threads, model::ContactIntegrator springs, int st
     o.eps = w.cell.eps_since_remap;
     o.rebuilds = w.neighbours.rebuilds;
     o.contacts = w.stress.contacts;
+    o.roll = w.rolling.roll;
+    o.twist = w.rolling.twist;
     return o;
 }
 
@@ -75,11 +80,14 @@ bool same_bits(const M& a, const M& b)
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 void check(FlowType flow, model::ContactIntegrator springs = model::ContactIntegrator::explicit_springs,
-           int stick_slip_iterations = 0)
+           int stick_slip_iterations = 0, double mu_rolling = 0)
 {
     systems::set_blas_threads(1);
-    const Outcome one = run(flow, 1, springs, stick_slip_iterations);
-    const Outcome two = run(flow, 2, springs, stick_slip_iterations);
+    const Outcome one = run(flow, 1, springs, stick_slip_iterations, mu_rolling);
+    const Outcome two = run(flow, 2, springs, stick_slip_iterations, mu_rolling);
+    EXPECT_TRUE(same_bits(one.roll, two.roll));
+    EXPECT_EQ(one.twist, two.twist);
+    if (mu_rolling > 0) EXPECT_GT(one.roll.cwiseAbs().maxCoeff(), 0.0);
     EXPECT_TRUE(same_bits(one.position, two.position));
     EXPECT_TRUE(same_bits(one.velocity, two.velocity));
     EXPECT_TRUE(same_bits(one.omega, two.omega));
@@ -132,3 +140,15 @@ TEST(Determinism, FiftyFrictionalStepsWithTheStickSlipIterationAreBitwiseIdentic
 {
     check(FlowType::extension, model::ContactIntegrator::implicit_springs, 5);
 }
+
+// Rolling and twisting resistance (physics.md 5.8) with the stick-slip iteration.
+TEST(Determinism, FiftyStepsWithRollingAndTwistingResistanceAreBitwiseIdenticalOnOneAndTwoThreadsInShear)
+{
+    check(FlowType::shear, model::ContactIntegrator::implicit_springs, 5, 0.1);
+}
+
+TEST(Determinism, FiftyStepsWithRollingAndTwistingResistanceAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
+{
+    check(FlowType::extension, model::ContactIntegrator::implicit_springs, 5, 0.1);
+}
+

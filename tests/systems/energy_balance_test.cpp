@@ -5,7 +5,8 @@
 //   Q = dV.R.dV - 2 dV.b_E + sum_lub E:M:E >= 0,
 // and, without repulsion, V (sigma - 2 eta0 D):D = sum E:M:E - dV.R.dV >= 0; and on clusters with
 // overlapping frictional contacts, explicit and implicit springs, the balance with the dashpots'
-// dissipation and the springs' power (contact_balance below).
+// dissipation and the springs' power (contact_balance below), with rolling and twisting springs
+// (physics.md 5.8) and without.
 // Hydrodynamic units: sigma in F_H/a^2, 2 eta0 D = 2D/(6 pi), V in a^3.
 // Both sides use the code's coefficients, so this proves the stress consistent with the
 // resistance matrix (a stresslet term of the wrong family breaks it), not the coefficients
@@ -14,6 +15,7 @@
 #include "engine/model/units.hpp"
 #include "engine/model/resistance_functions.hpp"
 #include "systems/shared/contact_stiffness.hpp"
+#include "systems/shared/rolling_stiffness.hpp"
 #include "systems/solve.hpp"
 #include "tests/support/reference_world.hpp"
 
@@ -181,9 +183,11 @@ namespace {
 //        c K (V_aff + dV - V_ref) with implicit springs);
 //   P_R  the repulsion's, as above;
 //   C    Omega_inf . (T_i + T_j - r x F_i) of each contact's load: the couple its forces leave
-//        when the spheres overlap (r shorter than a_i + a_j), small.
+//        when the spheres overlap (r shorter than a_i + a_j), small;
+//   P_W  the power taken by the rolling and twisting springs (physics.md 5.8), -T.Omega_p with T
+//        the torques the solve used (less c K (V_aff + dV - V_ref) with implicit springs).
 struct ContactBalance {
-    double lhs = 0, q_h = 0, dashpot = 0, springs = 0, repulsion = 0, couple = 0;
+    double lhs = 0, q_h = 0, dashpot = 0, springs = 0, repulsion = 0, couple = 0, rolling = 0;
     int contacts = 0;
 };
 
@@ -237,6 +241,17 @@ ContactBalance contact_balance(const components::World& w)
         not_hydrodynamic += dvp.dot(rd * dvp);
         b.dashpot += vp.dot(rd * vp);
         b.springs += -spring.dot(vp);
+        if (w.rolling.enabled) {
+            const auto& rs = w.rolling;
+            Eigen::Matrix<double, 6, 1> torque = rs.torque.col(col);
+            if (c > 0) {
+                const auto kd = systems::rolling_stiffness::apply(rs.stiffness_rolling[p], rs.stiffness_twisting[p], n,
+                                                                  dvp.segment<3>(3), dvp.segment<3>(9));
+                torque -= c * (rs.stiffness_torque.col(col) + kd);
+                not_hydrodynamic += c * (dvp.segment<3>(3).dot(kd.head<3>()) + dvp.segment<3>(9).dot(kd.tail<3>()));
+            }
+            b.rolling += -(torque.head<3>().dot(vp.segment<3>(3)) + torque.tail<3>().dot(vp.segment<3>(9)));
+        }
         const Vec12 g = spring - rd * vp;   // the contact's whole load
         b.couple += w.flow.omega_inf.dot(g.segment<3>(3) + g.segment<3>(9) - r.cross(Vec3(g.segment<3>(0))));
         if (pairs.tracked[p] && inter.repulsion.size() == pairs.size())
@@ -248,11 +263,12 @@ ContactBalance contact_balance(const components::World& w)
 
 }  // namespace
 
+namespace {
+
 // Clusters with overlapping contacts, stepped until their springs carry load, in both flows and
-// with both spring integrators (the implicit ones with the stick-slip iteration): the power the
-// flow puts in is the drag, lubrication and dashpot dissipation plus what the springs and the
-// repulsion take, to round-off.
-TEST(EnergyBalance, WithContactsStressPowerIsDissipationPlusSpringAndRepulsivePower)
+// with both spring integrators (the implicit ones with the stick-slip iteration); with
+// `mu_rolling` > 0 rolling and twisting springs too.  Returns the worst relative error.
+double check_contact_balance(double mu_rolling)
 {
     double worst = 0;
     for (const auto integrator : {model::ContactIntegrator::explicit_springs, model::ContactIntegrator::implicit_springs}) {
@@ -266,26 +282,45 @@ TEST(EnergyBalance, WithContactsStressPowerIsDissipationPlusSpringAndRepulsivePo
                 scene.numerics.solver = model::Solver::direct;
                 scene.numerics.fixed_dt = 1e-5;
                 scene.physics.mu_static = scene.physics.mu_dynamic = 0.2;
+                scene.physics.mu_rolling = scene.physics.mu_twisting = mu_rolling;
                 auto sim = test_support::make_simulation(scene, random_cluster(25, seed, -0.05, 0.02));
                 sim->world.integrator.next_stop = 1e300;
                 for (int k = 0; k < 10; ++k) sim->program->step(sim->world);
                 sim->program->evaluate(sim->world);
                 const ContactBalance b = contact_balance(sim->world);
-                ASSERT_GE(b.contacts, 5);
+                EXPECT_GE(b.contacts, 5);
                 EXPECT_GT(b.q_h, 0.0);
                 EXPECT_GT(b.dashpot, 0.0);
                 EXPECT_NE(b.springs, 0.0);
-                const double rhs = b.q_h + b.dashpot + b.springs + b.repulsion + b.couple;
-                const double scale = std::max({std::abs(b.lhs), b.q_h, b.dashpot, std::abs(b.springs), std::abs(b.repulsion)});
+                EXPECT_EQ(b.rolling != 0.0, mu_rolling > 0);
+                const double rhs = b.q_h + b.dashpot + b.springs + b.repulsion + b.couple + b.rolling;
+                const double scale = std::max({std::abs(b.lhs), b.q_h, b.dashpot, std::abs(b.springs), std::abs(b.repulsion),
+                                               std::abs(b.rolling)});
                 const double err = std::abs(b.lhs - rhs) / scale;
-                std::printf("%s %s seed %d: contacts %d lhs %.6e Q_h %.3e dashpot %.3e springs %.3e repulsion %.3e couple %.3e err %.2e\n",
+                std::printf("%s %s seed %d: contacts %d lhs %.6e Q_h %.3e dashpot %.3e springs %.3e repulsion %.3e couple %.3e "
+                            "rolling %.3e err %.2e\n",
                             flow_name(flow), implicit ? "implicit" : "explicit", static_cast<int>(seed), b.contacts, b.lhs, b.q_h,
-                            b.dashpot, b.springs, b.repulsion, b.couple, err);
+                            b.dashpot, b.springs, b.repulsion, b.couple, b.rolling, err);
                 EXPECT_LT(err, 1e-8);
                 EXPECT_LT(std::abs(b.couple), 1e-2 * scale) << "the overlap's couple is small";
                 worst = std::max(worst, err);
             }
         }
     }
-    RecordProperty("max_relative_error", sci(worst));
+    return worst;
+}
+
+}  // namespace
+
+// The power the flow puts in is the drag, lubrication and dashpot dissipation plus what the
+// springs and the repulsion take, to round-off.
+TEST(EnergyBalance, WithContactsStressPowerIsDissipationPlusSpringAndRepulsivePower)
+{
+    RecordProperty("max_relative_error", sci(check_contact_balance(0)));
+}
+
+// ... and what the rolling and twisting springs take (physics.md 5.8).
+TEST(EnergyBalance, WithRollingAndTwistingResistanceStressPowerIsDissipationPlusTheirSpringsPowerToo)
+{
+    RecordProperty("max_relative_error", sci(check_contact_balance(0.2)));
 }

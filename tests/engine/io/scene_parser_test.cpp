@@ -135,7 +135,7 @@ TEST(SceneParser, UnknownKeyNamesTheLineAndTheAllowedKeys)
               "scene.toml:7: unknown key physics.friction_model (allowed in [physics]: lubrication, "
               "lub_regularisation, lub_max_gap, lub_cutoff, drag, repulsion, repulsion_length, repulsion_prefactor, "
               "contacts, mu, mu_static, mu_dynamic, friction, critical_load, max_tangential_force, cohesion, "
-                                                       "brownian, brownian_seed, repulsion_strength, kn, kt, "
+              "mu_rolling, kr, mu_twisting, kw, brownian, brownian_seed, repulsion_strength, kn, kt, "
               "stiffness_table, auto_stiffness, overlap_target, "
               "stretch_target, stiffness_window, contact_relaxation_time)");
     // The first unknown key in file order, not in alphabetical order.
@@ -894,4 +894,28 @@ TEST(SceneParser, TheTemplateSceneHoldsTheRealDefaults)
     const Scene shear = io::parse_scene_file(source_dir + "/scenes/shear.toml");
     const Scene bare = io::parse_scene_text("[run]\nflow = \"shear\"\nrate = 0.02\n[particles.generator]\n", "bare");
     EXPECT_EQ(without_comments(io::scene_to_toml(shear)), without_comments(io::scene_to_toml(bare)));
+}
+
+TEST(SceneParser, RollingAndTwistingResistanceTakeACoefficientAndAStiffnessThatFollowsKtUnlessFixed)
+{
+    const Scene d = io::parse_scene_text(base, "s");
+    EXPECT_EQ(d.physics.mu_rolling, 0.0);
+    EXPECT_EQ(d.physics.mu_twisting, 0.0);
+    EXPECT_FALSE(d.physics.kr.has_value()) << "kr = \"kt\" by default";
+    EXPECT_FALSE(d.physics.kw.has_value());
+    const Scene r = io::parse_scene_text(base + "[physics]\nmu_rolling = 0.1\nkr = 2000\nmu_twisting = 0.05\nkw = \"kt\"\n", "s");
+    EXPECT_EQ(r.physics.mu_rolling, 0.1);
+    EXPECT_EQ(r.physics.kr, 2000.0);
+    EXPECT_EQ(r.physics.mu_twisting, 0.05);
+    EXPECT_FALSE(r.physics.kw.has_value());
+    const Scene back = io::parse_scene_text(io::scene_to_toml(r), "echo.toml");
+    EXPECT_EQ(back.physics.mu_rolling, 0.1);
+    EXPECT_EQ(back.physics.kr, 2000.0);
+    EXPECT_EQ(back.physics.mu_twisting, 0.05);
+    EXPECT_FALSE(back.physics.kw.has_value());
+    EXPECT_EQ(error_of(base + "[physics]\nmu_rolling = -0.1\n"),
+              "scene.toml:7: physics.mu_rolling = -0.1 is out of range; expected mu_rolling >= 0");
+    EXPECT_EQ(error_of(base + "[physics]\nkr = 0\n"), "scene.toml:7: physics.kr = 0 is out of range; expected kr > 0");
+    EXPECT_EQ(error_of(base + "[physics]\nkw = \"kn\"\n"),
+              "scene.toml:7: physics.kw = \"kn\" is not allowed; expected \"kt\" or a number > 0");
 }

@@ -163,7 +163,9 @@ TEST(SceneSchema, EveryRangeIsTheOneTheParserStates)
         if (key == "run.stress") text = "[run]\nflow = \"shear\"\ncontrol = \"stress\"\n[particles.generator]\nn = 200\n";
         if (key == "run.rate" || key == "run.flow") text = "[run]\nflow = \"shear\"\n[particles.generator]\nn = 200\n";
         std::string bad = "-1e300";
-        if (k.type == "string" || k.type == "boolean" || k.type.find("auto") != std::string_view::npos) bad = "\"zz_bad\"";
+        if (k.type == "string" || k.type == "boolean" || k.type.find("auto") != std::string_view::npos ||
+            k.type.find("\"kt\"") != std::string_view::npos)
+            bad = "\"zz_bad\"";
         if (k.type == "array") bad = "[-1e300, 1, 1]";
         overrides.push_back(key + "=" + bad);
         const std::string msg = refusal(text, overrides);

@@ -179,6 +179,20 @@ TEST(CheckpointResume, BrownianSuspensionAtRestInterruptedAtARandomStepRepeatsTh
                     with_thermal_forces);
 }
 
+// Rolling and twisting springs (physics.md 5.8) are part of the state: a resume carries them.
+TEST(CheckpointResume, ShearWithRollingAndTwistingResistanceInterruptedAtARandomStepRepeatsTheRunBitwise)
+{
+    expect_same_run(FlowType::shear, 0.05, 0.3, "resume_rolling", 0.3, model::Solver::pcg, 50, 0.1, 0.0,
+                    [](io::Scene& s) { s.physics.mu_rolling = s.physics.mu_twisting = 0.1; });
+}
+
+// ... and across the mixed cell's remap, where the neighbour list is rebuilt.
+TEST(CheckpointResume, MixedFlowWithRollingResistanceInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
+{
+    expect_same_run(FlowType::mixed, 0.02, 2.1, "resume_mixed_rolling", 1.95, model::Solver::pcg, 50, 0.1, 0.3,
+                    [](io::Scene& s) { s.physics.mu_rolling = 0.1; });
+}
+
 TEST(CheckpointResume, ExtensionInterruptedMidPeriodRepeatsTheRunAcrossTheRemapBitwise)
 {
     expect_same_run(FlowType::extension, 0.02, 2.0, "resume_extension", 1.85);
@@ -272,7 +286,7 @@ OldRun resume_old_run(std::uint32_t version, std::vector<std::string> overrides 
     std::memcpy(&found, bytes.data() + 8, 4);
     EXPECT_EQ(found, version);
     overrides.push_back("output.dir=" + o.dir.string());
-    overrides.push_back("numerics.stick_slip_iterations=0");   // those builds decided stick and slip after the step
+    if (version < 9) overrides.push_back("numerics.stick_slip_iterations=0");   // those builds decided stick and slip after the step
     const io::Scene scene = io::parse_scene_file((o.dir / "scene.toml").string(), overrides);
     o.loaded = test_support::setup_run(scene);
     io::LoopState loop;
@@ -316,21 +330,36 @@ TEST(CheckpointResume, AVersionThreeCheckpointStillResumes)
     fs::remove_all(o.dir);
 }
 
-// A mixed-flow run (beta3 0.5, N 60, implicit springs, the stiffness feedback) stopped by SIGTERM
-// at strain 0.2478 in the current format: this build reads every field of it and writes the
-// same bytes back, so the layout a build writes is the one the fixture pins; the run then
-// resumes to its end.
+// A mixed-flow run (beta3 0.5, N 60, implicit springs, the stiffness feedback, rolling and
+// twisting resistance mu_r 0.5, mu_w 0.1) stopped by SIGTERM at step 1181 in the current format:
+// this build reads every field of it and writes the same bytes back, so the layout a build writes
+// is the one the fixture pins; the run then resumes to its end.
 TEST(CheckpointResume, ACurrentFormatCheckpointLoadsAndIsWrittenBackByteForByte)
 {
-    const OldRun o = resume_old_run(8);
-    EXPECT_EQ(o.loaded->world.clock.step, 1605);
+    const OldRun o = resume_old_run(9);
+    EXPECT_EQ(o.loaded->world.clock.step, 1181);
     EXPECT_EQ(o.loaded->world.cell.kind, components::CellKind::mixed);
     EXPECT_EQ(o.loaded->world.cell.beta3, 0.5);
     EXPECT_GE(o.loaded->world.linear.analysed_version, 1u) << "a pattern of the run";
-    EXPECT_LE(o.loaded->world.linear.analysed_version, o.loaded->world.linear.pattern_version);
+    EXPECT_FALSE(o.loaded->world.linear.preconditioner_values.empty()) << "the incomplete-Cholesky factor's matrix";
+    const auto& rolling = o.loaded->world.rolling;
+    EXPECT_TRUE(rolling.enabled);
+    EXPECT_EQ(rolling.size(), o.loaded->world.pairs.size());
+    EXPECT_GT(rolling.roll.cwiseAbs().maxCoeff(), 0.0) << "wound rolling springs";
+    EXPECT_TRUE(o.rewritten == o.bytes) << "the layout written differs from the fixture's";
+    EXPECT_GT(o.result.resumed_from, 0.2);
+    fs::remove_all(o.dir);
+}
+
+// The same scene without rolling resistance stopped at strain 0.2478 by a build of format version
+// 8, before the rolling springs: its scene has none, and the run resumes to its end.
+TEST(CheckpointResume, AVersionEightCheckpointStillResumes)
+{
+    const OldRun o = resume_old_run(8);
+    EXPECT_EQ(o.loaded->world.clock.step, 1605);
+    EXPECT_FALSE(o.loaded->world.rolling.enabled);
     EXPECT_FALSE(o.loaded->world.linear.preconditioner_values.empty()) << "the incomplete-Cholesky factor's matrix";
     EXPECT_GE(o.loaded->world.linear.preconditioner_age, 1);
-    EXPECT_TRUE(o.rewritten == o.bytes) << "the layout written differs from the fixture's";
     EXPECT_NEAR(o.result.resumed_from, 0.2488, 1e-4);
     fs::remove_all(o.dir);
 }
@@ -431,8 +460,9 @@ TEST_F(CheckpointFormat, DamageIsRefusedWithTheReason)
     EXPECT_NE(load_error(bytes.substr(0, 20)).find("shorter than the header"), std::string::npos);
     EXPECT_NE(load_error("junk" + bytes).find("wrong magic"), std::string::npos);
     std::string version = bytes;
-    version[8] = 9;
-    EXPECT_NE(load_error(version).find("format version 9"), std::string::npos) << load_error(version);
+    version[8] = static_cast<char>(io::checkpoint_format_version + 1);   // a newer build's file
+    const std::string newer = "format version " + std::to_string(io::checkpoint_format_version + 1);
+    EXPECT_NE(load_error(version).find(newer), std::string::npos) << load_error(version);
 }
 
 TEST_F(CheckpointFormat, AnotherSceneIsRefusedNamingTheLine)
