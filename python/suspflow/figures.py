@@ -4,7 +4,9 @@
     /usr/bin/python3 scripts/figures.py --out DIR RUN_DIR_OR_ROOT...
 
 Writes kappa_vs_rate, trouton_like_ratio, pressure_ratios_extension, angle_vs_rate, gr_maps,
-contact_angles_polar, contact_anisotropy, response_vs_beta3 and flow_curve (.png, fixed pixel sizes, see SIZES). Error bars: std over the runs
+contact_angles_polar, contact_anisotropy, response_vs_beta3 and flow_curve (.png, fixed pixel sizes, see SIZES).
+A series is a (phi, a2/a1) pair, and N too where the runs given hold several sizes, so that N = 500
+and N = 2000 stand side by side. Error bars: std over the runs
 of a point (the run's own block sem when there is a single run). A figure whose data are
 missing is skipped with a note; an unreadable file is reported and makes the exit status 2.
 """
@@ -38,21 +40,33 @@ class Missing(Exception):
     """The data a figure needs are absent: skip it with a note."""
 
 
+def series_key(p, with_n):
+    """The series of a point: (phi, size_ratio), with N where the figure holds several sizes."""
+    return (p.phi, p.size_ratio, p.n) if with_n else (p.phi, p.size_ratio)
+
+
+def in_series(p, key):
+    return series_key(p, len(key) == 3) == key
+
+
 def series_of(points):
-    """The (phi, size_ratio) series, each with its colour."""
-    keys = sorted({(p.phi, p.size_ratio) for p in points}, key=lambda k: tuple((x is None, x) for x in k))
+    """The series, each with its colour: (phi, size_ratio), and N too where the points hold
+    runs of several sizes (N = 500 and 2000 side by side)."""
+    with_n = len({p.n for p in points}) > 1
+    keys = sorted({series_key(p, with_n) for p in points}, key=lambda k: tuple((x is None, x) for x in k))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     return {k: colours[i % len(colours)] for i, k in enumerate(keys)}
 
 
 def series_label(key):
-    phi, ratio = (("?" if x is None else f"{x:g}") for x in key)
-    return rf"$\phi$ = {phi}, $a_2/a_1$ = {ratio}"
+    phi, ratio = (("?" if x is None else f"{x:g}") for x in key[:2])
+    size = f", N = {key[2]}" if len(key) == 3 and key[2] is not None else ""
+    return rf"$\phi$ = {phi}, $a_2/a_1$ = {ratio}{size}"
 
 
 def curve(points, flow, series, q):
     """Rates, means and error bars of q along one series of one flow, by rate."""
-    pts = sorted((p for p in points if p.flow == flow and (p.phi, p.size_ratio) == series
+    pts = sorted((p for p in points if p.flow == flow and in_series(p, series)
                   and q in p.stats and p.rate is not None), key=lambda p: p.rate)
     return (np.array([p.rate for p in pts]), np.array([p.mean(q) for p in pts]),
             np.array([p.error(q) for p in pts]))
@@ -177,7 +191,7 @@ def pressure_ratios_extension(points, out):
     fig, ax = new_figure("pressure_ratios_extension")
     drawn = {}
     for key, colour in colours.items():
-        pts = sorted((p for p in points if p.flow == "extension" and (p.phi, p.size_ratio) == key
+        pts = sorted((p for p in points if p.flow == "extension" and in_series(p, key)
                       and p.rate is not None), key=lambda p: p.rate)
         # summary.json: kappa, lambda0 in eta0, p in eta0 eps_dot, so eps_dot kappa/p = kappa/p.
         for q, marker, name in (("kappa", "o", r"$\dot\varepsilon\kappa/p$"),
@@ -202,11 +216,12 @@ def with_file(points, flow, filename):
            and any(os.path.exists(r.path(filename)) for r in p.runs)]
     if not pts:
         return []
+    with_n = len({p.n for p in points}) > 1
     counts = {}
     for p in pts:
-        counts[(p.phi, p.size_ratio)] = counts.get((p.phi, p.size_ratio), 0) + 1
+        counts[series_key(p, with_n)] = counts.get(series_key(p, with_n), 0) + 1
     best = max(sorted(counts, key=lambda k: tuple((x is None, x) for x in k)), key=lambda k: counts[k])
-    return sorted((p for p in pts if (p.phi, p.size_ratio) == best), key=lambda p: p.rate)
+    return sorted((p for p in pts if in_series(p, best)), key=lambda p: p.rate)
 
 
 def read_runs(point, filename, reader):
@@ -239,7 +254,8 @@ def gr_maps(points, out):
     fig, axes = new_figure("gr_maps", nrows=nrows, ncols=len(flows), squeeze=False)
     # Shared colour scale; the contact peak is clipped at the 99th percentile (extend="max").
     vmax = float(np.percentile(np.concatenate([pn[4].ravel() for pn in panels]), 99))
-    series = {(pn[2].phi, pn[2].size_ratio) for pn in panels}
+    with_n = len({p.n for p in points}) > 1
+    series = {series_key(pn[2], with_n) for pn in panels}
     for ax in axes.ravel():
         ax.set_visible(False)
     for flow, row, p, meta, g, m in panels:
@@ -251,7 +267,7 @@ def gr_maps(points, out):
         _, xlabel, ylabel = GR_FRAMES[flow]
         title = f"{flow}, {RATE_LABEL} = {p.rate:g} ({m} run{'s' if m > 1 else ''})"
         if len(series) > 1:  # the two flows' maps come from different series
-            title += "\n" + series_label((p.phi, p.size_ratio))
+            title += "\n" + series_label(series_key(p, with_n))
         ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     slice_ = panels[0][3].get("slice")
     fig.suptitle(r"$g(r_1, r_2)$ in the flow plane" + (rf", $|r_3| < {slice_:g}a$" if slice_ else "")
@@ -266,7 +282,8 @@ def contact_angles_polar(points, out):
         raise Missing("no run has contact_angles.tsv")
     fig, axes = new_figure("contact_angles_polar", ncols=2, subplot_kw={"projection": "polar"})
     for ax, (flow, pts) in zip(axes, found.items()):
-        ax.set_title(flow + (f"\n{series_label((pts[0].phi, pts[0].size_ratio))}" if pts else " (no data)"),
+        with_n = len({p.n for p in points}) > 1
+        ax.set_title(flow + (f"\n{series_label(series_key(pts[0], with_n))}" if pts else " (no data)"),
                      pad=12, fontsize="medium")
         cmap = plt.get_cmap("viridis")
         for i, p in enumerate(pts):
@@ -295,7 +312,7 @@ def contact_anisotropy(points, out):
     flows = []
     for flow in ("shear", "extension"):
         for key, colour in colours.items():
-            pts = sorted((p for p in points if p.flow == flow and (p.phi, p.size_ratio) == key and p.rate is not None),
+            pts = sorted((p for p in points if p.flow == flow and in_series(p, key) and p.rate is not None),
                          key=lambda p: p.rate)
             rows = [(p.rate, a["anisotropy"], a["near"]) for p in pts
                     for a in [suspflow_claims.contact_anisotropy(p)] if a is not None and a["near"] > 0]

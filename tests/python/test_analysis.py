@@ -289,6 +289,18 @@ class Figures(unittest.TestCase):
         self.assertIn("flow_curve.png", result.stdout)
         self.assertEqual(png_size(os.path.join(self.tmp, "flow_curve.png")), (1100, 480))
 
+    def test_sizes_side_by_side_are_series_of_their_own(self):
+        import figures as sf  # scripts/figures.py, the package's module
+        points = [sa.Point((flow, 0.54, 1.0, rate, n)) for flow in ("shear", "extension")
+                  for rate in (0.01, 0.05) for n in (500, 2000)]
+        series = sf.series_of(points)
+        self.assertEqual(sorted(series), [(0.54, 1.0, 500), (0.54, 1.0, 2000)])
+        self.assertIn("N = 2000", sf.series_label((0.54, 1.0, 2000)))
+        self.assertEqual(sum(sf.in_series(p, (0.54, 1.0, 2000)) for p in points), 4)
+        one_size = [p for p in points if p.n == 500]
+        self.assertEqual(list(sf.series_of(one_size)), [(0.54, 1.0)])
+        self.assertNotIn("N =", sf.series_label((0.54, 1.0)))
+
     def test_missing_data_are_skipped(self):
         # One shear run without microstructure files: no ratio, no extension, no maps.
         result = run(FIGURES, "--out", self.tmp, os.path.join(FIXTURE, "ratio1.0"))
