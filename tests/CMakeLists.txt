@@ -83,7 +83,7 @@ set_tests_properties(extremes_matrix PROPERTIES LABELS long TIMEOUT 0)
 # (>= 2000 steps per flow): outputs bitwise equal to the uninterrupted run.
 # lock: a second process on a running folder is refused, a kill -9 leaves no lock; diskfull: the
 # folder on a small tmpfs (skipped where no tmpfs can be mounted).
-foreach(part signals kill9 refuse determinism determinism_mixed determinism_critical_load lock diskfull)
+foreach(part signals kill9 refuse determinism determinism_mixed determinism_critical_load determinism_rolling lock diskfull)
     add_test(NAME app_reliability_${part}
         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reliability/app_reliability_test.py ${PROJECT_BINARY_DIR} ${part})
     set_tests_properties(app_reliability_${part} PROPERTIES LABELS reliability TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -7,6 +7,7 @@
   app_reliability_test.py BUILD_DIR determinism  1 and 2 threads, repeated: the same bytes (>= 2000 steps)
   app_reliability_test.py BUILD_DIR determinism_mixed  the same for a mixed flow, 1 and 2 threads
   app_reliability_test.py BUILD_DIR determinism_critical_load  the critical-load law, 1 and 2 threads, three flows
+  app_reliability_test.py BUILD_DIR determinism_rolling  rolling and twisting resistance, 1 and 2 threads, a mixed flow
   app_reliability_test.py BUILD_DIR lock         a second process on a running folder is refused; kill -9 leaves no lock
   app_reliability_test.py BUILD_DIR diskfull     a full disk at each output: no summary.json, then --resume completes
 
@@ -221,18 +222,36 @@ def test_determinism_mixed(root):
     check(not same_outputs(outs[0], outs[1]), "mixed, beta3 0.5: 1 and 2 threads give the same bytes")
 
 
+THREE_FLOWS = (("shear", []), ("extension", []), ("mixed", ["--beta3", "0.5"]))
+
+
+def one_and_two_threads(root, flow, extra, law, name):
+    """The folders of one run of `flow` under the contact law `law` on 1 and on 2 threads."""
+    outs = []
+    for threads in (1, 2):
+        out = os.path.join(root, f"{flow}_{name.replace(' ', '_')}_t{threads}")
+        r = run(flow, out, 0.4, *law, *extra, "--threads", str(threads))
+        check(r.returncode == 0, f"{flow}, {name}, {threads} threads: completes (rc {r.returncode})"
+              + ("" if r.returncode == 0 else " " + r.stderr[-200:]))
+        outs.append(out)
+    return outs
+
+
+def test_determinism_rolling(root):
+    # Rolling and twisting resistance (physics.md 5.8): 1 and 2 threads, the same bytes, in a mixed
+    # flow (Determinism.FiftyStepsWithRollingAndTwistingResistance* checks shear and extension).
+    law = ["--set", "physics.mu_rolling=0.1", "--set", "physics.mu_twisting=0.05"]
+    for flow, extra in THREE_FLOWS[2:]:
+        outs = one_and_two_threads(root, flow, extra, law, "rolling resistance")
+        check(not same_outputs(outs[0], outs[1]), f"{flow}, rolling resistance: 1 and 2 threads give the same bytes")
+
+
 def test_determinism_critical_load(root):
     # The critical-load law (physics.md 5.5) with F_CL half the repulsion's F_R(0), so contacts
     # below and above it meet: 1 and 2 threads, the same bytes, in each flow.
     law = ["--set", 'physics.friction="critical-load"', "--set", "physics.critical_load=0.5"]
-    for flow, extra in (("shear", []), ("extension", []), ("mixed", ["--beta3", "0.5"])):
-        outs = []
-        for threads in (1, 2):
-            out = os.path.join(root, f"{flow}_critical_t{threads}")
-            r = run(flow, out, 0.4, *law, *extra, "--threads", str(threads))
-            check(r.returncode == 0, f"{flow}, critical load, {threads} threads: completes (rc {r.returncode})"
-                  + ("" if r.returncode == 0 else " " + r.stderr[-200:]))
-            outs.append(out)
+    for flow, extra in THREE_FLOWS:
+        outs = one_and_two_threads(root, flow, extra, law, "critical load")
         lines = [l for l in read(os.path.join(outs[0], "timeseries.tsv")).decode().splitlines() if not l.startswith("#")]
         column = lines[0].split("\t").index("sliding_fraction")
         sliding = [float(l.split("\t")[column]) for l in lines[1:]]
@@ -393,6 +412,7 @@ root = tempfile.mkdtemp(prefix=f"suspflow_{WHAT}_")
 try:
     status = {"signals": test_signals, "kill9": test_kill9, "refuse": test_refuse, "determinism": test_determinism,
               "determinism_mixed": test_determinism_mixed, "determinism_critical_load": test_determinism_critical_load,
+              "determinism_rolling": test_determinism_rolling,
               "lock": test_lock, "diskfull": test_diskfull}[WHAT](root)
 finally:
     shutil.rmtree(root, ignore_errors=True)

@@ -24,6 +24,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -266,9 +267,10 @@ ContactBalance contact_balance(const components::World& w)
 namespace {
 
 // Clusters with overlapping contacts, stepped until their springs carry load, in both flows and
-// with both spring integrators (the implicit ones with the stick-slip iteration); with
-// `mu_rolling` > 0 rolling and twisting springs too.  Returns the worst relative error.
-double check_contact_balance(double mu_rolling)
+// with both spring integrators (the implicit ones with the stick-slip iteration), under the
+// contact law `law` sets; with `mu_rolling` > 0 rolling and twisting springs too.  Returns the
+// worst relative error.
+double check_contact_balance(double mu_rolling, const std::function<void(io::Scene&)>& law = {})
 {
     double worst = 0;
     for (const auto integrator : {model::ContactIntegrator::explicit_springs, model::ContactIntegrator::implicit_springs}) {
@@ -283,6 +285,7 @@ double check_contact_balance(double mu_rolling)
                 scene.numerics.fixed_dt = 1e-5;
                 scene.physics.mu_static = scene.physics.mu_dynamic = 0.2;
                 scene.physics.mu_rolling = scene.physics.mu_twisting = mu_rolling;
+                if (law) law(scene);
                 auto sim = test_support::make_simulation(scene, random_cluster(25, seed, -0.05, 0.02));
                 sim->world.integrator.next_stop = 1e300;
                 for (int k = 0; k < 10; ++k) sim->program->step(sim->world);
@@ -323,4 +326,21 @@ TEST(EnergyBalance, WithContactsStressPowerIsDissipationPlusSpringAndRepulsivePo
 TEST(EnergyBalance, WithRollingAndTwistingResistanceStressPowerIsDissipationPlusTheirSpringsPowerToo)
 {
     RecordProperty("max_relative_error", sci(check_contact_balance(0.2)));
+}
+
+// ... and under the other tangential laws and with cohesion (physics.md 5.5-5.7), whose forces
+// enter the contact load as the springs' do.
+TEST(EnergyBalance, UnderTheCriticalLoadAndBoundedLawsAndWithCohesionTheBalanceHoldsToo)
+{
+    double worst = 0;
+    worst = std::max(worst, check_contact_balance(0, [](io::Scene& s) {
+        s.physics.friction = model::FrictionLaw::critical_load;
+        s.physics.critical_load = 0.5;
+    }));
+    worst = std::max(worst, check_contact_balance(0, [](io::Scene& s) {
+        s.physics.friction = model::FrictionLaw::bounded;
+        s.physics.max_tangential_force = 0.5;
+    }));
+    worst = std::max(worst, check_contact_balance(0, [](io::Scene& s) { s.physics.cohesion = 2.0; }));
+    RecordProperty("max_relative_error", sci(worst));
 }
