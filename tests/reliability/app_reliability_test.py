@@ -7,7 +7,7 @@
   app_reliability_test.py BUILD_DIR determinism  1 and 2 threads, repeated: the same bytes (>= 2000 steps)
   app_reliability_test.py BUILD_DIR determinism_mixed  the same for a mixed flow, 1 and 2 threads
   app_reliability_test.py BUILD_DIR determinism_critical_load  the critical-load law, 1 and 2 threads, three flows
-  app_reliability_test.py BUILD_DIR determinism_rolling  rolling and twisting resistance, 1 and 2 threads, a mixed flow
+  app_reliability_test.py BUILD_DIR determinism_rolling  rolling resistance, and the bounded law with cohesion, 1 and 2 threads, a mixed flow
   app_reliability_test.py BUILD_DIR lock         a second process on a running folder is refused; kill -9 leaves no lock
   app_reliability_test.py BUILD_DIR diskfull     a full disk at each output: no summary.json, then --resume completes
 
@@ -238,12 +238,15 @@ def one_and_two_threads(root, flow, extra, law, name):
 
 
 def test_determinism_rolling(root):
-    # Rolling and twisting resistance (physics.md 5.8): 1 and 2 threads, the same bytes, in a mixed
-    # flow (Determinism.FiftyStepsWithRollingAndTwistingResistance* checks shear and extension).
-    law = ["--set", "physics.mu_rolling=0.1", "--set", "physics.mu_twisting=0.05"]
-    for flow, extra in THREE_FLOWS[2:]:
-        outs = one_and_two_threads(root, flow, extra, law, "rolling resistance")
-        check(not same_outputs(outs[0], outs[1]), f"{flow}, rolling resistance: 1 and 2 threads give the same bytes")
+    # Rolling and twisting resistance (physics.md 5.8), and the bounded law with cohesion (5.6, 5.7):
+    # 1 and 2 threads, the same bytes, in a mixed flow (Determinism.* checks shear and extension).
+    laws = {"rolling resistance": ["--set", "physics.mu_rolling=0.1", "--set", "physics.mu_twisting=0.05"],
+            "bounded law with cohesion": ["--set", 'physics.friction="bounded"', "--set",
+                                          "physics.max_tangential_force=0.5", "--set", "physics.cohesion=0.5"]}
+    for name, law in laws.items():
+        for flow, extra in THREE_FLOWS[2:]:
+            outs = one_and_two_threads(root, flow, extra, law, name)
+            check(not same_outputs(outs[0], outs[1]), f"{flow}, {name}: 1 and 2 threads give the same bytes")
 
 
 def test_determinism_critical_load(root):

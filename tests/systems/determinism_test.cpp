@@ -1,8 +1,8 @@
 // determinism_test.cpp: the whole step program gives bitwise identical results on 1 and 2 TBB
 // threads (style.md 5): 50 adaptive predictor-corrector steps from conf_N500_contacts.txt at
 // rate 0.05 with friction, in simple shear and in planar extension, with implicit and with
-// explicit springs (physics.md 8.5), with the stick-slip iteration, and with rolling and twisting
-// resistance; positions, velocities, springs, contact states, clock, cell
+// explicit springs (physics.md 8.5), with the stick-slip iteration, with rolling and twisting
+// resistance, and under the bounded law with cohesion; positions, velocities, springs, contact states, clock, cell
 // and the stress split compared bit for bit.
 // BLAS is limited to one thread as in the apps (TBB owns the cores).
 #include "systems/solve.hpp"
@@ -35,7 +35,8 @@ struct Outcome {
 // N = 500 step keep the two runs per flow within a few seconds.
 constexpr int steps = 50;
 
-Outcome run(FlowType flow, int threads, model::ContactIntegrator springs, int stick_slip_iterations, double mu_rolling)
+Outcome run(FlowType flow, int threads, model::ContactIntegrator springs, int stick_slip_iterations, double mu_rolling,
+            bool bounded_cohesive)
 {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     const auto config = io::read_configuration(test_support::reference_path("conf_N500_contacts.txt"));
@@ -43,6 +44,11 @@ Outcome run(FlowType flow, int threads, model::ContactIntegrator springs, int st
     scene.numerics.contact_integrator = springs;
     scene.numerics.stick_slip_iterations = stick_slip_iterations;
     scene.physics.mu_rolling = scene.physics.mu_twisting = mu_rolling;
+    if (bounded_cohesive) {   // physics.md 5.6, 5.7: a cap on the tangential force, and cohesion
+        scene.physics.friction = model::FrictionLaw::bounded;
+        scene.physics.max_tangential_force = 0.5;
+        scene.physics.cohesion = 0.5;
+    }
     auto sim = test_support::make_simulation(scene, config);
     auto& w = sim->world;
     w.integrator.next_stop = 1e300;
@@ -80,11 +86,11 @@ bool same_bits(const M& a, const M& b)
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 void check(FlowType flow, model::ContactIntegrator springs = model::ContactIntegrator::explicit_springs,
-           int stick_slip_iterations = 0, double mu_rolling = 0)
+           int stick_slip_iterations = 0, double mu_rolling = 0, bool bounded_cohesive = false)
 {
     systems::set_blas_threads(1);
-    const Outcome one = run(flow, 1, springs, stick_slip_iterations, mu_rolling);
-    const Outcome two = run(flow, 2, springs, stick_slip_iterations, mu_rolling);
+    const Outcome one = run(flow, 1, springs, stick_slip_iterations, mu_rolling, bounded_cohesive);
+    const Outcome two = run(flow, 2, springs, stick_slip_iterations, mu_rolling, bounded_cohesive);
     EXPECT_TRUE(same_bits(one.roll, two.roll));
     EXPECT_EQ(one.twist, two.twist);
     if (mu_rolling > 0) EXPECT_GT(one.roll.cwiseAbs().maxCoeff(), 0.0);
@@ -152,3 +158,14 @@ TEST(Determinism, FiftyStepsWithRollingAndTwistingResistanceAreBitwiseIdenticalO
     check(FlowType::extension, model::ContactIntegrator::implicit_springs, 5, 0.1);
 }
 
+
+// The bounded tangential law with cohesion (physics.md 5.6, 5.7) with the stick-slip iteration.
+TEST(Determinism, FiftyStepsUnderTheBoundedLawWithCohesionAreBitwiseIdenticalOnOneAndTwoThreadsInShear)
+{
+    check(FlowType::shear, model::ContactIntegrator::implicit_springs, 5, 0, true);
+}
+
+TEST(Determinism, FiftyStepsUnderTheBoundedLawWithCohesionAreBitwiseIdenticalOnOneAndTwoThreadsInExtension)
+{
+    check(FlowType::extension, model::ContactIntegrator::implicit_springs, 5, 0, true);
+}
