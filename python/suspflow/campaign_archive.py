@@ -68,6 +68,11 @@ def _comparable_scene(path, ignore=()):
     for (table, key), value in KEYS_ADDED_LATER.items():
         if isinstance(scene.get(table), dict):
             scene[table].setdefault(key, value)
+    # physics.lub_cutoff: the builds before it had the sharp cutoff, which "auto" is without
+    # Brownian forces (physics.md 4.2); with them it reads "sharp", another scene than "auto".
+    physics = scene.get("physics")
+    if isinstance(physics, dict) and "lub_cutoff" not in physics:
+        physics["lub_cutoff"] = "sharp" if physics.get("brownian") is True else "auto"
     for dotted in ("output.dir",) + tuple(ignore):
         *tables, key = dotted.split(".")
         table = scene

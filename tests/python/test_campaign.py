@@ -336,15 +336,18 @@ class LocalCampaign(unittest.TestCase):
                         self.assertEqual(fa.read(), fb.read(), f"{rid}/{name}")
         self.assertIn("0 runs restored", campaign("restore", fresh, dest).stdout)
 
-        # An archive of a build before the contact-law keys (physics.md 5.5-5.7) holds scenes
-        # without them: they read as the Coulomb law without cohesion, so the runs restore.
+        # An archive of a build before the contact-law keys (physics.md 5.5-5.8) and the
+        # lubrication cutoff (4.2) holds scenes without them: they read as the Coulomb law without
+        # cohesion or rolling resistance and the sharp cutoff ("auto" without Brownian forces),
+        # so the runs restore.
         older = os.path.join(self.tmp, "older_archive")
         shutil.copytree(dest, older)
         for rid in os.listdir(older):
             path = os.path.join(older, rid, "scene.toml")
             with open(path) as f:
                 lines = [l for l in f if l.split("=")[0].strip() not in
-                         ("friction", "critical_load", "max_tangential_force", "cohesion")]
+                         ("friction", "critical_load", "max_tangential_force", "cohesion", "lub_cutoff",
+                          "mu_rolling", "kr", "mu_twisting", "kw")]
             with open(path, "w") as f:
                 f.writelines(lines)
         again = os.path.join(self.tmp, "again")
