@@ -35,9 +35,9 @@ struct Contacts {
 // The fastest relaxation rate of a contact's springs under explicit integration (physics.md 8.5):
 // max(kt abar M_t, kn abar M_n) with M_t, M_n the relative tangential and normal mobilities of the
 // two spheres in contact alone (drag and the contact dashpot), and with rolling or twisting
-// resistance their springs' rates through the rolling and twisting mobilities.  Every other pair only adds
-// resistance, so these bound the mobilities in any suspension; the explicit scheme is stable
-// while dt times this rate stays below 2.
+// resistance their springs' rates through the rolling and twisting mobilities.  Every other pair
+// only adds resistance, so these bound the mobilities in any suspension; the explicit scheme is
+// stable while dt times this rate stays below 2.
 struct SpringRate {
     double rate = 0;           // 1 / time
     double tangential = 0;     // kt abar M_t
