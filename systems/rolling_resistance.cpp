@@ -38,8 +38,8 @@ void RollingResistance::operator()(components::World& world) const
         const Vec3 nrm = pairs.normal.col(c);
         rs.torque.col(c) = torques(arm, nrm, rl.kr * abar * rs.roll.col(c), rl.kw * abar * rs.twist[p]);
         if (!implicit_springs) return;
-        const double kr_e = rs.rolling_at_limit[p] ? 0.0 : rl.kr * abar * arm * arm;
-        const double kw_e = rs.twisting_at_limit[p] ? 0.0 : rl.kw * abar * arm * arm;
+        const double kr_e = rl.rolling() && !rs.rolling_at_limit[p] ? rl.kr * abar * arm * arm : 0.0;
+        const double kw_e = rl.twisting() && !rs.twisting_at_limit[p] ? rl.kw * abar * arm * arm : 0.0;
         rs.stiffness_rolling[p] = kr_e;
         rs.stiffness_twisting[p] = kw_e;
         // V_aff turns both spheres at Omega_inf, which K annihilates; the corrector's V_ref adds the

@@ -131,6 +131,8 @@ void RollingUpdate::operator()(components::World& world) const
             const double fn = linear ? std::max(0.0, law.kn * abar * linear_overlap)
                                                      : law.kn * abar * abar * (-pairs.gap[p]);
             const double roll_limit = rl.mu_rolling * fn, twist_limit = rl.mu_twisting * fn;
+            if (!rl.rolling()) roll.setZero();   // only the resistance the scene asks for has a spring
+            if (!rl.twisting()) twist = 0;
             const double fr = rl.kr * abar * roll.norm(), fw = rl.kw * abar * std::abs(twist);
             if (fr > roll_limit) {
                 roll *= fr > 0 ? roll_limit / fr : 0.0;
